@@ -98,6 +98,18 @@ pub fn run(
     trials: u64,
     seed: u64,
 ) -> Result<Outcome, TrialError> {
+    run_with(scenario, method, trials, seed, &|| {})
+}
+
+/// [`run`], calling `progress` once as each trial ends (from whichever thread ran it, in no
+/// particular order): a progress bar's hook.
+pub fn run_with(
+    scenario: &Scenario,
+    method: Method,
+    trials: u64,
+    seed: u64,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Outcome, TrialError> {
     let start = Instant::now();
     let sim = Simulator::new(scenario);
     let truth = *sim.truth();
@@ -117,6 +129,7 @@ pub fn run(
             } else {
                 method.solve_output(&truth, sim.samples(rng(seed, index)), sim.output())
             };
+            progress();
             solution
                 .map(|solution| Trial::new(index, solution, &truth))
                 .map_err(|error| TrialError { index, error })
