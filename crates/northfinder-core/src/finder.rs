@@ -18,6 +18,7 @@ use crate::solve::{
     check_setup, solve, Demodulation, Geometry, Noise, Problem, Solution, DEFAULT_MAX_TILT,
 };
 use crate::steady::{Gate, Steady, Verdict};
+use crate::trace::{NoTrace, Revolution, Stencil, Trace, Traced};
 use crate::units::DEG;
 
 /// The largest encoder step accepted between two samples: 45°. A coarser sampling cannot resolve
@@ -76,10 +77,22 @@ impl Config {
             linear_drift: false,
         })
     }
+
+    /// The lock-ins of the gyro and the accelerometer: the reference at each sensor's azimuth
+    /// offset on the platform.
+    pub fn lockins(&self) -> (Lockin, Lockin) {
+        let lockin = |axis: &crate::sensor::SensorAxis| Lockin {
+            reference: self.reference,
+            phase: axis.azimuth_offset,
+        };
+        let g = &self.problem.geometry;
+        (lockin(&g.gyro), lockin(&g.accel))
+    }
 }
 
 #[derive(Clone, Copy, Debug)]
 struct Point {
+    index: usize,
     time: f64,
     angle: f64,
     gyro: f64,
@@ -181,15 +194,25 @@ impl NorthFinder {
     /// A sample's arc needs its successor and its derivatives the samples around it, so sample k
     /// is processed when sample k + 1 arrives (the first two when the third does).
     pub fn push(&mut self, sample: Sample) -> Result<Option<u32>, Error> {
+        self.push_traced(sample, &mut NoTrace)
+    }
+
+    /// [`NorthFinder::push`], telling `trace` what the sample's arc added ([`crate::trace`]).
+    pub fn push_traced(
+        &mut self,
+        sample: Sample,
+        trace: &mut impl Trace,
+    ) -> Result<Option<u32>, Error> {
         let index = self.pushed;
         let new = self.check(sample, index)?;
         self.last = Some(new);
         self.pushed += 1;
         if self.gate.judge(new.time, new.angle) == Verdict::Restart {
             self.run = Run::new(&self.config);
+            trace.restart(index);
         }
         let before = self.run.revolutions;
-        self.run.push(new, self.direction, index);
+        self.run.push(new, self.direction, trace);
         Ok((self.run.revolutions > before).then_some(self.run.revolutions))
     }
 
@@ -199,9 +222,15 @@ impl NorthFinder {
     }
 
     /// Closes the last sample's arc and returns the estimate over all whole steady revolutions.
-    pub fn finish(mut self) -> Result<Solution, Error> {
-        self.run.finish();
-        self.estimate()
+    pub fn finish(self) -> Result<Solution, Error> {
+        self.close(&mut NoTrace).solve()
+    }
+
+    /// Closes the last sample's arc, telling `trace` what it added, and keeps the run to be
+    /// solved ([`Closed`]).
+    pub fn close(mut self, trace: &mut impl Trace) -> Closed {
+        self.run.finish(trace);
+        Closed { finder: self }
     }
 
     /// Validates a sample against its predecessor ([`Checks`]) and unwraps its encoder angle:
@@ -218,11 +247,55 @@ impl NorthFinder {
         };
         self.direction = self.checks.direction();
         Ok(Point {
+            index,
             time: s.time,
             angle,
             gyro: s.gyro,
             accel: s.accel,
         })
+    }
+}
+
+/// A north finder whose record has ended: its run can be solved as recorded, or with the value
+/// sums of other readings over the same clock and encoder ([`crate::trace`]).
+#[derive(Clone, Debug)]
+pub struct Closed {
+    finder: NorthFinder,
+}
+
+impl Closed {
+    /// The estimate over all whole steady revolutions.
+    pub fn solve(&self) -> Result<Solution, Error> {
+        self.finder.estimate()
+    }
+
+    /// The estimate the run would give had its readings been others: `revolutions` the lock-in
+    /// sums of each whole revolution in order (their geometry the run's own, their value sums the
+    /// other readings'), `first` the run's first gyro and accelerometer readings, and
+    /// `second_differences` the sums of the squared second differences of the gyro's and the
+    /// accelerometer's readings over the samples that [`Traced::second_difference`] marks in
+    /// whole revolutions. Revolutions beyond the run's own are ignored.
+    pub fn solve_with(
+        &self,
+        revolutions: &[Revolution],
+        first: (f64, f64),
+        second_differences: (f64, f64),
+    ) -> Result<Solution, Error> {
+        let f = &self.finder;
+        let mut run = f.run.clone();
+        run.offset = first;
+        run.scatter = [Scatter::default(); 2];
+        let done = &mut run.done;
+        (done.gyro, done.accel, done.rate) = Default::default();
+        (done.gyro_d2, done.accel_d2) = second_differences;
+        for r in revolutions.iter().take(run.revolutions as usize) {
+            run.scatter[0].add(&run.gyro_output(&r.gyro, &r.rate));
+            run.scatter[1].add(&run.accel.demodulate(&r.accel));
+            run.done.gyro.add(&r.gyro);
+            run.done.accel.add(&r.accel);
+            run.done.rate.add(&r.rate);
+        }
+        run.estimate(&f.config, f.direction, &f.gate)
     }
 }
 
@@ -260,20 +333,24 @@ struct Run {
     spin_cos: Option<f64>,
 }
 
-/// Running first and second moments of per-revolution I and Q: their scatter measures the
-/// noise at the rotation frequency itself, whatever its colour.
+/// Running first and second moments of per-revolution I and Q, taken from the first
+/// revolution's values (so that the variance does not cancel against a large mean): their scatter
+/// measures the noise at the rotation frequency itself, whatever its colour.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 struct Scatter {
+    origin: Option<(f64, f64)>,
     in_phase: (f64, f64),
     quadrature: (f64, f64),
 }
 
 impl Scatter {
     fn add(&mut self, d: &crate::lockin::Demodulated) {
-        self.in_phase.0 += d.in_phase;
-        self.in_phase.1 += d.in_phase * d.in_phase;
-        self.quadrature.0 += d.quadrature;
-        self.quadrature.1 += d.quadrature * d.quadrature;
+        let (i0, q0) = *self.origin.get_or_insert((d.in_phase, d.quadrature));
+        let (di, dq) = (d.in_phase - i0, d.quadrature - q0);
+        self.in_phase.0 += di;
+        self.in_phase.1 += di * di;
+        self.quadrature.0 += dq;
+        self.quadrature.1 += dq * dq;
     }
 
     /// The σ of the m revolutions' mean I and Q, from their scatter: `√(s²/m)` with s² the
@@ -296,13 +373,10 @@ pub const SCATTER_REVOLUTIONS: u32 = 4;
 
 impl Run {
     fn new(config: &Config) -> Self {
-        let lockin = |axis: &crate::sensor::SensorAxis| Lockin {
-            reference: config.reference,
-            phase: axis.azimuth_offset,
-        };
+        let (gyro, accel) = config.lockins();
         Self {
-            gyro: lockin(&config.problem.geometry.gyro),
-            accel: lockin(&config.problem.geometry.accel),
+            gyro,
+            accel,
             older: None,
             prev: None,
             cur: None,
@@ -324,19 +398,19 @@ impl Run {
         }
     }
 
-    /// Adds sample `index` (already checked and unwrapped); `direction` is the spin's sign.
-    fn push(&mut self, new: Point, direction: f64, index: usize) {
+    /// Adds a sample (already checked and unwrapped); `direction` is the spin's sign.
+    fn push(&mut self, new: Point, direction: f64, trace: &mut impl Trace) {
         if self.cur.is_none() {
-            self.first_index = index;
+            self.first_index = new.index;
             self.first_time = new.time;
         }
         self.direction = direction;
         if let (Some(first), Some(second)) = (self.prev, self.cur) {
             let fit = [first, second, new];
             if self.older.is_none() {
-                self.process(None, first, Some(second), &fit);
+                self.process(None, first, Some(second), &fit, trace);
             }
-            self.process(Some(first), second, Some(new), &fit);
+            self.process(Some(first), second, Some(new), &fit, trace);
         }
         self.older = self.prev;
         self.prev = self.cur;
@@ -344,9 +418,9 @@ impl Run {
     }
 
     /// Closes the last sample's arc.
-    fn finish(&mut self) {
+    fn finish(&mut self, trace: &mut impl Trace) {
         if let (Some(older), Some(prev), Some(cur)) = (self.older, self.prev, self.cur) {
-            self.process(Some(prev), cur, None, &[older, prev, cur]);
+            self.process(Some(prev), cur, None, &[older, prev, cur], trace);
             self.older = None;
             self.prev = None;
             self.cur = None;
@@ -379,7 +453,7 @@ impl Run {
             (g, a, [gi, ai])
         } else {
             (
-                self.gyro_output(d),
+                self.gyro_output(&d.gyro, &d.rate),
                 self.accel.demodulate(&d.accel),
                 [(1.0, 1.0); 2],
             )
@@ -434,12 +508,12 @@ impl Run {
         solve(&config.problem, &demodulation)
     }
 
-    /// The gyro channel's lock-in output over `sums`, with `cos β` times the encoder rate's I and
-    /// Q removed when the configuration asks for it (the mean is left as demodulated).
-    fn gyro_output(&self, sums: &Sums) -> crate::lockin::Demodulated {
-        let mut gyro = self.gyro.demodulate(&sums.gyro);
+    /// The gyro channel's lock-in output over its sums, with `cos β` times the encoder rate's I
+    /// and Q removed when the configuration asks for it (the mean is left as demodulated).
+    fn gyro_output(&self, gyro: &LockinSums, rate: &LockinSums) -> crate::lockin::Demodulated {
+        let mut gyro = self.gyro.demodulate(gyro);
         if let Some(c) = self.spin_cos {
-            let rate = self.gyro.demodulate(&sums.rate);
+            let rate = self.gyro.demodulate(rate);
             gyro.in_phase -= c * rate.in_phase;
             gyro.quadrature -= c * rate.quadrature;
         }
@@ -463,7 +537,14 @@ impl Run {
 
     /// Processes sample `cur`, between its neighbours `prev` and `next` (None at the ends of the
     /// record), with its derivatives from the parabola through `fit`.
-    fn process(&mut self, prev: Option<Point>, cur: Point, next: Option<Point>, fit: &[Point; 3]) {
+    fn process(
+        &mut self,
+        prev: Option<Point>,
+        cur: Point,
+        next: Option<Point>,
+        fit: &[Point; 3],
+        trace: &mut impl Trace,
+    ) {
         let before = prev.unwrap_or(cur);
         let after = next.unwrap_or(cur);
         // Arc edges half-way to each neighbour; at the ends, the neighbouring step mirrored. The
@@ -485,8 +566,9 @@ impl Run {
             self.first_rate = rate;
             self.offset = (cur.gyro, cur.accel);
         }
-        let gyro_local = local(fit, cur.angle, cur.gyro - self.offset.0, |p| p.gyro);
-        let accel_local = local(fit, cur.angle, cur.accel - self.offset.1, |p| p.accel);
+        let stencil = Stencil::new(fit.map(|p| p.angle), cur.angle);
+        let gyro_local = local(&stencil, fit, cur.gyro, self.offset.0, |p| p.gyro);
+        let accel_local = local(&stencil, fit, cur.accel, self.offset.1, |p| p.accel);
         let dir = self.direction;
         // The encoder's rate as a signal of its own (its I and Q are what cos β·α̇ puts into the
         // gyro's): from the parabola α(t) through the three fit points (Newton's form),
@@ -550,11 +632,22 @@ impl Run {
             if let Some(rate_local) = &rate_local {
                 gyro.accumulate_moments(&mut p.rate, &mg, rate_local, tau);
             }
+            let second_difference = first && d2.is_some();
             if let (true, Some((dg, da))) = (first, d2) {
                 p.gyro_d2 += dg * dg;
                 p.accel_d2 += da * da;
                 p.d2_count += 1.0;
             }
+            trace.piece(&Traced {
+                revolution: self.revolutions,
+                sample: cur.index,
+                fit: fit.map(|p| p.index),
+                stencil,
+                gyro: mg,
+                accel: ma,
+                tau,
+                second_difference,
+            });
             p.weight += end - a;
             p.rate_spread += (rate - self.first_rate) * (rate - self.first_rate) * (end - a) / rate;
             p.samples += usize::from(first);
@@ -562,8 +655,17 @@ impl Run {
             if !closes {
                 break;
             }
-            self.scatter[0].add(&self.gyro_output(&self.partial));
-            self.scatter[1].add(&self.accel.demodulate(&self.partial.accel));
+            let p = &self.partial;
+            self.scatter[0].add(&self.gyro_output(&p.gyro, &p.rate));
+            self.scatter[1].add(&self.accel.demodulate(&p.accel));
+            trace.revolution(
+                self.revolutions,
+                &Revolution {
+                    gyro: p.gyro,
+                    accel: p.accel,
+                    rate: p.rate,
+                },
+            );
             self.done.add(&self.partial);
             self.partial = Sums::default();
             self.revolutions += 1;
@@ -576,19 +678,19 @@ impl Run {
     }
 }
 
-/// A sample's (offset-removed) value with its derivatives in α at `x`, from the parabola through
-/// three samples (Newton's divided differences: `s' = s[0,1] + s[0,1,2]·(2x − α₀ − α₁)`,
-/// `s'' = 2·s[0,1,2]`), which holds for unequal steps and, at the ends of a record, extrapolates
-/// to the end sample.
-fn local(fit: &[Point; 3], x: f64, value: f64, reading: fn(&Point) -> f64) -> Local {
-    let [p0, p1, p2] = fit;
-    let (s0, s1, s2) = (reading(p0), reading(p1), reading(p2));
-    let d01 = (s1 - s0) / (p1.angle - p0.angle);
-    let d12 = (s2 - s1) / (p2.angle - p1.angle);
-    let d012 = (d12 - d01) / (p2.angle - p0.angle);
+/// A sample's value with its derivatives in α, all taken from `offset` (the run's first reading,
+/// so that a large constant part costs no precision), by the parabola's [`Stencil`].
+fn local(
+    stencil: &Stencil,
+    fit: &[Point; 3],
+    value: f64,
+    offset: f64,
+    reading: fn(&Point) -> f64,
+) -> Local {
+    let (slope, curvature) = stencil.apply(fit.map(|p| reading(&p) - offset));
     Local {
-        value,
-        slope: d01 + d012 * (2.0 * x - p0.angle - p1.angle),
-        curvature: 2.0 * d012,
+        value: value - offset,
+        slope,
+        curvature,
     }
 }

@@ -17,6 +17,7 @@
 //! - [`increments`]: RLG angle increments turned into rates without a phase error.
 //! - [`steady`]: where the platform's rate became steady, from the encoder.
 //! - [`finder`]: the streaming north finder that ties them together.
+//! - [`trace`]: the finder's sums as linear forms of the readings, for many records on one encoder.
 //! - [`bound`]: closed-form accuracy bounds.
 //! - [`units`]: data-sheet units in SI.
 //!
@@ -41,6 +42,7 @@ pub mod sample;
 pub mod sensor;
 pub mod solve;
 pub mod steady;
+pub mod trace;
 pub mod units;
 
 pub use attitude::Attitude;

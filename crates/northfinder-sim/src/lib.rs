@@ -11,6 +11,7 @@ pub mod base;
 pub mod budget;
 pub mod drift;
 pub mod encoder;
+pub mod fused;
 pub mod indexed;
 pub mod method;
 pub mod montecarlo;

@@ -1,7 +1,8 @@
 //! The Monte Carlo: many simulated records of one scenario, each solved, errors summarised.
 //!
 //! Trial i draws its noise from [`crate::simulate::rng`]`(seed, i)` and solves its samples as they
-//! are generated (no record is stored). Trials run in parallel on rayon's pool and are collected
+//! are generated (no record is stored); when the scenario's only randomness is white noise, the
+//! trials are fused ([`crate::fused`]): the noise is dotted with the finder's weights, traced once. Trials run in parallel on rayon's pool and are collected
 //! in index order, and the statistics are summed in that order, so a run's results are
 //! bit-identical for any number of threads.
 
@@ -12,6 +13,7 @@ use northfinder_core::bound::azimuth_crlb;
 use northfinder_core::{Error, Solution};
 use rayon::prelude::*;
 
+use crate::fused::{Plan, Scratch};
 use crate::method::Method;
 use crate::scenario::{Scenario, Truth};
 use crate::simulate::{rng, Simulator};
@@ -113,10 +115,13 @@ pub fn run_with(
     let start = Instant::now();
     let sim = Simulator::new(scenario);
     let truth = *sim.truth();
+    let plan = Plan::new(&sim, method);
     let results: Vec<Trial> = (0..trials)
         .into_par_iter()
-        .map(|index| {
-            let solution = if sim.nominal_channels().len() > 1 {
+        .map_init(Scratch::default, |scratch, index| {
+            let solution = if let Some(plan) = &plan {
+                plan.trial(&mut rng(seed, index), scratch)
+            } else if sim.nominal_channels().len() > 1 {
                 // A triad: every channel solved and combined.
                 let readings: Vec<_> = sim.readings(rng(seed, index)).collect();
                 crate::triad::solve(

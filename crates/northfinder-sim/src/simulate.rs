@@ -299,6 +299,39 @@ impl Simulator {
         Record::with_output(samples, self.output)
     }
 
+    /// Whether a trial's readings are a fixed record plus white noise and nothing else random:
+    /// one channel, a rate output, no quantization of the accelerometer, the clock, the encoder
+    /// and the platform deterministic, a still base and constant drifts. Then every trial shares
+    /// its clock, encoder and noise-free readings ([`Simulator::noise_free`]), and its sample k
+    /// reads `gyro_k + σ_g·w_g,k`, `accel_k + σ_a·w_a,k`, the w drawn from the trial's stream in
+    /// the order gyro, accelerometer, sample by sample ([`crate::fused`]).
+    pub fn white_only(&self) -> bool {
+        self.channels.len() == 1
+            && self.output == GyroOutput::Rate
+            && self.accel.lsb == 0.0
+            && self.jitter == 0.0
+            && self.encoder.noise == 0.0
+            && self.platform.random_sigma == 0.0
+            && self.sway.is_empty()
+            && self.gyro_drift.is_none()
+            && self.accel_drift.is_none()
+    }
+
+    /// The same simulator without white noise: its records are the noise-free part of every
+    /// trial's (exactly, when [`Simulator::white_only`]).
+    pub fn noise_free(&self) -> Self {
+        Self {
+            gyro_noise: 0.0,
+            accel_noise: 0.0,
+            ..self.clone()
+        }
+    }
+
+    /// The accelerometer's white noise, m/s², 1σ per sample.
+    pub fn accel_noise(&self) -> f64 {
+        self.accel_noise
+    }
+
     /// The time the whole revolutions of the steady part of a record span, s.
     pub fn whole_revolution_time(&self) -> f64 {
         let w = self.platform.rate.abs();

@@ -42,7 +42,9 @@ fn identical_for_one_and_two_threads() {
     assert_ne!(one.trials[0].azimuth_error, other.trials[0].azimuth_error);
 }
 
-/// `simulate --seed S` writes the record of trial 0 of seed S.
+/// `simulate --seed S` writes the record of trial 0 of seed S. The Monte Carlo fuses the paper
+/// scenario's trials (`northfinder_sim::fused`), which sums the same readings in another order:
+/// equal to round-off (1e-12 rad is 2e-7″; the azimuth's noise is 1e-4 rad).
 #[test]
 fn simulated_record_is_trial_zero() {
     let sc = paper();
@@ -50,7 +52,14 @@ fn simulated_record_is_trial_zero() {
     let record = sim.record(5);
     let solution = Method::Paper.solve(sim.truth(), record.samples).unwrap();
     let outcome = run(&sc, Method::Paper, 3, 5).unwrap();
-    assert_eq!(outcome.trials[0].solution, solution);
+    let fused = outcome.trials[0].solution;
+    assert!((fused.attitude.azimuth - solution.attitude.azimuth).abs() < 1e-12);
+    assert!((fused.attitude.pitch - solution.attitude.pitch).abs() < 1e-12);
+    assert!((fused.gyro_drift - solution.gyro_drift).abs() < 1e-18);
+    assert_eq!(
+        fused.demodulation.samples_used,
+        solution.demodulation.samples_used
+    );
 }
 
 /// 2000 trials of the paper scenario.

@@ -1,0 +1,127 @@
+//! The fused Monte Carlo against the unfused one: a trial's noise dotted with the traced weights
+//! must give the solution that simulating its record and feeding it through the north finder
+//! gives, to floating-point round-off, whatever the record's shape.
+
+use northfinder_core::Solution;
+use northfinder_sim::fused::{Plan, Scratch};
+use northfinder_sim::method::Method;
+use northfinder_sim::simulate::{rng, Simulator};
+use northfinder_sim::Scenario;
+
+fn paper_with(overrides: &[&str]) -> Scenario {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/paper.toml");
+    let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    Scenario::read_path_with(path.as_ref(), &o).unwrap()
+}
+
+/// |a − b| ≤ tol·(|a| + |b|) + floor, field by field. Round-off in sums of ~10⁴ terms of
+/// relative precision 1e-16 stays below 1e-11 relative; the floors are ~1e-9 of each quantity's
+/// noise (azimuth σ ≈ 1e-4 rad, drift σ ≈ 3e-9 rad/s, bias σ ≈ 2e-6 m/s²).
+fn assert_close(a: &Solution, b: &Solution, what: &str) {
+    let close = |x: f64, y: f64, floor: f64, name: &str| {
+        assert!(
+            (x - y).abs() <= 1e-10 * (x.abs() + y.abs()) + floor,
+            "{what}: {name} fused {x:e} vs unfused {y:e}"
+        );
+    };
+    let (x, y) = (&a.attitude, &b.attitude);
+    close(x.azimuth, y.azimuth, 1e-13, "azimuth");
+    close(x.pitch, y.pitch, 1e-13, "pitch");
+    close(x.roll, y.roll, 1e-13, "roll");
+    close(a.gyro_drift, b.gyro_drift, 1e-18, "gyro drift");
+    close(a.accel_bias, b.accel_bias, 1e-15, "accel bias");
+    close(a.sigma.azimuth, b.sigma.azimuth, 1e-13, "azimuth σ");
+    close(a.sigma.pitch, b.sigma.pitch, 1e-13, "pitch σ");
+    let (d, e) = (&a.demodulation, &b.demodulation);
+    assert_eq!(d.revolutions, e.revolutions, "{what}: revolutions");
+    assert_eq!(d.samples_used, e.samples_used, "{what}: samples used");
+    assert_eq!(d.first_sample, e.first_sample, "{what}: first sample");
+    close(d.gyro.mean, e.gyro.mean, 1e-18, "gyro mean");
+    close(d.accel.mean, e.accel.mean, 1e-15, "accel mean");
+    close(d.mean_rate, e.mean_rate, 1e-18, "mean rate");
+}
+
+fn check(scenario: &Scenario, what: &str) {
+    let sim = Simulator::new(scenario);
+    for method in Method::DYNAMIC {
+        let plan = Plan::new(&sim, method).expect("a white-noise scenario is fused");
+        let mut scratch = Scratch::default();
+        for trial in 0..4 {
+            let fused = plan.trial(&mut rng(7, trial), &mut scratch).unwrap();
+            let unfused = method
+                .solve_output(sim.truth(), sim.samples(rng(7, trial)), sim.output())
+                .unwrap();
+            assert_close(
+                &fused,
+                &unfused,
+                &format!("{what}, {}, trial {trial}", method.name()),
+            );
+        }
+    }
+}
+
+#[test]
+fn paper_scenario() {
+    check(&paper_with(&[]), "paper");
+}
+
+/// Five revolutions: the per-revolution scatter gives the σ, and samples straddle boundaries.
+#[test]
+fn several_revolutions_and_a_partial_one() {
+    check(
+        &paper_with(&["sampling.duration_s=390.0", "vehicle.azimuth_deg=301.0"]),
+        "5.4 revolutions",
+    );
+}
+
+/// Clockwise spin from an odd start, in the southern hemisphere, sensors at other phases, a
+/// quantized encoder.
+#[test]
+fn reversed_spin_south_offset_sensors() {
+    check(
+        &paper_with(&[
+            "platform.rate_deg_s=-7.0",
+            "platform.start_deg=123.4",
+            "site.latitude_deg=-41.0",
+            "gyro.azimuth_offset_deg=20.0",
+            "accelerometer.azimuth_offset_deg=-35.0",
+            "sampling.duration_s=110.0",
+            "encoder.bits=20",
+        ]),
+        "reversed",
+    );
+}
+
+/// A spin-up the steadiness gate cuts off (the run restarts), a wrapped encoder, deterministic
+/// rate ripple and installation errors: still white-only, still equal.
+#[test]
+fn spin_up_wrapped_encoder_ripple() {
+    check(
+        &paper_with(&[
+            "platform.spin_up_s=6.0",
+            "sampling.duration_s=90.0",
+            "encoder.wrapped=true",
+            "platform.ripple_1x=1e-4",
+            "gyro.skew_error_arcsec=5.0",
+        ]),
+        "spin-up",
+    );
+}
+
+/// What is not white-only is not fused.
+#[test]
+fn other_randomness_is_not_fused() {
+    for o in [
+        "platform.ripple_random=1e-5",
+        "encoder.noise_arcsec=0.1",
+        "sampling.jitter_s=1e-6",
+        "gyro.bias_instability_deg_h=0.003",
+        "accelerometer.lsb_ug=1.0",
+        "gyro.output=\"increments\"",
+    ] {
+        let sim = Simulator::new(&paper_with(&[o]));
+        assert!(Plan::new(&sim, Method::Paper).is_none(), "{o}");
+    }
+    let sim = Simulator::new(&paper_with(&[]));
+    assert!(Plan::new(&sim, Method::PaperBandPass).is_none());
+}
