@@ -124,6 +124,16 @@ fn random_terms(sc: &Scenario, method: Method) -> Vec<Term> {
         m => m.reference(),
     };
     let azimuth = truth.attitude.azimuth;
+    // White noise in closed form (Parseval over all the reference's harmonics): the bound over
+    // the whole revolutions' time, times π/(2√2) for the square wave.
+    let white = |arw: f64, skew: f64| {
+        let time = f64::from(revolutions) / rotation_hz;
+        let penalty = match reference {
+            northfinder_core::Reference::Sine => 1.0,
+            _ => northfinder_core::bound::SQUARE_WAVE_PENALTY,
+        };
+        northfinder_core::bound::azimuth_crlb(arw, time, &site, skew) * penalty
+    };
     let sigma = |psd: &dyn Fn(f64) -> f64| {
         spectrum::azimuth_sigma(
             psd,
@@ -151,7 +161,7 @@ fn random_terms(sc: &Scenario, method: Method) -> Vec<Term> {
         + (g.angle_random_walk_deg_rt_h * DEG / 60.0).powi(2))
     .sqrt();
     if arw > 0.0 {
-        add("gyro white noise (ARW)", sigma(&spectrum::white(arw)));
+        add("gyro white noise (ARW)", white(arw, skew));
     }
     if g.bias_instability_deg_h > 0.0 {
         let bi = BiasInstability::new(g.bias_instability_deg_h * DEG_PER_HOUR);
@@ -188,16 +198,7 @@ fn random_terms(sc: &Scenario, method: Method) -> Vec<Term> {
     .sqrt();
     if vrw > 0.0 {
         let accel_skew = truth.geometry.accel.skew;
-        let lockin = spectrum::azimuth_sigma(
-            spectrum::white(vrw),
-            reference,
-            rotation_hz,
-            revolutions,
-            azimuth,
-            &site,
-            accel_skew,
-        ) * site.horizontal_earth_rate()
-            * accel_skew.sin();
+        let lockin = white(vrw, accel_skew) * site.horizontal_earth_rate() * accel_skew.sin();
         let tilt = lockin / (site.gravity() * accel_skew.sin());
         add(
             "accelerometer noise via tilt",

@@ -13,7 +13,7 @@
 //! ```
 //!
 //! and the squared second differences of the white-noise estimate are summed directly. A trial
-//! is then 2n Gaussian draws, 8 multiply-adds per sample and one solve
+//! is then 2n Gaussian draws, 6 multiply-adds per sample (8 with a linear drift) and one solve
 //! ([`Closed::solve_with`]): the same answer as simulating its record and feeding it through the
 //! finder, to round-off (tested), and the noise drawn in the unfused order from the trial's own
 //! stream, so any thread count gives the same bits.
@@ -23,91 +23,150 @@ use northfinder_core::lockin::{Local, Lockin, LockinSums};
 use northfinder_core::trace::{self, Revolution, Trace};
 use northfinder_core::{Error, NorthFinder, Solution};
 use rand::Rng;
+use rand_distr::Distribution;
 use rand_distr::StandardNormal;
 
 use crate::method::Method;
 use crate::simulate::{rng, Simulator};
 
-/// One revolution's weights of one channel's value sums, over samples `start..start + len`.
-#[derive(Clone, Debug, Default)]
-struct Weights {
-    mean: Vec<f64>,
-    cos: Vec<f64>,
-    sin: Vec<f64>,
-    trend: Vec<f64>,
-}
+/// A (gyro, accelerometer) pair: the two channels side by side, as the draws come.
+type Pair = [f64; 2];
 
-impl Weights {
-    fn of(sums: &[LockinSums]) -> Self {
-        Self {
-            mean: sums.iter().map(|s| s.mean).collect(),
-            cos: sums.iter().map(|s| s.cos).collect(),
-            sin: sums.iter().map(|s| s.sin).collect(),
-            trend: sums.iter().map(|s| s.trend[0]).collect(),
-        }
-    }
-
-    /// Sets the value sums of `sums` to those of the readings `x` (offset already removed),
-    /// which start at this revolution's first sample.
-    fn apply(&self, x: &[f64], sums: &mut LockinSums) {
-        let [mean, cos, sin, trend] = dot4([&self.mean, &self.cos, &self.sin, &self.trend], x);
-        sums.mean = mean;
-        sums.cos = cos;
-        sums.sin = sin;
-        sums.trend[0] = trend;
-    }
-}
-
-/// `Σ_k w_i[k]·x[k]` for four weight vectors at once, in four interleaved partial sums each (so
-/// that the compiler keeps them in vector registers).
-fn dot4(w: [&[f64]; 4], x: &[f64]) -> [f64; 4] {
-    const LANES: usize = 4;
-    let n = x.len().min(w.iter().map(|w| w.len()).min().unwrap_or(0));
-    let mut acc = [[0.0; LANES]; 4];
-    let whole = n - n % LANES;
-    for k in (0..whole).step_by(LANES) {
-        for (i, wi) in w.iter().enumerate() {
-            for l in 0..LANES {
-                acc[i][l] += wi[k + l] * x[k + l];
-            }
-        }
-    }
-    let mut out = acc.map(|a| (a[0] + a[2]) + (a[1] + a[3]));
-    for k in whole..n {
-        for (i, wi) in w.iter().enumerate() {
-            out[i] += wi[k] * x[k];
-        }
-    }
-    out
-}
-
-/// A revolution of the plan.
+/// One revolution's weights of both channels' value sums, over samples `start..`: the mean, cos
+/// and sin sums, and the trend's Σ τ·∫s dα only where a linear drift is fitted, as
+///
+/// `sum_f = Σ_k W_f,k·(x_k − x_o) = A_f + σ·(Σ_k W_f,k·w_k − w_o·Σ_k W_f,k)`
+///
+/// with `x_k = s_k + σ·w_k`, the noise-free part `A_f = Σ_k W_f,k·(s_k − s_o)` once for all.
 #[derive(Clone, Debug)]
 struct Turn {
     /// The geometry's sums (their value sums replaced trial by trial).
     sums: Revolution,
     /// The first sample whose reading it weighs.
     start: usize,
-    gyro: Weights,
-    accel: Weights,
+    /// Per field: each sample's (gyro, accelerometer) weights.
+    weights: Vec<Vec<Pair>>,
+    /// Per field: the noise-free part A_f and the weights' total Σ_k W_f,k.
+    clean: Vec<Pair>,
+    total: Vec<Pair>,
 }
 
-/// The plan of a fused Monte Carlo: one scenario, one method.
-#[derive(Clone, Debug)]
-pub struct Plan {
-    gyro: Vec<f64>,
-    accel: Vec<f64>,
-    sigma: (f64, f64),
-    closed: Closed,
-    first: usize,
-    turns: Vec<Turn>,
-    /// The samples whose second differences the white-noise estimate sums.
-    second: Vec<usize>,
+impl Turn {
+    fn new(
+        sums: Revolution,
+        start: usize,
+        unit: &[(LockinSums, LockinSums)],
+        plan: &Clean,
+    ) -> Self {
+        let fields: &[fn(&LockinSums) -> f64] = if plan.trend {
+            &[|s| s.mean, |s| s.cos, |s| s.sin, |s| s.trend[0]]
+        } else {
+            &[|s| s.mean, |s| s.cos, |s| s.sin]
+        };
+        let weights: Vec<Vec<Pair>> = fields
+            .iter()
+            .map(|f| unit.iter().map(|(g, a)| [f(g), f(a)]).collect())
+            .collect();
+        let readings = &plan.readings[start..];
+        let o = plan.readings[plan.first];
+        let clean = weights
+            .iter()
+            .map(|w| sum_pairs(w.iter().zip(readings).map(|(w, x)| mul(*w, sub(*x, o)))))
+            .collect();
+        let total = weights
+            .iter()
+            .map(|w| sum_pairs(w.iter().copied()))
+            .collect();
+        Self {
+            sums,
+            start,
+            weights,
+            clean,
+            total,
+        }
+    }
+
+    /// This revolution's sums for a trial's white draws (the first sample's `w_o`).
+    fn sums(&self, white: &[Pair], w_o: Pair, sigma: Pair) -> Revolution {
+        let mut r = self.sums;
+        let mut value = [[0.0; 2]; 4];
+        for (i, w) in self.weights.iter().enumerate() {
+            let dot = dot(w, &white[self.start..]);
+            value[i] = add(self.clean[i], mul(sigma, sub(dot, mul(w_o, self.total[i]))));
+        }
+        for (c, sums) in [&mut r.gyro, &mut r.accel].into_iter().enumerate() {
+            sums.mean = value[0][c];
+            sums.cos = value[1][c];
+            sums.sin = value[2][c];
+            if self.weights.len() > 3 {
+                sums.trend[0] = value[3][c];
+            }
+        }
+        r
+    }
+}
+
+fn add(a: Pair, b: Pair) -> Pair {
+    [a[0] + b[0], a[1] + b[1]]
+}
+
+fn sub(a: Pair, b: Pair) -> Pair {
+    [a[0] - b[0], a[1] - b[1]]
+}
+
+fn mul(a: Pair, b: Pair) -> Pair {
+    [a[0] * b[0], a[1] * b[1]]
+}
+
+fn sum_pairs(pairs: impl Iterator<Item = Pair>) -> Pair {
+    pairs.fold([0.0; 2], add)
+}
+
+/// `Σ_k w_k ⊙ x_k` of pairs, in four interleaved partial sums (so that the compiler keeps them
+/// in vector registers).
+fn dot(w: &[Pair], x: &[Pair]) -> Pair {
+    let n = w.len().min(x.len());
+    let (w, x) = (&w[..n], &x[..n]);
+    let mut acc = [[0.0; 2]; 4];
+    let (wc, xc) = (w.chunks_exact(4), x.chunks_exact(4));
+    let tail = wc.remainder().iter().zip(xc.remainder());
+    for (ws, xs) in wc.zip(xc) {
+        for l in 0..4 {
+            acc[l] = add(acc[l], mul(ws[l], xs[l]));
+        }
+    }
+    let mut out = add(add(acc[0], acc[2]), add(acc[1], acc[3]));
+    for (w, x) in tail {
+        out = add(out, mul(*w, *x));
+    }
+    out
 }
 
 /// A revolution as traced: the geometry's sums, the first sample weighed, and each sample's unit
 /// responses (gyro, accelerometer).
 type Traced = (Revolution, usize, Vec<(LockinSums, LockinSums)>);
+
+/// The noise-free record the plan is built on.
+struct Clean {
+    readings: Vec<Pair>,
+    first: usize,
+    trend: bool,
+}
+
+/// The plan of a fused Monte Carlo: one scenario, one method.
+#[derive(Clone, Debug)]
+pub struct Plan {
+    sigma: Pair,
+    /// The run's first sample, its noise-free readings.
+    first: usize,
+    first_clean: Pair,
+    closed: Closed,
+    turns: Vec<Turn>,
+    /// The runs of samples whose second differences the white-noise estimate sums, each with
+    /// the noise-free readings' second differences.
+    second: Vec<(usize, Vec<Pair>)>,
+    samples: usize,
+}
 
 /// What the trace of the noise-free run collects.
 struct Recorder {
@@ -157,11 +216,10 @@ impl Trace for Recorder {
     }
 }
 
-/// Per-thread room for a trial's readings.
+/// Per-thread room for a trial's draws.
 #[derive(Clone, Debug, Default)]
 pub struct Scratch {
-    gyro: Vec<f64>,
-    accel: Vec<f64>,
+    white: Vec<Pair>,
     turns: Vec<Revolution>,
 }
 
@@ -184,82 +242,91 @@ impl Plan {
             second: Vec::new(),
         };
         let mut finder = NorthFinder::new(config);
-        let (mut gyro, mut accel) = (Vec::new(), Vec::new());
+        let mut readings = Vec::with_capacity(sim.len());
         for sample in clean.samples(rng(0, 0)) {
-            gyro.push(sample.gyro);
-            accel.push(sample.accel);
+            readings.push([sample.gyro, sample.accel]);
             finder.push_traced(sample, &mut recorder).ok()?;
         }
         let closed = finder.close(&mut recorder);
         closed.solve().ok()?;
-        let whole = recorder.turns.len().min(closed_revolutions(&recorder));
+        let clean = Clean {
+            readings,
+            first: recorder.first?,
+            trend: config.linear_drift,
+        };
+        let whole = closed_revolutions(&recorder);
         let turns = recorder
             .turns
-            .into_iter()
+            .iter()
             .take(whole)
-            .map(|(sums, start, unit)| {
-                let (g, a): (Vec<_>, Vec<_>) = unit.into_iter().unzip();
-                Turn {
-                    sums,
-                    start,
-                    gyro: Weights::of(&g),
-                    accel: Weights::of(&a),
-                }
-            })
+            .map(|(sums, start, unit)| Turn::new(*sums, *start, unit, &clean))
             .collect();
-        Some(Self {
-            gyro,
-            accel,
-            sigma: (sim.gyro_noise(), sim.accel_noise()),
-            closed,
-            first: recorder.first?,
-            turns,
-            second: recorder
+        let second = runs(
+            recorder
                 .second
-                .into_iter()
-                .filter(|&(r, _)| (r as usize) < whole)
-                .map(|(_, k)| k)
-                .collect(),
+                .iter()
+                .filter(|&&(r, _)| (r as usize) < whole)
+                .map(|&(_, k)| k),
+        )
+        .into_iter()
+        .map(|r| {
+            let x = &clean.readings[r.start - 1..r.end + 1];
+            (r.start, x.windows(3).map(second_difference).collect())
+        })
+        .collect();
+        Some(Self {
+            sigma: [sim.gyro_noise(), sim.accel_noise()],
+            first: clean.first,
+            first_clean: clean.readings[clean.first],
+            closed,
+            turns,
+            second,
+            samples: clean.readings.len(),
         })
     }
 
     /// One trial, drawing its noise from `rng` as the unfused simulator does.
     pub fn trial<R: Rng>(&self, rng: &mut R, scratch: &mut Scratch) -> Result<Solution, Error> {
-        let (sg, sa) = self.sigma;
-        let Scratch { gyro, accel, turns } = scratch;
-        gyro.clear();
-        accel.clear();
-        for (g, a) in self.gyro.iter().zip(&self.accel) {
-            let wg: f64 = rng.sample(StandardNormal);
-            let wa: f64 = rng.sample(StandardNormal);
-            gyro.push(g + sg * wg);
-            accel.push(a + sa * wa);
+        let Scratch { white, turns } = scratch;
+        // The draws in a loop of their own (the generator's state stays in registers), in the
+        // unfused order: gyro, accelerometer, sample by sample.
+        white.resize(self.samples, [0.0; 2]);
+        for w in white.iter_mut() {
+            *w = [StandardNormal.sample(rng), StandardNormal.sample(rng)];
         }
-        let first = (gyro[self.first], accel[self.first]);
-        let d2 = |x: &[f64]| {
-            self.second
-                .iter()
-                .map(|&k| {
-                    let d = x[k + 1] - 2.0 * x[k] + x[k - 1];
-                    d * d
-                })
-                .sum::<f64>()
-        };
-        let second = (d2(gyro), d2(accel));
-        for (x, o) in [(&mut *gyro, first.0), (&mut *accel, first.1)] {
-            for v in x.iter_mut() {
-                *v -= o;
+        let sigma = self.sigma;
+        let w_o = white[self.first];
+        let first = add(self.first_clean, mul(sigma, w_o));
+        // Σ (Δ²s_k + σ·Δ²w_k)², both channels at once.
+        let mut second = [0.0; 2];
+        for (start, clean) in &self.second {
+            for (d, w) in clean.iter().zip(white[start - 1..].windows(3)) {
+                let d = add(*d, mul(sigma, second_difference(w)));
+                second = add(second, mul(d, d));
             }
         }
         turns.clear();
-        for t in &self.turns {
-            let mut sums = t.sums;
-            t.gyro.apply(&gyro[t.start..], &mut sums.gyro);
-            t.accel.apply(&accel[t.start..], &mut sums.accel);
-            turns.push(sums);
-        }
-        self.closed.solve_with(turns, first, second)
+        turns.extend(self.turns.iter().map(|t| t.sums(white, w_o, sigma)));
+        self.closed
+            .solve_with(turns, (first[0], first[1]), (second[0], second[1]))
     }
+}
+
+/// `x_{k+1} − 2x_k + x_{k−1}` of three consecutive pairs.
+fn second_difference(x: &[Pair]) -> Pair {
+    add(sub(x[2], add(x[1], x[1])), x[0])
+}
+
+/// Increasing indices as runs of consecutive ones.
+fn runs(indices: impl Iterator<Item = usize>) -> Vec<core::ops::Range<usize>> {
+    let mut out: Vec<core::ops::Range<usize>> = Vec::new();
+    for k in indices {
+        match out.last_mut() {
+            Some(r) if r.end == k => r.end = k + 1,
+            _ => out.push(k..k + 1),
+        }
+    }
+    out
 }
 
 /// The revolutions the closed run completed (every traced revolution but a trailing partial).
