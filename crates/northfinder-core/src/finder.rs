@@ -331,6 +331,10 @@ struct Run {
     scatter: [Scatter; 2],
     /// `cos β` of the gyro when the spin's rate is removed ([`Config::spin_removal`]).
     spin_cos: Option<f64>,
+    /// Whether both lock-ins are the same (same reference, same phase): they share moments.
+    shared: bool,
+    /// Whether the trend's sums are kept ([`Config::linear_drift`]).
+    trend: bool,
 }
 
 /// Running first and second moments of per-revolution I and Q, taken from the first
@@ -377,6 +381,8 @@ impl Run {
         Self {
             gyro,
             accel,
+            shared: gyro == accel,
+            trend: config.linear_drift,
             older: None,
             prev: None,
             cur: None,
@@ -549,16 +555,13 @@ impl Run {
         let after = next.unwrap_or(cur);
         // Arc edges half-way to each neighbour; at the ends, the neighbouring step mirrored. The
         // arc's time extent follows the same rule.
-        let edges = |x: fn(&Point) -> f64| {
-            let (b, c, a) = (x(&before), x(&cur), x(&after));
-            match (prev, next) {
-                (None, _) => (c - 0.5 * (a - c), 0.5 * (c + a)),
-                (_, None) => (0.5 * (b + c), c + 0.5 * (c - b)),
-                _ => (0.5 * (b + c), 0.5 * (c + a)),
-            }
+        let edges = |(b, c, a): (f64, f64, f64)| match (prev, next) {
+            (None, _) => (c - 0.5 * (a - c), 0.5 * (c + a)),
+            (_, None) => (0.5 * (b + c), c + 0.5 * (c - b)),
+            _ => (0.5 * (b + c), 0.5 * (c + a)),
         };
-        let (lo, hi) = edges(|p| p.angle);
-        let (t_lo, t_hi) = edges(|p| p.time);
+        let (lo, hi) = edges((before.angle, cur.angle, after.angle));
+        let (t_lo, t_hi) = edges((before.time, cur.time, after.time));
         let rate = (hi - lo).abs() / (t_hi - t_lo);
         if prev.is_none() {
             self.origin = lo;
@@ -622,15 +625,19 @@ impl Run {
             // The reference moments once per piece: the rate channel shares the gyro's, the
             // accelerometer too when it sits at the same phase (the usual mounting).
             let mg = gyro.moments(&piece);
-            let ma = if accel == gyro {
-                mg
+            let own;
+            let ma = if self.shared {
+                &mg
             } else {
-                accel.moments(&piece)
+                own = accel.moments(&piece);
+                &own
             };
-            gyro.accumulate_moments(&mut p.gyro, &mg, &gyro_local, tau);
-            accel.accumulate_moments(&mut p.accel, &ma, &accel_local, tau);
+            // The trend's sums only where a linear drift is fitted.
+            let trend = self.trend.then_some(tau);
+            gyro.accumulate_moments(&mut p.gyro, &mg, &gyro_local, trend);
+            accel.accumulate_moments(&mut p.accel, ma, &accel_local, trend);
             if let Some(rate_local) = &rate_local {
-                gyro.accumulate_moments(&mut p.rate, &mg, rate_local, tau);
+                gyro.accumulate_moments(&mut p.rate, &mg, rate_local, trend);
             }
             let second_difference = first && d2.is_some();
             if let (true, Some((dg, da))) = (first, d2) {
@@ -644,7 +651,7 @@ impl Run {
                 fit: fit.map(|p| p.index),
                 stencil,
                 gyro: mg,
-                accel: ma,
+                accel: *ma,
                 tau,
                 second_difference,
             });
@@ -685,7 +692,7 @@ fn local(
     fit: &[Point; 3],
     value: f64,
     offset: f64,
-    reading: fn(&Point) -> f64,
+    reading: impl Fn(&Point) -> f64,
 ) -> Local {
     let (slope, curvature) = stencil.apply(fit.map(|p| reading(&p) - offset));
     Local {

@@ -89,7 +89,7 @@ impl Moments {
         Self {
             zeroth: sign * w,
             first: sign * w * 0.5 * (a + b),
-            second: sign * w * (a * a + a * b + b * b) / 3.0,
+            second: sign * w * (a * a + a * b + b * b) * (1.0 / 3.0),
         }
     }
 
@@ -97,6 +97,13 @@ impl Moments {
         self.zeroth += o.zeroth;
         self.first += o.first;
         self.second += o.second;
+    }
+
+    /// Adds `sign` (±1) times another.
+    fn add_signed(&mut self, sign: f64, o: &Self) {
+        self.zeroth += sign * o.zeroth;
+        self.first += sign * o.first;
+        self.second += sign * o.second;
     }
 }
 
@@ -158,21 +165,30 @@ pub struct Demodulated {
 
 impl Lockin {
     /// Adds a piece of a sample's arc, for the sample's value and local derivatives, to the sums;
-    /// `tau` is the sample's time from the run's first sample (for the trend's sums).
-    pub fn accumulate(&self, sums: &mut LockinSums, piece: &Piece, s: &Local, tau: f64) {
+    /// `tau` is the sample's time from the run's first sample, for the trend's sums (None: the
+    /// trend is not summed).
+    pub fn accumulate(&self, sums: &mut LockinSums, piece: &Piece, s: &Local, tau: Option<f64>) {
         self.accumulate_moments(sums, &self.moments(piece), s, tau);
     }
 
     /// [`Lockin::accumulate`] with the piece's reference moments already computed
     /// ([`Lockin::moments`]): channels that share a reference and a phase share them.
-    pub fn accumulate_moments(&self, sums: &mut LockinSums, m: &PieceMoments, s: &Local, tau: f64) {
+    pub fn accumulate_moments(
+        &self,
+        sums: &mut LockinSums,
+        m: &PieceMoments,
+        s: &Local,
+        tau: Option<f64>,
+    ) {
         let mean = m.one.integrate(s);
-        let t = &mut sums.trend;
-        t[0] += tau * mean;
-        t[1] += tau * m.one.zeroth;
-        t[2] += tau * tau * m.one.zeroth;
-        t[3] += tau * m.cos.zeroth;
-        t[4] += tau * m.sin.zeroth;
+        if let Some(tau) = tau {
+            let t = &mut sums.trend;
+            t[0] += tau * mean;
+            t[1] += tau * m.one.zeroth;
+            t[2] += tau * tau * m.one.zeroth;
+            t[3] += tau * m.cos.zeroth;
+            t[4] += tau * m.sin.zeroth;
+        }
         sums.weight += m.one.zeroth;
         sums.mean += mean;
         sums.cos += m.cos.integrate(s);
@@ -260,12 +276,17 @@ impl Lockin {
         } else {
             (piece.to, piece.from)
         };
-        let one = Moments::constant(1.0, lo, hi, piece.centre);
-        let (cos, sin) = match self.reference {
+        match self.reference {
             Reference::Square => square_moments(lo, hi, piece.centre, self.phase),
-            Reference::Sine => sine_moments(lo, hi, piece.centre, self.phase),
-        };
-        PieceMoments { one, cos, sin }
+            Reference::Sine => {
+                let (cos, sin) = sine_moments(lo, hi, piece.centre, self.phase);
+                PieceMoments {
+                    one: Moments::constant(1.0, lo, hi, piece.centre),
+                    cos,
+                    sin,
+                }
+            }
+        }
     }
 }
 
@@ -286,12 +307,19 @@ impl LockinSums {
     }
 }
 
-/// Moments of sgn(cos(α+δ)) and sgn(sin(α+δ)) over [lo, hi] about c: the interval is cut at every
-/// multiple of 90° of α+δ, and on each part both signs are constant ([`Moments::constant`]).
-fn square_moments(lo: f64, hi: f64, c: f64, phase: f64) -> (Moments, Moments) {
-    let (mut cos, mut sin) = (Moments::default(), Moments::default());
+/// Moments of the constant, sgn(cos(α+δ)) and sgn(sin(α+δ)) over [lo, hi] about c: the interval
+/// is cut at every multiple of 90° of α+δ, and on each part both signs are constant
+/// ([`Moments::constant`]): in quadrant q (mod 4) of α+δ, sgn cos = +, −, −, + and
+/// sgn sin = +, +, −, −. The constant's moments are the parts' unsigned ones summed.
+fn square_moments(lo: f64, hi: f64, c: f64, phase: f64) -> PieceMoments {
+    const COS: [f64; 4] = [1.0, -1.0, -1.0, 1.0];
+    const SIN: [f64; 4] = [1.0, 1.0, -1.0, -1.0];
+    let mut m = PieceMoments::default();
     let x_hi = hi + phase;
-    let mut k = libm::floor((lo + phase) / FRAC_PI_2) + 1.0;
+    let first = libm::floor((lo + phase) / FRAC_PI_2);
+    // The quadrant's index mod 4 (the float's remainder is exact, and in [0, 4)).
+    let mut q = (first - 4.0 * libm::floor(first / 4.0)) as usize & 3;
+    let mut k = first + 1.0;
     let mut u = lo;
     loop {
         let v = if k * FRAC_PI_2 < x_hi {
@@ -299,16 +327,18 @@ fn square_moments(lo: f64, hi: f64, c: f64, phase: f64) -> (Moments, Moments) {
         } else {
             hi
         };
-        let mid = 0.5 * (u + v) + phase;
-        cos.add(&Moments::constant(sign(libm::cos(mid)), u, v, c));
-        sin.add(&Moments::constant(sign(libm::sin(mid)), u, v, c));
+        let part = Moments::constant(1.0, u, v, c);
+        m.one.add(&part);
+        m.cos.add_signed(COS[q], &part);
+        m.sin.add_signed(SIN[q], &part);
         if v >= hi {
             break;
         }
         u = v;
         k += 1.0;
+        q = (q + 1) & 3;
     }
-    (cos, sin)
+    m
 }
 
 /// Moments of cos(α+δ) and sin(α+δ) over [lo, hi] about c, in closed form about the midpoint
@@ -356,14 +386,6 @@ fn odd_even_moments(e: f64) -> (f64, f64) {
     } else {
         let q = libm::sin(e) - e * libm::cos(e);
         (q, e * e * libm::sin(e) - 2.0 * q)
-    }
-}
-
-fn sign(x: f64) -> f64 {
-    if x >= 0.0 {
-        1.0
-    } else {
-        -1.0
     }
 }
 

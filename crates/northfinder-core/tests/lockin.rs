@@ -155,7 +155,7 @@ fn demodulate(
             to: origin + dir * v,
             centre: alphas[k],
         };
-        lockin.accumulate(&mut sums, &piece, &local, 0.0);
+        lockin.accumulate(&mut sums, &piece, &local, None);
     }
     lockin.demodulate(&sums)
 }

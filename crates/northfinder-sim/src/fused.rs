@@ -203,8 +203,8 @@ impl Trace for Recorder {
             if unit.len() <= i {
                 unit.resize(i + 1, Default::default());
             }
-            g.accumulate_moments(&mut unit[i].0, &p.gyro, &local, p.tau);
-            a.accumulate_moments(&mut unit[i].1, &p.accel, &local, p.tau);
+            g.accumulate_moments(&mut unit[i].0, &p.gyro, &local, Some(p.tau));
+            a.accumulate_moments(&mut unit[i].1, &p.accel, &local, Some(p.tau));
         }
         if p.second_difference {
             self.second.push((p.revolution, p.sample));
