@@ -2,7 +2,7 @@
 //!
 //! The simulator and the data files of the northfinder toolkit: scenario files in data-sheet
 //! units ([`scenario`]), simulated records ([`simulate`]), record CSV files ([`record`]) and the
-//! Monte Carlo ([`montecarlo`]).
+//! Monte Carlo ([`montecarlo`]) and its parameter sweeps ([`sweep`]).
 #![warn(missing_docs)]
 
 pub mod allan;
@@ -23,6 +23,7 @@ pub mod scenario;
 pub mod simulate;
 pub mod spectrum;
 pub mod stats;
+pub mod sweep;
 pub mod triad;
 
 pub use record::Record;

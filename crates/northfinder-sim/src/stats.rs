@@ -53,3 +53,37 @@ impl Stats {
         }
     }
 }
+
+/// The `p`-quantile (0 ≤ p ≤ 1) of `values`, interpolated linearly between order statistics
+/// (Hyndman and Fan's type 7, numpy's and R's default): with the n values sorted `x₀ ≤ … ≤ xₙ₋₁`
+/// and `h = (n − 1)·p`, `x_⌊h⌋ + (h − ⌊h⌋)·(x_⌊h⌋₊₁ − x_⌊h⌋)`. `None` when there are no values
+/// or `p` is outside [0, 1]; values are ordered by `f64::total_cmp`.
+pub fn quantile(values: impl IntoIterator<Item = f64>, p: f64) -> Option<f64> {
+    let mut sorted: Vec<f64> = values.into_iter().collect();
+    if sorted.is_empty() || !(0.0..=1.0).contains(&p) {
+        return None;
+    }
+    sorted.sort_by(f64::total_cmp);
+    let h = (sorted.len() - 1) as f64 * p;
+    let lo = h.floor() as usize;
+    let hi = (lo + 1).min(sorted.len() - 1);
+    Some(sorted[lo] + (h - lo as f64) * (sorted[hi] - sorted[lo]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::quantile;
+
+    #[test]
+    fn quantile_interpolates_between_order_statistics() {
+        let v = [3.0, 1.0, 4.0, 2.0, 5.0];
+        assert_eq!(quantile(v, 0.0), Some(1.0));
+        assert_eq!(quantile(v, 1.0), Some(5.0));
+        assert_eq!(quantile(v, 0.5), Some(3.0));
+        // h = 4·0.95 = 3.8: 4 + 0.8·(5 − 4).
+        assert!((quantile(v, 0.95).unwrap() - 4.8).abs() < 1e-12);
+        assert_eq!(quantile([7.0], 0.95), Some(7.0));
+        assert_eq!(quantile([], 0.5), None);
+        assert_eq!(quantile(v, 1.5), None);
+    }
+}

@@ -1,0 +1,818 @@
+//! Parameter sweeps: one numeric scenario key stepped through a list of values, a Monte Carlo of
+//! each method at each value, and the spread of its errors beside the azimuth σ predicted for it.
+//!
+//! ```no_run
+//! use northfinder_sim::method::Method;
+//! use northfinder_sim::sweep::{self, Source, Sweep};
+//!
+//! let source = Source::read_path("scenarios/paper.toml".as_ref(), Vec::new())?;
+//! let sweep = Sweep {
+//!     key: "sampling.duration_s".into(),
+//!     values: sweep::linear(36.0, 144.0, 4)?,
+//!     methods: vec![Method::Paper, Method::Optimal],
+//!     trials: 200,
+//!     seed: 1,
+//! };
+//! let outcome = sweep.run(&source)?;
+//! for curve in outcome.curves() {
+//!     println!("{}: σ {:?} rad, predicted {:?} rad", curve.method.name(), curve.sigma, curve.predicted);
+//! }
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! **Common random numbers.** Every (value, method) runs with the same seed, so trial i draws its
+//! noise from the same stream `(seed, i)` ([`crate::simulate::rng`]) at every value and for every
+//! method. Two points of a sweep then differ by what the parameter does to the same noise, not by
+//! a fresh draw of it: a curve is smooth, and the difference between two values or two methods
+//! has far less variance than it would from independent runs (the comparison a sweep is for). The
+//! price: the points of one sweep are correlated, so a level shared by the whole curve is one
+//! draw's luck — its uncertainty is that of a single point (a sample σ of n trials is known to
+//! about 1/√(2(n − 1)) relative), however smooth the curve looks.
+//!
+//! The key is any numeric key of the scenario file (see `scenarios/README.md`), dotted as
+//! `table.key` (`sampling.duration_s`, `platform.rate_deg_s`, `site.latitude_deg`,
+//! `gyro.angle_random_walk_deg_rt_h`, `platform.ripple_1x`, …). Each value is applied as one more
+//! override after the base ones (it wins over them), and every resulting scenario is checked
+//! before the first trial runs, so a value out of range fails at once, naming the key.
+
+use std::path::Path;
+use std::time::Instant;
+
+use crate::budget::budget;
+use crate::method::Method;
+use crate::montecarlo::{self, TrialError};
+use crate::scenario::{Scenario, ScenarioError};
+use crate::stats::{quantile, Stats};
+
+/// Where a sweep's scenario comes from: its TOML text, the name used for it in messages, and
+/// the base overrides (`table.key=value`, as for [`Scenario::read_path_with`]).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Source {
+    text: String,
+    file: String,
+    overrides: Vec<String>,
+}
+
+impl Source {
+    /// A source from TOML text; `file` names it in messages.
+    pub fn new(text: impl Into<String>, file: impl Into<String>, overrides: Vec<String>) -> Self {
+        Self {
+            text: text.into(),
+            file: file.into(),
+            overrides,
+        }
+    }
+
+    /// A source from a scenario file.
+    pub fn read_path(path: &Path, overrides: Vec<String>) -> Result<Self, ScenarioError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+            file: file.clone(),
+            source,
+        })?;
+        Ok(Self::new(text, file, overrides))
+    }
+
+    /// The name of the scenario in messages (its path).
+    pub fn file(&self) -> &str {
+        &self.file
+    }
+
+    /// The base overrides.
+    pub fn overrides(&self) -> &[String] {
+        &self.overrides
+    }
+
+    /// The scenario with its base overrides, checked.
+    pub fn base(&self) -> Result<Scenario, ScenarioError> {
+        Scenario::from_toml_with(&self.text, &self.file, &self.overrides)
+    }
+
+    /// The scenario with its base overrides and then `assignment` (`table.key=value`), checked.
+    fn with(&self, assignment: String) -> Result<Scenario, ScenarioError> {
+        let mut overrides = self.overrides.clone();
+        overrides.push(assignment);
+        Scenario::from_toml_with(&self.text, &self.file, &overrides)
+    }
+}
+
+/// What a sweep does: step `key` through `values`, and at each run `trials` trials of every
+/// method in `methods`, all seeded by `seed` (common random numbers: see the module's notes).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sweep {
+    /// The scenario key, dotted (`sampling.duration_s`).
+    pub key: String,
+    /// Its values, in the key's own (data-sheet) unit, in the order they are run and reported.
+    pub values: Vec<f64>,
+    /// The methods, in the order they are run and reported.
+    pub methods: Vec<Method>,
+    /// Trials of each (value, method).
+    pub trials: u64,
+    /// The seed of every (value, method).
+    pub seed: u64,
+}
+
+/// Why a sweep could not be made or run.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum SweepError {
+    /// The list or the range of values is malformed (the message says how).
+    #[error("sweep values: {0}")]
+    Values(String),
+    /// The sweep itself is empty: no values, no methods or no trials.
+    #[error("sweep: {0}")]
+    Empty(&'static str),
+    /// The base scenario (file and base overrides) is refused.
+    #[error(transparent)]
+    Base(#[from] ScenarioError),
+    /// The key cannot be swept: unknown, or not numeric.
+    #[error("sweep parameter `{key}`: {message}")]
+    Key {
+        /// The key.
+        key: String,
+        /// Why.
+        message: String,
+    },
+    /// The scenario at one of the values is refused (a value out of the key's range, …).
+    #[error("sweep parameter `{key}` = {value}: {source}")]
+    Scenario {
+        /// The key.
+        key: String,
+        /// The value.
+        value: f64,
+        /// The scenario's refusal, which names the key and its rule.
+        source: ScenarioError,
+    },
+    /// A trial at one of the values could not be solved.
+    #[error("sweep parameter `{key}` = {value}, {method} method: {source}")]
+    Trial {
+        /// The key.
+        key: String,
+        /// The value.
+        value: f64,
+        /// The method's name.
+        method: &'static str,
+        /// The failed trial.
+        source: TrialError,
+    },
+}
+
+/// `steps` values from `start` to `stop`, both included, equally spaced:
+/// `vᵢ = start + (stop − start)·i/(steps − 1)`. One step is allowed only when `start == stop`.
+pub fn linear(start: f64, stop: f64, steps: usize) -> Result<Vec<f64>, SweepError> {
+    check_range(start, stop, steps)?;
+    if steps == 1 {
+        return Ok(vec![start]);
+    }
+    let last = (steps - 1) as f64;
+    Ok((0..steps)
+        .map(|i| match i {
+            0 => start,
+            i if i == steps - 1 => stop,
+            i => start + (stop - start) * (i as f64 / last),
+        })
+        .collect())
+}
+
+/// `steps` values from `start` to `stop`, both included, in geometric progression (equally
+/// spaced on a log scale): `vᵢ = start·(stop/start)^(i/(steps − 1))`. Both ends must be positive.
+pub fn geometric(start: f64, stop: f64, steps: usize) -> Result<Vec<f64>, SweepError> {
+    check_range(start, stop, steps)?;
+    if start <= 0.0 || stop <= 0.0 {
+        return Err(SweepError::Values(format!(
+            "a logarithmic range needs positive ends, not {start} and {stop}"
+        )));
+    }
+    Ok(linear(start.ln(), stop.ln(), steps)?
+        .into_iter()
+        .enumerate()
+        .map(|(i, x)| match i {
+            0 => start,
+            i if i == steps - 1 => stop,
+            _ => x.exp(),
+        })
+        .collect())
+}
+
+fn check_range(start: f64, stop: f64, steps: usize) -> Result<(), SweepError> {
+    if !start.is_finite() || !stop.is_finite() {
+        return Err(SweepError::Values(format!(
+            "the ends of a range must be finite numbers, not {start} and {stop}"
+        )));
+    }
+    match steps {
+        0 => Err(SweepError::Values("a range needs at least one step".into())),
+        1 if start != stop => Err(SweepError::Values(format!(
+            "one step cannot go from {start} to {stop}: STEPS counts the points, both ends \
+             included (at least 2)"
+        ))),
+        _ => Ok(()),
+    }
+}
+
+/// Values from a comma-separated list, `a,b,c` (spaces allowed; finite numbers only).
+pub fn parse_values(text: &str) -> Result<Vec<f64>, SweepError> {
+    let values = text
+        .split(',')
+        .map(|v| {
+            let v = v.trim();
+            match v.parse::<f64>() {
+                Ok(x) if x.is_finite() => Ok(x),
+                _ => Err(SweepError::Values(format!(
+                    "`{v}` in `{text}` is not a finite number (expected a,b,c)"
+                ))),
+            }
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(values)
+}
+
+/// Values from a range `START:STOP:STEPS` (STEPS points, both ends included), equally spaced
+/// ([`linear`]) or, with `log`, in geometric progression ([`geometric`]).
+pub fn parse_range(text: &str, log: bool) -> Result<Vec<f64>, SweepError> {
+    let bad = |why: String| SweepError::Values(format!("range `{text}`: {why}"));
+    let parts: Vec<&str> = text.split(':').map(str::trim).collect();
+    let [start, stop, steps] = parts[..] else {
+        return Err(bad("expected START:STOP:STEPS".into()));
+    };
+    let number = |s: &str| {
+        s.parse::<f64>()
+            .map_err(|_| bad(format!("`{s}` is not a number")))
+    };
+    let (start, stop) = (number(start)?, number(stop)?);
+    let steps: usize = steps
+        .parse()
+        .map_err(|_| bad(format!("STEPS `{steps}` is not a whole number")))?;
+    let values = if log {
+        geometric(start, stop, steps)
+    } else {
+        linear(start, stop, steps)
+    };
+    values.map_err(|e| match e {
+        SweepError::Values(why) => bad(why),
+        e => e,
+    })
+}
+
+/// Summary of one angle's errors over the trials of one (value, method), rad.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Spread {
+    /// The mean error: the bias.
+    pub mean: f64,
+    /// The sample standard deviation (n − 1): the σ.
+    pub std: f64,
+    /// Root mean square.
+    pub rms: f64,
+    /// The 95th percentile of |error| ([`quantile`], linear interpolation).
+    pub p95_abs: f64,
+    /// The largest |error|.
+    pub max_abs: f64,
+}
+
+impl Spread {
+    fn of(errors: &[f64]) -> Self {
+        let s = Stats::of(errors.iter().copied()).unwrap_or(Stats {
+            mean: 0.0,
+            std: 0.0,
+            rms: 0.0,
+            max_abs: 0.0,
+        });
+        Self {
+            mean: s.mean,
+            std: s.std,
+            rms: s.rms,
+            p95_abs: quantile(errors.iter().map(|e| e.abs()), 0.95).unwrap_or(0.0),
+            max_abs: s.max_abs,
+        }
+    }
+
+    /// The same figures in another unit: each divided by `unit`.
+    pub fn in_unit(&self, unit: f64) -> Self {
+        Self {
+            mean: self.mean / unit,
+            std: self.std / unit,
+            rms: self.rms / unit,
+            p95_abs: self.p95_abs / unit,
+            max_abs: self.max_abs / unit,
+        }
+    }
+}
+
+/// Where a predicted azimuth σ comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PredictionSource {
+    /// The error budget's random terms ([`crate::budget::Budget::sigma`]).
+    Budget,
+    /// The Cramér–Rao bound from the gyro's white noise
+    /// ([`northfinder_core::bound::azimuth_crlb`]), where the budget cannot treat the scenario.
+    Crlb,
+}
+
+impl PredictionSource {
+    /// Its name in reports: `budget` or `crlb`.
+    pub fn name(self) -> &'static str {
+        match self {
+            PredictionSource::Budget => "budget",
+            PredictionSource::Crlb => "crlb",
+        }
+    }
+}
+
+/// A predicted azimuth σ.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Prediction {
+    /// The σ, rad.
+    pub sigma: f64,
+    /// Where it comes from.
+    pub source: PredictionSource,
+}
+
+/// One (value, method) of a sweep.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Point {
+    /// The key's value.
+    pub value: f64,
+    /// The method.
+    pub method: Method,
+    /// Azimuth errors (wrapped to (−π, π]), rad.
+    pub azimuth: Spread,
+    /// Pitch errors, rad.
+    pub pitch: Spread,
+    /// Roll errors, rad.
+    pub roll: Spread,
+    /// The predicted azimuth σ: the budget's where it can be made for this method, else the
+    /// Cramér–Rao bound.
+    pub predicted: Prediction,
+    /// The Cramér–Rao bound on the azimuth σ, rad (0 without white gyro noise).
+    pub crlb: f64,
+    /// The mean of the azimuth σ each trial reported for itself, rad.
+    pub reported_sigma: f64,
+    /// The fraction of trials with |azimuth error| below twice their own reported σ.
+    pub within_2sigma: f64,
+    /// Wall-clock time of its trials, s.
+    pub wall_s: f64,
+}
+
+/// One method's curve across the values, for a plot: the key's values and, at each, the
+/// Monte Carlo azimuth σ and the predicted one (rad).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Curve {
+    /// The method.
+    pub method: Method,
+    /// The key's values, in sweep order.
+    pub values: Vec<f64>,
+    /// The Monte Carlo azimuth σ at each value, rad.
+    pub sigma: Vec<f64>,
+    /// The predicted azimuth σ at each value, rad.
+    pub predicted: Vec<f64>,
+    /// Where each prediction comes from.
+    pub sources: Vec<PredictionSource>,
+}
+
+/// A whole sweep's results.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepOutcome {
+    /// The scenario's name (its path).
+    pub file: String,
+    /// The base overrides.
+    pub overrides: Vec<String>,
+    /// The key swept.
+    pub key: String,
+    /// Its values, in sweep order.
+    pub values: Vec<f64>,
+    /// The methods, in sweep order.
+    pub methods: Vec<Method>,
+    /// Trials of each point.
+    pub trials: u64,
+    /// The seed of every point.
+    pub seed: u64,
+    /// Every (value, method), value-major: for each value, each method in order.
+    pub points: Vec<Point>,
+    /// Wall-clock time of the whole sweep, s.
+    pub wall_s: f64,
+}
+
+impl SweepOutcome {
+    /// The points of `method`, in value order.
+    pub fn series(&self, method: Method) -> impl Iterator<Item = &Point> + '_ {
+        self.points.iter().filter(move |p| p.method == method)
+    }
+
+    /// The point at value number `index` (in sweep order) for `method`.
+    pub fn point(&self, index: usize, method: Method) -> Option<&Point> {
+        let m = self.methods.iter().position(|&m| m == method)?;
+        self.points.get(index * self.methods.len() + m)
+    }
+
+    /// `method`'s curve, or `None` if it was not swept.
+    pub fn curve(&self, method: Method) -> Option<Curve> {
+        if !self.methods.contains(&method) {
+            return None;
+        }
+        let points: Vec<&Point> = self.series(method).collect();
+        Some(Curve {
+            method,
+            values: points.iter().map(|p| p.value).collect(),
+            sigma: points.iter().map(|p| p.azimuth.std).collect(),
+            predicted: points.iter().map(|p| p.predicted.sigma).collect(),
+            sources: points.iter().map(|p| p.predicted.source).collect(),
+        })
+    }
+
+    /// Every method's curve, in sweep order.
+    pub fn curves(&self) -> Vec<Curve> {
+        self.methods.iter().filter_map(|&m| self.curve(m)).collect()
+    }
+}
+
+/// How the key's value is written into the scenario.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Kind {
+    Float,
+    Integer,
+}
+
+impl Sweep {
+    /// The number of trials the whole sweep runs: values × methods × trials (a progress bar's
+    /// length).
+    pub fn total_trials(&self) -> u64 {
+        self.values.len() as u64 * self.methods.len() as u64 * self.trials
+    }
+
+    /// The scenario at each value, in order, each checked (without running anything).
+    pub fn scenarios(&self, source: &Source) -> Result<Vec<Scenario>, SweepError> {
+        if self.values.is_empty() {
+            return Err(SweepError::Empty("no values to sweep"));
+        }
+        let base = source.base()?;
+        let kind = kind(source, &base, &self.key)?;
+        self.values
+            .iter()
+            .map(|&value| {
+                let assignment = assignment(&self.key, kind, value)?;
+                source
+                    .with(assignment)
+                    .map_err(|source| SweepError::Scenario {
+                        key: self.key.clone(),
+                        value,
+                        source,
+                    })
+            })
+            .collect()
+    }
+
+    /// Runs the sweep.
+    pub fn run(&self, source: &Source) -> Result<SweepOutcome, SweepError> {
+        self.run_with(source, &|| {})
+    }
+
+    /// [`Sweep::run`], calling `progress` once as each trial ends ([`montecarlo::run_with`]):
+    /// [`Sweep::total_trials`] calls in all.
+    pub fn run_with(
+        &self,
+        source: &Source,
+        progress: &(dyn Fn() + Sync),
+    ) -> Result<SweepOutcome, SweepError> {
+        if self.methods.is_empty() {
+            return Err(SweepError::Empty("no methods to run"));
+        }
+        if self.trials == 0 {
+            return Err(SweepError::Empty("no trials to run (at least 1)"));
+        }
+        let start = Instant::now();
+        let scenarios = self.scenarios(source)?;
+        let mut points = Vec::with_capacity(scenarios.len() * self.methods.len());
+        for (&value, scenario) in self.values.iter().zip(&scenarios) {
+            for &method in &self.methods {
+                let o = montecarlo::run_with(scenario, method, self.trials, self.seed, progress)
+                    .map_err(|source| SweepError::Trial {
+                        key: self.key.clone(),
+                        value,
+                        method: method.name(),
+                        source,
+                    })?;
+                let errors = |f: fn(&montecarlo::Trial) -> f64| -> Vec<f64> {
+                    o.trials.iter().map(f).collect()
+                };
+                let predicted = match budget(scenario, method) {
+                    Ok(b) => Prediction {
+                        sigma: b.sigma(),
+                        source: PredictionSource::Budget,
+                    },
+                    Err(_) => Prediction {
+                        sigma: o.azimuth_crlb,
+                        source: PredictionSource::Crlb,
+                    },
+                };
+                points.push(Point {
+                    value,
+                    method,
+                    azimuth: Spread::of(&errors(|t| t.azimuth_error)),
+                    pitch: Spread::of(&errors(|t| t.pitch_error)),
+                    roll: Spread::of(&errors(|t| t.roll_error)),
+                    predicted,
+                    crlb: o.azimuth_crlb,
+                    reported_sigma: o.azimuth_reported_sigma,
+                    within_2sigma: o.azimuth_within_2sigma,
+                    wall_s: o.wall_s,
+                });
+            }
+        }
+        Ok(SweepOutcome {
+            file: source.file.clone(),
+            overrides: source.overrides.clone(),
+            key: self.key.clone(),
+            values: self.values.clone(),
+            methods: self.methods.clone(),
+            trials: self.trials,
+            seed: self.seed,
+            points,
+            wall_s: start.elapsed().as_secs_f64(),
+        })
+    }
+}
+
+/// Whether `key` names a numeric key of the scenario, and of which kind: looked up in the base
+/// scenario as written back to TOML (which holds every key, defaults included); a key it lacks
+/// (an optional table the base leaves out, or a typo) is tried as an override.
+fn kind(source: &Source, base: &Scenario, key: &str) -> Result<Kind, SweepError> {
+    let fail = |message: String| SweepError::Key {
+        key: key.to_owned(),
+        message,
+    };
+    let parts: Vec<&str> = key.split('.').collect();
+    if key.contains('=') || parts.iter().any(|p| p.trim().is_empty() || *p != p.trim()) {
+        return Err(fail(
+            "expected a dotted scenario key such as `sampling.duration_s`".into(),
+        ));
+    }
+    let table: toml::Table = toml::from_str(&base.to_toml()).expect("a scenario's own TOML reads");
+    let mut at = &table;
+    for (i, part) in parts.iter().enumerate() {
+        let last = i + 1 == parts.len();
+        let prefix = parts[..=i].join(".");
+        match at.get(*part) {
+            Some(toml::Value::Table(t)) if !last => at = t,
+            Some(toml::Value::Float(_)) if last => return Ok(Kind::Float),
+            Some(toml::Value::Integer(_)) if last => return Ok(Kind::Integer),
+            Some(v) if last => {
+                return Err(fail(format!(
+                    "holds a {} ({v}), not a number: only numeric keys can be swept",
+                    v.type_str()
+                )))
+            }
+            Some(v) => {
+                return Err(fail(format!(
+                    "`{prefix}` is a {}, not a table",
+                    v.type_str()
+                )))
+            }
+            None => return absent(source, key, &parts[..i], at),
+        }
+    }
+    unreachable!("a key has at least one part")
+}
+
+/// A key the base scenario does not hold: known (an optional table's) if the scenario accepts it
+/// as an override (or refuses only its value), unknown if it names an unknown field.
+fn absent(
+    source: &Source,
+    key: &str,
+    table: &[&str],
+    known: &toml::Table,
+) -> Result<Kind, SweepError> {
+    let fail = |message: String| SweepError::Key {
+        key: key.to_owned(),
+        message,
+    };
+    match source.with(format!("{key}=0.0")) {
+        Ok(_) | Err(ScenarioError::OutOfRange { .. }) => Ok(Kind::Float),
+        Err(ScenarioError::Parse { message, .. }) if message.contains("unknown field") => {
+            let keys: Vec<String> = known
+                .iter()
+                .map(|(k, v)| match v {
+                    toml::Value::Table(_) => format!("{k}.…"),
+                    _ => k.clone(),
+                })
+                .collect();
+            let within = if table.is_empty() {
+                "a scenario has the tables".to_owned()
+            } else {
+                format!("`[{}]` has", table.join("."))
+            };
+            Err(fail(format!(
+                "no such scenario key ({within} {}; see scenarios/README.md)",
+                keys.join(", ")
+            )))
+        }
+        Err(e) => Err(fail(format!("cannot be swept: {e}"))),
+    }
+}
+
+/// The override that sets `key` to `value`.
+fn assignment(key: &str, kind: Kind, value: f64) -> Result<String, SweepError> {
+    if !value.is_finite() {
+        return Err(SweepError::Values(format!(
+            "`{key}` cannot be set to {value}"
+        )));
+    }
+    match kind {
+        // `{:?}` always writes a float TOML reads as one: 72.0, 1e-7, -3.5.
+        Kind::Float => Ok(format!("{key}={value:?}")),
+        Kind::Integer if value.fract() == 0.0 && value.abs() < 9.0e15 => {
+            Ok(format!("{key}={}", value as i64))
+        }
+        Kind::Integer => Err(SweepError::Key {
+            key: key.to_owned(),
+            message: format!("takes whole numbers, not {value}"),
+        }),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::atomic::{AtomicU64, Ordering};
+
+    const PAPER: &str = include_str!("../../../scenarios/paper.toml");
+
+    fn paper() -> Source {
+        Source::new(PAPER, "paper.toml", Vec::new())
+    }
+
+    fn close(a: &[f64], b: &[f64]) -> bool {
+        a.len() == b.len()
+            && a.iter()
+                .zip(b)
+                .all(|(x, y)| (x - y).abs() <= 1e-12 * y.abs())
+    }
+
+    #[test]
+    fn linear_spacing_includes_both_ends() {
+        assert_eq!(linear(36.0, 144.0, 4).unwrap(), [36.0, 72.0, 108.0, 144.0]);
+        assert_eq!(linear(1.0, 0.0, 3).unwrap(), [1.0, 0.5, 0.0]);
+        assert_eq!(linear(5.0, 5.0, 1).unwrap(), [5.0]);
+        // 0.1 steps that do not add up exactly still end exactly on STOP.
+        let v = linear(0.0, 0.3, 4).unwrap();
+        assert_eq!((v[0], v[3]), (0.0, 0.3));
+        assert!(close(&v[1..3], &[0.1, 0.2]), "{v:?}");
+        assert!(linear(0.0, 1.0, 1).is_err());
+        assert!(linear(0.0, 1.0, 0).is_err());
+        assert!(linear(0.0, f64::INFINITY, 3).is_err());
+    }
+
+    #[test]
+    fn geometric_spacing_has_a_constant_ratio() {
+        let v = geometric(1.0, 1000.0, 4).unwrap();
+        assert!(close(&v, &[1.0, 10.0, 100.0, 1000.0]), "{v:?}");
+        assert_eq!((v[0], v[3]), (1.0, 1000.0));
+        let v = geometric(0.004, 0.064, 5).unwrap();
+        for w in v.windows(2) {
+            assert!((w[1] / w[0] - 2.0).abs() < 1e-12, "{v:?}");
+        }
+        for (a, b) in [(0.0, 1.0), (-1.0, 1.0), (1.0, -2.0)] {
+            let e = geometric(a, b, 3).unwrap_err().to_string();
+            assert!(e.contains("positive"), "{e}");
+        }
+    }
+
+    #[test]
+    fn parsing_values_and_ranges() {
+        assert_eq!(parse_values("1, 2.5,3e1").unwrap(), [1.0, 2.5, 30.0]);
+        assert!(parse_values("1,,2").is_err());
+        assert!(parse_values("1,nan").is_err());
+        assert_eq!(
+            parse_range("36:144:4", false).unwrap(),
+            [36.0, 72.0, 108.0, 144.0]
+        );
+        assert!(close(
+            &parse_range("1:100:3", true).unwrap(),
+            &[1.0, 10.0, 100.0]
+        ));
+        for bad in ["1:2", "1:2:3:4", "a:2:3", "1:2:x", "1:2:-3", "1:2:1.5"] {
+            let e = parse_range(bad, false).unwrap_err().to_string();
+            assert!(e.contains(bad), "{bad}: {e}");
+        }
+        let e = parse_range("0:10:3", true).unwrap_err().to_string();
+        assert!(e.contains("positive") && e.contains("0:10:3"), "{e}");
+    }
+
+    /// The azimuth σ of the paper method falls with the record's length as the budget predicts
+    /// (∝ 1/√T), and the budget is the prediction used.
+    ///
+    /// Tolerance: a sample σ of n = 200 Gaussian trials has relative standard error
+    /// 1/√(2(n − 1)) = 5.0%; each σ must be within 4 of those (±20%) of the budget's, which a new
+    /// seed would break by chance with probability ≈ 6e-5 per point. The seed is fixed. The σ must
+    /// fall strictly from 1 to 2 to 4 revolutions: the budget's falls by √2 (29%) per step, 4
+    /// standard errors of the difference of two correlated σ at most.
+    #[test]
+    fn sigma_falls_with_duration_as_the_budget_predicts() {
+        let n = 200;
+        let sweep = Sweep {
+            key: "sampling.duration_s".into(),
+            values: vec![72.0, 144.0, 288.0],
+            methods: vec![Method::Paper],
+            trials: n,
+            seed: 2024,
+        };
+        let calls = AtomicU64::new(0);
+        let o = sweep
+            .run_with(&paper(), &|| {
+                calls.fetch_add(1, Ordering::Relaxed);
+            })
+            .unwrap();
+        assert_eq!(calls.into_inner(), sweep.total_trials());
+        assert_eq!(o.points.len(), 3);
+        let tolerance = 4.0 / (2.0 * (n as f64 - 1.0)).sqrt();
+        for p in &o.points {
+            assert_eq!(p.predicted.source, PredictionSource::Budget);
+            let ratio = p.azimuth.std / p.predicted.sigma;
+            assert!(
+                (ratio - 1.0).abs() < tolerance,
+                "T = {} s: σ {:.4}′ vs budget {:.4}′",
+                p.value,
+                p.azimuth.std / northfinder_core::units::ARCMIN,
+                p.predicted.sigma / northfinder_core::units::ARCMIN
+            );
+            // The bias is within 4 standard errors of the mean (σ/√n) of zero.
+            assert!(p.azimuth.mean.abs() < 4.0 * p.predicted.sigma / (n as f64).sqrt());
+            assert!(p.azimuth.p95_abs > p.azimuth.std && p.azimuth.p95_abs <= p.azimuth.max_abs);
+            assert!(p.pitch.std > 0.0 && p.roll.std > 0.0);
+        }
+        let curve = o.curve(Method::Paper).unwrap();
+        assert_eq!(curve.values, [72.0, 144.0, 288.0]);
+        for (w, p) in curve.sigma.windows(2).zip(curve.predicted.windows(2)) {
+            assert!(w[1] < w[0], "σ does not fall: {:?}", curve.sigma);
+            // White noise: the prediction scales as 1/√T exactly.
+            assert!(
+                (p[0] / p[1] - 2f64.sqrt()).abs() < 1e-3,
+                "{:?}",
+                curve.predicted
+            );
+        }
+        assert!(o.curve(Method::Optimal).is_none());
+        assert_eq!(o.point(2, Method::Paper), o.points.last());
+    }
+
+    /// Every value runs on the same random streams: the first of two equal values and a
+    /// stand-alone Monte Carlo give the same errors.
+    #[test]
+    fn common_random_numbers() {
+        let sweep = Sweep {
+            key: "gyro.constant_drift_deg_h".into(),
+            values: vec![0.01, 0.01],
+            methods: vec![Method::Paper, Method::Optimal],
+            trials: 8,
+            seed: 3,
+        };
+        let o = sweep.run(&paper()).unwrap();
+        let (a, b) = (o.point(0, Method::Optimal), o.point(1, Method::Optimal));
+        assert_eq!(a.unwrap().azimuth, b.unwrap().azimuth);
+        let base = paper().base().unwrap();
+        let mc = montecarlo::run(&base, Method::Paper, 8, 3).unwrap();
+        assert_eq!(
+            o.point(1, Method::Paper).unwrap().azimuth.std,
+            mc.azimuth.std
+        );
+    }
+
+    #[test]
+    fn an_unknown_key_is_a_clear_error() {
+        let sweep = |key: &str, values: Vec<f64>| Sweep {
+            key: key.into(),
+            values,
+            methods: vec![Method::Paper],
+            trials: 1,
+            seed: 1,
+        };
+        let e = sweep("sampling.durations", vec![72.0])
+            .run(&paper())
+            .unwrap_err();
+        assert!(matches!(e, SweepError::Key { .. }), "{e:?}");
+        let text = e.to_string();
+        assert!(
+            text.contains("`sampling.durations`")
+                && text.contains("no such scenario key")
+                && text.contains("duration_s"),
+            "{text}"
+        );
+        let e = sweep("sensor.noise", vec![1.0]).run(&paper()).unwrap_err();
+        assert!(e.to_string().contains("`sensor.noise`"), "{e}");
+        // Not numeric.
+        let e = sweep("encoder.wrapped", vec![1.0])
+            .run(&paper())
+            .unwrap_err();
+        assert!(e.to_string().contains("not a number"), "{e}");
+        let e = sweep("gyro", vec![1.0]).run(&paper()).unwrap_err();
+        assert!(e.to_string().contains("not a number"), "{e}");
+        // Out of range, at the second value: refused before any trial, naming key and value.
+        let e = sweep("site.latitude_deg", vec![30.0, 95.0])
+            .run(&paper())
+            .unwrap_err();
+        assert!(matches!(e, SweepError::Scenario { .. }), "{e:?}");
+        assert!(e.to_string().contains("`site.latitude_deg` = 95"), "{e}");
+        // A whole-number key refuses fractions.
+        let e = sweep("encoder.bits", vec![12.5]).run(&paper()).unwrap_err();
+        assert!(e.to_string().contains("whole numbers"), "{e}");
+    }
+}
