@@ -1,10 +1,15 @@
 //! `northfinder`: simulate a dynamic gyro north finder, solve its records, run its Monte Carlo.
 
+#[macro_use]
+mod report;
+
 mod budget;
 mod follow;
 mod montecarlo;
 mod simulate;
 mod solve;
+mod sweep;
+mod table3;
 
 use std::process::ExitCode;
 
@@ -30,6 +35,8 @@ enum Command {
     Solve(solve::Args),
     Montecarlo(montecarlo::Args),
     Budget(budget::Args),
+    Sweep(sweep::Args),
+    Table3(table3::Args),
 }
 
 /// Where a command's scenario comes from: its file and any overrides.
@@ -91,6 +98,8 @@ fn main() -> ExitCode {
         Command::Solve(args) => solve::run(args),
         Command::Montecarlo(args) => montecarlo::run(args),
         Command::Budget(args) => budget::run(args),
+        Command::Sweep(args) => sweep::run(args),
+        Command::Table3(args) => table3::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

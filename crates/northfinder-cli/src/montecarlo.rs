@@ -10,18 +10,7 @@ use northfinder_sim::stats::Stats;
 use northfinder_sim::Scenario;
 use serde_json::json;
 
-use crate::{emit, MethodArg};
-
-/// `writeln!` into a String, which cannot fail.
-macro_rules! outln {
-    ($out:expr) => {
-        $out.push('\n')
-    };
-    ($out:expr, $($arg:tt)*) => {{
-        use std::fmt::Write as _;
-        let _ = writeln!($out, $($arg)*);
-    }};
-}
+use crate::{emit, report, MethodArg};
 
 /// Run a Monte Carlo of a scenario: simulate and solve N records, summarise the errors.
 ///
@@ -57,7 +46,10 @@ pub fn run(args: Args) -> Result<()> {
     }
     let scenario = args.input.read()?;
     let method = Method::from(args.method);
-    let outcome = montecarlo::run(&scenario, method, args.trials, args.seed)?;
+    let bar = report::Progress::new(args.trials, args.json);
+    let outcome = montecarlo::run_with(&scenario, method, args.trials, args.seed, &|| bar.inc());
+    bar.finish();
+    let outcome = outcome?;
     // The prediction is a courtesy: a scenario it cannot treat still gets its Monte Carlo.
     let predicted = northfinder_sim::budget::budget(&scenario, method).ok();
     if let Some(path) = &args.per_trial {
@@ -105,10 +97,6 @@ fn expected_sigma(method: Method, crlb: f64) -> f64 {
 
 fn table(o: &Outcome, b: &Option<Budget>, args: &Args, scenario: &Scenario) -> String {
     let mut out = String::new();
-    let truth = (
-        scenario.gyro.constant_drift_deg_h,
-        scenario.accelerometer.constant_bias_ug,
-    );
     outln!(
         out,
         "northfinder montecarlo: {}, {} method, {} trials, seed {}",
@@ -117,15 +105,7 @@ fn table(o: &Outcome, b: &Option<Budget>, args: &Args, scenario: &Scenario) -> S
         o.trials.len(),
         o.seed
     );
-    outln!(
-        out,
-        "  truth: azimuth {}°, pitch {}°, roll {}°, gyro drift {} °/h, accel bias {} µg",
-        scenario.vehicle.azimuth_deg,
-        scenario.vehicle.pitch_deg,
-        scenario.vehicle.roll_deg,
-        truth.0,
-        truth.1
-    );
+    outln!(out, "{}", report::truth_line(scenario));
     outln!(out);
     outln!(
         out,
@@ -175,11 +155,8 @@ fn table(o: &Outcome, b: &Option<Budget>, args: &Args, scenario: &Scenario) -> S
     }
     // The drift columns hold estimates, so their statistics are those of the estimates:
     // the errors' shifted by the truth (std and max are taken of the estimates themselves).
-    let est = |f: fn(&northfinder_sim::montecarlo::Trial) -> f64, unit: f64| {
-        Stats::of(o.trials.iter().map(|t| f(t) / unit)).expect("at least one trial")
-    };
-    let gyro = est(|t| t.solution.gyro_drift, DEG_PER_HOUR);
-    let accel = est(|t| t.solution.accel_bias, MICRO_G);
+    let gyro = report::stats_of(&o.trials, |t| t.solution.gyro_drift, DEG_PER_HOUR);
+    let accel = report::stats_of(&o.trials, |t| t.solution.accel_bias, MICRO_G);
     let (az, pitch, roll) = (
         o.azimuth.in_unit(ARCMIN),
         o.pitch.in_unit(ARCSEC),

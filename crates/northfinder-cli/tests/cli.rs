@@ -1750,3 +1750,339 @@ fn montecarlo_writes_every_trial() {
     assert!((mean - json_mean).abs() < 1e-9, "{mean} vs {json_mean}");
     assert!(header.contains(&"azimuth_sigma_arcmin"));
 }
+
+// ---------------------------------------------------------------------------------------------
+// sweep, table3 and the progress bar
+// ---------------------------------------------------------------------------------------------
+
+fn sweep_args(extra: &[&str]) -> Vec<String> {
+    let mut args: Vec<String> = ["sweep", "--scenario", p(&paper_scenario())]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    args.extend(extra.iter().map(|s| s.to_string()));
+    args
+}
+
+/// The rows of a sweep table: (value, method, the numeric cells).
+fn sweep_rows(stdout: &str) -> Vec<(f64, String, Vec<f64>)> {
+    stdout
+        .lines()
+        .filter_map(|line| {
+            let t: Vec<&str> = line.split_whitespace().collect();
+            if t.len() != 11 {
+                return None;
+            }
+            let value = t[0].parse::<f64>().ok()?;
+            let cells: Option<Vec<f64>> = t[2..]
+                .iter()
+                .filter(|c| !matches!(**c, "budget" | "crlb"))
+                .map(|c| c.parse::<f64>().ok())
+                .collect();
+            Some((value, t[1].to_owned(), cells?))
+        })
+        .collect()
+}
+
+#[test]
+fn sweep_values_table_lists_every_value_and_method() {
+    let r = ok(sweep_args(&[
+        "--param",
+        "gyro.white_noise_deg_h",
+        "--values",
+        "0.02,0.05,0.1",
+        "--trials",
+        "8",
+        "--method",
+        "paper,optimal",
+    ]));
+    let rows = sweep_rows(&r.stdout);
+    let got: Vec<(f64, &str)> = rows.iter().map(|(v, m, _)| (*v, m.as_str())).collect();
+    assert_eq!(
+        got,
+        [
+            (0.02, "paper"),
+            (0.02, "optimal"),
+            (0.05, "paper"),
+            (0.05, "optimal"),
+            (0.1, "paper"),
+            (0.1, "optimal"),
+        ],
+        "{}",
+        r.stdout
+    );
+    assert!(r.stdout.contains("gyro.white_noise_deg_h"), "{}", r.stdout);
+    assert!(r.stdout.contains("budget"), "{}", r.stdout);
+    // White noise only, common random numbers: σ and the prediction both scale with the noise.
+    for m in ["paper", "optimal"] {
+        let sigma: Vec<f64> = rows.iter().filter(|r| r.1 == m).map(|r| r.2[0]).collect();
+        assert!(sigma[0] < sigma[1] && sigma[1] < sigma[2], "{m}: {sigma:?}");
+    }
+}
+
+#[test]
+fn sweep_range_json_and_csv() {
+    let dir = tmp();
+    let csv = dir.path().join("sweep.csv");
+    let v = ok(sweep_args(&[
+        "--param",
+        "sampling.duration_s",
+        "--range",
+        "72:216:3",
+        "--trials",
+        "6",
+        "--seed",
+        "9",
+        "--method",
+        "sine",
+        "--json",
+        "--csv",
+        p(&csv),
+    ]))
+    .json();
+    assert_eq!(
+        v["parameter"].as_str(),
+        Some("sampling.duration_s"),
+        "{v:#}"
+    );
+    assert_eq!(
+        v["values"],
+        serde_json::json!([72.0, 144.0, 216.0]),
+        "{v:#}"
+    );
+    assert_eq!(v["methods"], serde_json::json!(["sine"]), "{v:#}");
+    assert_eq!(v["trials"].as_u64(), Some(6));
+    assert_eq!(v["seed"].as_u64(), Some(9));
+    let points = v["points"].as_array().expect("points");
+    assert_eq!(points.len(), 3, "{v:#}");
+    for (point, value) in points.iter().zip([72.0, 144.0, 216.0]) {
+        assert_eq!(num(point, "value"), value);
+        assert_eq!(point["method"].as_str(), Some("sine"));
+        assert_eq!(point["predicted_source"].as_str(), Some("budget"));
+        for key in [
+            "predicted_azimuth_sigma_arcmin",
+            "azimuth_crlb_arcmin",
+            "azimuth_reported_sigma_arcmin",
+        ] {
+            assert!(num(point, key) > 0.0, "{key}: {point:#}");
+        }
+        for key in [
+            "azimuth_error_arcmin",
+            "pitch_error_arcsec",
+            "roll_error_arcsec",
+        ] {
+            for stat in ["mean", "std", "rms", "p95_abs", "max_abs"] {
+                assert!(
+                    num(&point[key], stat).is_finite(),
+                    "{key}.{stat}: {point:#}"
+                );
+            }
+        }
+    }
+    // The predicted σ falls as 1/√T.
+    let pred: Vec<f64> = points
+        .iter()
+        .map(|p| num(p, "predicted_azimuth_sigma_arcmin"))
+        .collect();
+    assert!((pred[0] / pred[2] - 3f64.sqrt()).abs() < 1e-3, "{pred:?}");
+
+    let rows = lines(&csv);
+    assert_eq!(rows.len(), 4, "{rows:#?}");
+    let header: Vec<&str> = rows[0].split(',').collect();
+    for column in [
+        "parameter",
+        "value",
+        "method",
+        "azimuth_std_arcmin",
+        "azimuth_rms_arcmin",
+        "azimuth_bias_arcmin",
+        "azimuth_p95_abs_arcmin",
+        "predicted_azimuth_sigma_arcmin",
+        "predicted_source",
+        "azimuth_reported_sigma_arcmin",
+        "pitch_std_arcsec",
+        "roll_std_arcsec",
+    ] {
+        assert!(header.contains(&column), "no `{column}` in {header:?}");
+    }
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    for (row, point) in rows[1..].iter().zip(points) {
+        let cells: Vec<&str> = row.split(',').collect();
+        assert_eq!(cells.len(), header.len(), "{row}");
+        assert_eq!(cells[col("parameter")], "sampling.duration_s");
+        let std: f64 = cells[col("azimuth_std_arcmin")].parse().unwrap();
+        assert!((std - num(&point["azimuth_error_arcmin"], "std")).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn sweep_log_range_is_geometric() {
+    let v = ok(sweep_args(&[
+        "--param",
+        "gyro.white_noise_deg_h",
+        "--range",
+        "0.01:1:3",
+        "--log",
+        "--trials",
+        "2",
+        "--json",
+    ]))
+    .json();
+    let values: Vec<f64> = v["values"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert_eq!(values.len(), 3);
+    assert!((values[1] - 0.1).abs() < 1e-12, "{values:?}");
+}
+
+#[test]
+fn sweep_refuses_bad_keys_values_and_ranges() {
+    let base = ["--trials", "2"];
+    let with = |extra: &[&str]| {
+        let mut a = extra.to_vec();
+        a.extend(base);
+        sweep_args(&a)
+    };
+    fails(
+        with(&["--param", "sampling.durations", "--values", "72"]),
+        &["`sampling.durations`", "no such scenario key", "duration_s"],
+    );
+    fails(
+        with(&["--param", "gyro.output", "--values", "1"]),
+        &["`gyro.output`", "not a number"],
+    );
+    fails(
+        with(&["--param", "site.latitude_deg", "--values", "30,95"]),
+        &["`site.latitude_deg` = 95", "out of range"],
+    );
+    fails(
+        with(&["--param", "site.latitude_deg", "--values", "30,x"]),
+        &["`x`", "not a finite number"],
+    );
+    fails(
+        with(&["--param", "site.latitude_deg", "--range", "0:10"]),
+        &["`0:10`", "START:STOP:STEPS"],
+    );
+    fails(
+        with(&["--param", "site.latitude_deg", "--range", "0:10:3", "--log"]),
+        &["`0:10:3`", "positive"],
+    );
+    fails(
+        with(&["--param", "site.latitude_deg", "--range", "0:10:1"]),
+        &["`0:10:1`", "at least 2"],
+    );
+    // Half a revolution cannot be solved: the value and the method are named.
+    fails(
+        with(&["--param", "sampling.duration_s", "--values", "36"]),
+        &["`sampling.duration_s` = 36", "paper method", "revolution"],
+    );
+    // Neither --values nor --range; both.
+    fails(with(&["--param", "site.latitude_deg"]), &["--range"]);
+    fails(
+        with(&[
+            "--param",
+            "site.latitude_deg",
+            "--values",
+            "1",
+            "--range",
+            "1:2:2",
+        ]),
+        &["cannot be used with"],
+    );
+}
+
+#[test]
+fn sweep_plot_is_not_yet_wired() {
+    let dir = tmp();
+    let svg = dir.path().join("sweep.svg");
+    let r = fails(
+        sweep_args(&[
+            "--param",
+            "gyro.white_noise_deg_h",
+            "--values",
+            "0.05",
+            "--trials",
+            "2",
+            "--plot",
+            p(&svg),
+        ]),
+        &["plotting not yet wired"],
+    );
+    // The results are printed before the plot is refused.
+    assert_eq!(sweep_rows(&r.stdout).len(), 1, "{}", r.describe());
+}
+
+#[test]
+fn table3_prints_ten_groups_then_mean_and_std() {
+    let r = ok(["table3", "--scenario", p(&paper_scenario()), "--seed", "3"]);
+    let mut groups = Vec::new();
+    let mut summary = Vec::new();
+    for line in r.stdout.lines() {
+        let t: Vec<&str> = line.split_whitespace().collect();
+        if t.len() != 9 || t[1..].iter().any(|c| c.parse::<f64>().is_err()) {
+            continue;
+        }
+        match t[0].parse::<u64>() {
+            Ok(k) => groups.push(k),
+            Err(_) => summary.push(t[0].to_owned()),
+        }
+    }
+    assert_eq!(groups, (1..=10).collect::<Vec<_>>(), "{}", r.stdout);
+    assert_eq!(summary, ["mean", "std"], "{}", r.stdout);
+    assert!(r.stdout.contains("truth: azimuth 60°"), "{}", r.stdout);
+    assert!(r.stderr.is_empty(), "{}", r.describe());
+
+    let v = ok([
+        "table3",
+        "--scenario",
+        p(&paper_scenario()),
+        "--seed",
+        "3",
+        "--json",
+    ])
+    .json();
+    let groups = v["groups"].as_array().expect("groups");
+    assert_eq!(groups.len(), 10, "{v:#}");
+    assert_eq!(v["method"].as_str(), Some("paper"));
+    assert_eq!(num(&v["truth"], "azimuth_deg"), 60.0);
+    // Group k is Monte Carlo trial k − 1 of the seed.
+    let mc = montecarlo_json(10, 3, "paper");
+    let mean_err = groups
+        .iter()
+        .map(|g| num(g, "azimuth_error_arcmin"))
+        .sum::<f64>()
+        / 10.0;
+    assert!((mean_err - num(&mc["azimuth_error_arcmin"], "mean")).abs() < 1e-9);
+    assert!((num(&v["mean"], "azimuth_error_arcmin") - mean_err).abs() < 1e-9);
+    for g in groups {
+        let err = angle_diff_deg(num(g, "azimuth_deg"), 60.0) * 60.0;
+        assert!((err - num(g, "azimuth_error_arcmin")).abs() < 1e-6, "{g}");
+        assert!(num(g, "pitch_error_arcsec").abs() < 5.0, "{g}");
+    }
+}
+
+#[test]
+fn montecarlo_shows_no_progress_bar_when_stderr_is_not_a_terminal() {
+    // The tests capture stderr (a pipe): the bar must leave no trace there, table or JSON.
+    let scenario = paper_scenario();
+    for json in [false, true] {
+        let mut args = vec!["montecarlo", "--scenario", p(&scenario), "--trials", "20"];
+        if json {
+            args.push("--json");
+        }
+        let r = ok(&args);
+        assert!(r.stderr.is_empty(), "stderr not empty:\n{}", r.describe());
+    }
+    let r = ok(sweep_args(&[
+        "--param",
+        "gyro.white_noise_deg_h",
+        "--values",
+        "0.05",
+        "--trials",
+        "4",
+    ]));
+    assert!(r.stderr.is_empty(), "stderr not empty:\n{}", r.describe());
+}

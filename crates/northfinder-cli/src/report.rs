@@ -1,0 +1,69 @@
+//! What the reporting commands (`montecarlo`, `sweep`, `table3`) share: writing tables into a
+//! String, the truth line, the statistics of the trials' estimates, and the progress bar.
+
+use std::io::IsTerminal;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use northfinder_sim::montecarlo::Trial;
+use northfinder_sim::stats::Stats;
+use northfinder_sim::Scenario;
+
+/// `writeln!` into a String, which cannot fail.
+macro_rules! outln {
+    ($out:expr) => {
+        $out.push('\n')
+    };
+    ($out:expr, $($arg:tt)*) => {{
+        use std::fmt::Write as _;
+        let _ = writeln!($out, $($arg)*);
+    }};
+}
+
+/// The scenario's truth, as one line of a table's header.
+pub fn truth_line(scenario: &Scenario) -> String {
+    format!(
+        "  truth: azimuth {}°, pitch {}°, roll {}°, gyro drift {} °/h, accel bias {} µg",
+        scenario.vehicle.azimuth_deg,
+        scenario.vehicle.pitch_deg,
+        scenario.vehicle.roll_deg,
+        scenario.gyro.constant_drift_deg_h,
+        scenario.accelerometer.constant_bias_ug
+    )
+}
+
+/// The statistics of one figure of the trials (`f`, SI) in `unit`, in trial order.
+pub fn stats_of(trials: &[Trial], f: impl Fn(&Trial) -> f64, unit: f64) -> Stats {
+    Stats::of(trials.iter().map(|t| f(t) / unit)).expect("at least one trial")
+}
+
+/// A progress bar on stderr counting trials: drawn only when stderr is a terminal and the
+/// output is not JSON (a pipe, a log file or a test capturing stderr sees nothing of it).
+pub struct Progress(Option<ProgressBar>);
+
+impl Progress {
+    /// A bar for `total` trials, or none (see the type).
+    pub fn new(total: u64, json: bool) -> Self {
+        if json || !std::io::stderr().is_terminal() {
+            return Self(None);
+        }
+        let style = ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} trials, ETA {eta}",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar());
+        Self(Some(ProgressBar::new(total).with_style(style)))
+    }
+
+    /// One trial done (from any thread).
+    pub fn inc(&self) {
+        if let Some(bar) = &self.0 {
+            bar.inc(1);
+        }
+    }
+
+    /// Done: the bar is erased, so the table prints on a clean terminal.
+    pub fn finish(&self) {
+        if let Some(bar) = &self.0 {
+            bar.finish_and_clear();
+        }
+    }
+}

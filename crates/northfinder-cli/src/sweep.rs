@@ -1,0 +1,306 @@
+//! `northfinder sweep`.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{anyhow, Context, Result};
+use northfinder_core::units::{ARCMIN, ARCSEC};
+use northfinder_sim::method::Method;
+use northfinder_sim::sweep::{self, Point, Source, Spread, Sweep, SweepOutcome};
+use serde_json::json;
+
+use crate::{emit, report, MethodArg};
+
+/// Sweep one numeric scenario key through a list of values: a Monte Carlo of each method at
+/// each value, its azimuth σ, RMS, bias and 95th percentile of |error| beside the predicted σ
+/// (the error budget's, or the Cramér–Rao bound where the budget cannot treat the scenario).
+///
+/// Every point uses the same seed (common random numbers), so trial i sees the same noise
+/// stream at every value and for every method: differences between points are the parameter's,
+/// not a new draw's.
+#[derive(clap::Args, Debug)]
+#[command(group(clap::ArgGroup::new("points").required(true).args(["values", "range"])))]
+pub struct Args {
+    #[command(flatten)]
+    input: crate::ScenarioArgs,
+    /// The numeric scenario key to sweep, `table.key` in the file's units
+    /// (`sampling.duration_s`, `platform.rate_deg_s`, `site.latitude_deg`, …).
+    #[arg(long, value_name = "KEY")]
+    param: String,
+    /// The values, comma-separated.
+    #[arg(long, value_name = "A,B,C", allow_hyphen_values = true)]
+    values: Option<String>,
+    /// The values as a range: STEPS points from START to STOP, both included.
+    #[arg(long, value_name = "START:STOP:STEPS", allow_hyphen_values = true)]
+    range: Option<String>,
+    /// Space the range's points geometrically (equal ratios) instead of equally; both ends must
+    /// be positive.
+    #[arg(long, requires = "range")]
+    log: bool,
+    /// Trials (simulated records) at each value, for each method.
+    #[arg(long)]
+    trials: u64,
+    /// Methods, comma-separated.
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "paper")]
+    method: Vec<MethodArg>,
+    /// Seed of every point; trial i uses the random stream (seed, i).
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Also write the results as CSV: one row per (value, method), columns named with units.
+    #[arg(long, value_name = "FILE")]
+    csv: Option<PathBuf>,
+    /// Print one JSON object instead of a table.
+    #[arg(long)]
+    json: bool,
+    /// Plot σ and the predicted σ against the value, per method (SVG or PNG, by extension).
+    #[arg(long, value_name = "FILE")]
+    plot: Option<PathBuf>,
+}
+
+pub fn run(args: Args) -> Result<()> {
+    if args.trials == 0 {
+        return Err(anyhow!("--trials must be at least 1"));
+    }
+    let values = match (&args.values, &args.range) {
+        (Some(list), _) => sweep::parse_values(list)?,
+        (None, Some(range)) => sweep::parse_range(range, args.log)?,
+        (None, None) => unreachable!("clap requires --values or --range"),
+    };
+    let mut methods: Vec<Method> = Vec::new();
+    for m in args.method.iter().map(|&m| Method::from(m)) {
+        if !methods.contains(&m) {
+            methods.push(m);
+        }
+    }
+    let source = Source::read_path(&args.input.scenario, args.input.set.clone())?;
+    let sweep = Sweep {
+        key: args.param.trim().to_owned(),
+        values,
+        methods,
+        trials: args.trials,
+        seed: args.seed,
+    };
+    // Every value's scenario is checked before the first trial (and before the bar appears).
+    sweep.scenarios(&source)?;
+    let bar = report::Progress::new(sweep.total_trials(), args.json);
+    let outcome = sweep.run_with(&source, &|| bar.inc());
+    bar.finish();
+    let outcome = outcome?;
+    if let Some(path) = &args.csv {
+        write_csv(path, &outcome)?;
+    }
+    if args.json {
+        emit(&format!(
+            "{}\n",
+            serde_json::to_string_pretty(&to_json(&outcome))?
+        ))?;
+    } else {
+        emit(&table(&outcome))?;
+    }
+    // After the results are out, so that a plot that fails loses nothing.
+    match &args.plot {
+        Some(path) => plot(path, &outcome),
+        None => Ok(()),
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// PLOTTING — NOT YET WIRED (placeholder for the `northfinder-plot` crate, another engineer's).
+// The lead wires it here. What it needs is `outcome.curves()`: per method, the swept values
+// (`outcome.key`, in the key's unit) → the Monte Carlo azimuth σ and the predicted σ (rad; the
+// source of each prediction in `Curve::sources`).
+// ---------------------------------------------------------------------------------------------
+fn plot(path: &Path, outcome: &SweepOutcome) -> Result<()> {
+    let _curves = outcome.curves();
+    Err(anyhow!(
+        "--plot `{}`: plotting not yet wired (the results above are complete)",
+        path.display()
+    ))
+}
+
+fn spread_json(s: &Spread) -> serde_json::Value {
+    json!({
+        "mean": s.mean,
+        "std": s.std,
+        "rms": s.rms,
+        "p95_abs": s.p95_abs,
+        "max_abs": s.max_abs,
+    })
+}
+
+fn point_json(p: &Point) -> serde_json::Value {
+    json!({
+        "value": p.value,
+        "method": p.method.name(),
+        "azimuth_error_arcmin": spread_json(&p.azimuth.in_unit(ARCMIN)),
+        "pitch_error_arcsec": spread_json(&p.pitch.in_unit(ARCSEC)),
+        "roll_error_arcsec": spread_json(&p.roll.in_unit(ARCSEC)),
+        "predicted_azimuth_sigma_arcmin": p.predicted.sigma / ARCMIN,
+        "predicted_source": p.predicted.source.name(),
+        "azimuth_crlb_arcmin": p.crlb / ARCMIN,
+        "azimuth_reported_sigma_arcmin": p.reported_sigma / ARCMIN,
+        "azimuth_within_2sigma_fraction": p.within_2sigma,
+        "wall_s": p.wall_s,
+    })
+}
+
+fn to_json(o: &SweepOutcome) -> serde_json::Value {
+    json!({
+        "scenario": o.file,
+        "overrides": o.overrides,
+        "parameter": o.key,
+        "values": o.values,
+        "methods": o.methods.iter().map(|m| m.name()).collect::<Vec<_>>(),
+        "trials": o.trials,
+        "seed": o.seed,
+        "points": o.points.iter().map(point_json).collect::<Vec<_>>(),
+        "wall_s": o.wall_s,
+        "threads": rayon::current_num_threads(),
+    })
+}
+
+fn table(o: &SweepOutcome) -> String {
+    let mut out = String::new();
+    outln!(
+        out,
+        "northfinder sweep: {}, `{}` over {} values, {} trials per point, seed {} (the same for \
+         every point)",
+        o.file,
+        o.key,
+        o.values.len(),
+        o.trials,
+        o.seed
+    );
+    if !o.overrides.is_empty() {
+        outln!(out, "  base overrides: {}", o.overrides.join(" "));
+    }
+    outln!(out);
+    let header = |cells: [&str; 11]| {
+        format!(
+            "  {:>12} {:<14} {:>9} {:>9} {:>9} {:>9} {:>10} {:<7} {:>9} {:>9} {:>9}\n",
+            cells[0],
+            cells[1],
+            cells[2],
+            cells[3],
+            cells[4],
+            cells[5],
+            cells[6],
+            cells[7],
+            cells[8],
+            cells[9],
+            cells[10]
+        )
+    };
+    out += &header([
+        "value",
+        "method",
+        "az σ",
+        "az RMS",
+        "az bias",
+        "az p95",
+        "predicted",
+        "from",
+        "rep. σ",
+        "pitch σ",
+        "roll σ",
+    ]);
+    out += &header([
+        "", "", "(′)", "(′)", "(′)", "(′)", "σ (′)", "", "(′)", "(″)", "(″)",
+    ]);
+    for p in &o.points {
+        let az = p.azimuth.in_unit(ARCMIN);
+        outln!(
+            out,
+            "  {:>12} {:<14} {:>9.4} {:>9.4} {:>+9.4} {:>9.4} {:>10.4} {:<7} {:>9.4} {:>9.4} {:>9.4}",
+            p.value,
+            p.method.name(),
+            az.std,
+            az.rms,
+            az.mean + 0.0,
+            az.p95_abs,
+            p.predicted.sigma / ARCMIN,
+            p.predicted.source.name(),
+            p.reported_sigma / ARCMIN,
+            p.pitch.std / ARCSEC,
+            p.roll.std / ARCSEC
+        );
+    }
+    outln!(out);
+    outln!(
+        out,
+        "  az σ, RMS, bias: the azimuth errors' std, root mean square and mean; p95: the 95th \
+         percentile of |error|"
+    );
+    outln!(
+        out,
+        "  predicted: the error budget's σ (`budget`: its random terms) or, where it cannot be \
+         made, the Cramér–Rao bound (`crlb`); rep. σ: the mean of each trial's own σ"
+    );
+    outln!(
+        out,
+        "  a sample σ of {} trials is uncertain by ±{:.1}% (1σ); wall time {:.3} s on {} threads",
+        o.trials,
+        100.0 / (2.0 * (o.trials.max(2) as f64 - 1.0)).sqrt(),
+        o.wall_s,
+        rayon::current_num_threads()
+    );
+    out
+}
+
+/// The `--csv` file: one row per (value, method), in sweep order.
+fn write_csv(path: &Path, o: &SweepOutcome) -> Result<()> {
+    use std::io::Write;
+    let file = std::fs::File::create(path)
+        .with_context(|| format!("cannot create CSV file `{}`", path.display()))?;
+    let mut w = std::io::BufWriter::new(file);
+    let mut write = || -> std::io::Result<()> {
+        write!(w, "parameter,value,method,trials,seed")?;
+        for (angle, unit) in [
+            ("azimuth", "arcmin"),
+            ("pitch", "arcsec"),
+            ("roll", "arcsec"),
+        ] {
+            for stat in ["std", "rms", "bias", "p95_abs", "max_abs"] {
+                write!(w, ",{angle}_{stat}_{unit}")?;
+            }
+        }
+        writeln!(
+            w,
+            ",predicted_azimuth_sigma_arcmin,predicted_source,azimuth_crlb_arcmin,\
+             azimuth_reported_sigma_arcmin,azimuth_within_2sigma_fraction,wall_s"
+        )?;
+        for p in &o.points {
+            write!(
+                w,
+                "{},{},{},{},{}",
+                o.key,
+                p.value,
+                p.method.name(),
+                o.trials,
+                o.seed
+            )?;
+            for s in [
+                p.azimuth.in_unit(ARCMIN),
+                p.pitch.in_unit(ARCSEC),
+                p.roll.in_unit(ARCSEC),
+            ] {
+                write!(
+                    w,
+                    ",{},{},{},{},{}",
+                    s.std, s.rms, s.mean, s.p95_abs, s.max_abs
+                )?;
+            }
+            writeln!(
+                w,
+                ",{},{},{},{},{},{}",
+                p.predicted.sigma / ARCMIN,
+                p.predicted.source.name(),
+                p.crlb / ARCMIN,
+                p.reported_sigma / ARCMIN,
+                p.within_2sigma,
+                p.wall_s
+            )?;
+        }
+        w.flush()
+    };
+    write().with_context(|| format!("cannot write CSV file `{}`", path.display()))
+}
