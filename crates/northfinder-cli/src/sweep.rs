@@ -136,6 +136,7 @@ fn point_json(p: &Point) -> serde_json::Value {
         "roll_error_arcsec": spread_json(&p.roll.in_unit(ARCSEC)),
         "predicted_azimuth_sigma_arcmin": p.predicted.sigma / ARCMIN,
         "predicted_source": p.predicted.source.name(),
+        "predicted_azimuth_bias_arcmin": p.predicted.bias.map(|b| b / ARCMIN + 0.0),
         "azimuth_crlb_arcmin": p.crlb / ARCMIN,
         "azimuth_reported_sigma_arcmin": p.reported_sigma / ARCMIN,
         "azimuth_within_2sigma_fraction": p.within_2sigma,
@@ -265,7 +266,8 @@ fn write_csv(path: &Path, o: &SweepOutcome) -> Result<()> {
         }
         writeln!(
             w,
-            ",predicted_azimuth_sigma_arcmin,predicted_source,azimuth_crlb_arcmin,\
+            ",predicted_azimuth_sigma_arcmin,predicted_source,predicted_azimuth_bias_arcmin,\
+             azimuth_crlb_arcmin,\
              azimuth_reported_sigma_arcmin,azimuth_within_2sigma_fraction,wall_s"
         )?;
         for p in &o.points {
@@ -291,9 +293,12 @@ fn write_csv(path: &Path, o: &SweepOutcome) -> Result<()> {
             }
             writeln!(
                 w,
-                ",{},{},{},{},{},{}",
+                ",{},{},{},{},{},{},{}",
                 p.predicted.sigma / ARCMIN,
                 p.predicted.source.name(),
+                p.predicted
+                    .bias
+                    .map_or(String::new(), |b| (b / ARCMIN + 0.0).to_string()),
                 p.crlb / ARCMIN,
                 p.reported_sigma / ARCMIN,
                 p.within_2sigma,

@@ -1899,6 +1899,7 @@ fn sweep_range_json_and_csv() {
         "azimuth_p95_abs_arcmin",
         "predicted_azimuth_sigma_arcmin",
         "predicted_source",
+        "predicted_azimuth_bias_arcmin",
         "azimuth_reported_sigma_arcmin",
         "pitch_std_arcsec",
         "roll_std_arcsec",

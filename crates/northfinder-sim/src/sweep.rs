@@ -325,6 +325,9 @@ pub struct Prediction {
     pub sigma: f64,
     /// Where it comes from.
     pub source: PredictionSource,
+    /// The budget's deterministic terms added (a bias, not a σ), rad; `None` where the
+    /// prediction is the bound.
+    pub bias: Option<f64>,
 }
 
 /// One (value, method) of a sweep.
@@ -498,10 +501,12 @@ impl Sweep {
                     Ok(b) => Prediction {
                         sigma: b.sigma(),
                         source: PredictionSource::Budget,
+                        bias: Some(b.bias()),
                     },
                     Err(_) => Prediction {
                         sigma: o.azimuth_crlb,
                         source: PredictionSource::Crlb,
+                        bias: None,
                     },
                 };
                 points.push(Point {
@@ -567,46 +572,75 @@ fn kind(source: &Source, base: &Scenario, key: &str) -> Result<Kind, SweepError>
                     v.type_str()
                 )))
             }
-            None => return absent(source, key, &parts[..i], at),
+            None => return absent(source, key, &parts[..i], at, !last),
         }
     }
     unreachable!("a key has at least one part")
 }
 
-/// A key the base scenario does not hold: known (an optional table's) if the scenario accepts it
-/// as an override (or refuses only its value), unknown if it names an unknown field.
+/// A key the base scenario does not hold (`table` is where the walk stopped, `known` what it holds
+/// there; `whole_table` whether a table on the way is missing, not just the key): known if the
+/// scenario accepts it as an override, as a float or else as a whole number (or refuses only the
+/// value), unknown if it names an unknown field.
 fn absent(
     source: &Source,
     key: &str,
     table: &[&str],
     known: &toml::Table,
+    whole_table: bool,
 ) -> Result<Kind, SweepError> {
     let fail = |message: String| SweepError::Key {
         key: key.to_owned(),
         message,
     };
-    match source.with(format!("{key}=0.0")) {
-        Ok(_) | Err(ScenarioError::OutOfRange { .. }) => Ok(Kind::Float),
-        Err(ScenarioError::Parse { message, .. }) if message.contains("unknown field") => {
-            let keys: Vec<String> = known
-                .iter()
-                .map(|(k, v)| match v {
-                    toml::Value::Table(_) => format!("{k}.…"),
-                    _ => k.clone(),
-                })
-                .collect();
-            let within = if table.is_empty() {
-                "a scenario has the tables".to_owned()
-            } else {
-                format!("`[{}]` has", table.join("."))
-            };
-            Err(fail(format!(
-                "no such scenario key ({within} {}; see scenarios/README.md)",
-                keys.join(", ")
-            )))
-        }
-        Err(e) => Err(fail(format!("cannot be swept: {e}"))),
+    let accepted = |r: &Result<Scenario, ScenarioError>| {
+        matches!(r, Ok(_) | Err(ScenarioError::OutOfRange { .. }))
+    };
+    let float = source.with(format!("{key}=0.0"));
+    if accepted(&float) {
+        return Ok(Kind::Float);
     }
+    let integer = source.with(format!("{key}=0"));
+    if accepted(&integer) {
+        return Ok(Kind::Integer);
+    }
+    let error = match float {
+        Err(e) => e,
+        Ok(_) => unreachable!("an accepted override returned above"),
+    };
+    let message = error.to_string();
+    if message.contains("unknown field") {
+        let keys: Vec<String> = known
+            .iter()
+            .map(|(k, v)| match v {
+                toml::Value::Table(_) => format!("{k}.…"),
+                _ => k.clone(),
+            })
+            .collect();
+        let within = if table.is_empty() {
+            "a scenario has the tables".to_owned()
+        } else {
+            format!("`[{}]` has", table.join("."))
+        };
+        return Err(fail(format!(
+            "no such scenario key ({within} {}; see scenarios/README.md)",
+            keys.join(", ")
+        )));
+    }
+    if message.contains("expected struct") {
+        return Err(fail(
+            "is a table, not a number: only numeric keys can be swept".into(),
+        ));
+    }
+    if whole_table {
+        let parts: Vec<&str> = key.split('.').collect();
+        return Err(fail(format!(
+            "the scenario has no `[{}]` table; write it in the file (or with --set) to sweep \
+             its keys",
+            parts[..parts.len() - 1].join(".")
+        )));
+    }
+    Err(fail(format!("cannot be swept: {message}")))
 }
 
 /// The override that sets `key` to `value`.
@@ -811,6 +845,15 @@ mod tests {
             .unwrap_err();
         assert!(matches!(e, SweepError::Scenario { .. }), "{e:?}");
         assert!(e.to_string().contains("`site.latitude_deg` = 95"), "{e}");
+        // A key of a table the scenario leaves out; a table.
+        let e = sweep("platform.index.positions", vec![4.0])
+            .run(&paper())
+            .unwrap_err();
+        assert!(e.to_string().contains("no `[platform.index]` table"), "{e}");
+        let e = sweep("platform.index", vec![4.0])
+            .run(&paper())
+            .unwrap_err();
+        assert!(e.to_string().contains("is a table"), "{e}");
         // A whole-number key refuses fractions.
         let e = sweep("encoder.bits", vec![12.5]).run(&paper()).unwrap_err();
         assert!(e.to_string().contains("whole numbers"), "{e}");
