@@ -414,9 +414,9 @@ impl Run {
         if let (Some(first), Some(second)) = (self.prev, self.cur) {
             let fit = [first, second, new];
             if self.older.is_none() {
-                self.process(None, first, Some(second), &fit, trace);
+                self.process(None, &fit[0], Some(&fit[1]), &fit, trace);
             }
-            self.process(Some(first), second, Some(new), &fit, trace);
+            self.process(Some(&fit[0]), &fit[1], Some(&fit[2]), &fit, trace);
         }
         self.older = self.prev;
         self.prev = self.cur;
@@ -426,7 +426,8 @@ impl Run {
     /// Closes the last sample's arc.
     fn finish(&mut self, trace: &mut impl Trace) {
         if let (Some(older), Some(prev), Some(cur)) = (self.older, self.prev, self.cur) {
-            self.process(Some(prev), cur, None, &[older, prev, cur], trace);
+            let fit = [older, prev, cur];
+            self.process(Some(&fit[1]), &fit[2], None, &fit, trace);
             self.older = None;
             self.prev = None;
             self.cur = None;
@@ -545,9 +546,9 @@ impl Run {
     /// record), with its derivatives from the parabola through `fit`.
     fn process(
         &mut self,
-        prev: Option<Point>,
-        cur: Point,
-        next: Option<Point>,
+        prev: Option<&Point>,
+        cur: &Point,
+        next: Option<&Point>,
         fit: &[Point; 3],
         trace: &mut impl Trace,
     ) {
