@@ -13,9 +13,10 @@ use serde_json::json;
 
 use crate::{emit, MethodArg};
 
-/// Solve a record: azimuth, pitch, roll and the sensors' constant drifts.
+/// The record and the solver's options, shared by the commands that solve a record (`solve`,
+/// `plot`).
 #[derive(clap::Args, Debug)]
-pub struct Args {
+pub struct SolverArgs {
     /// Record CSV: header with time_s, encoder_rad, gyro_rad_s or gyro_dtheta_rad, accel_m_s2
     /// (any order, extra columns ignored); encoder wrapped to [0, 2π) or unwrapped. The gyro
     /// column is either the rate at each row's instant (gyro_rad_s, rad/s) or the angle increment
@@ -23,32 +24,98 @@ pub struct Args {
     /// mean rate over each interval at its midpoint. A spin-up at the start is found from the
     /// encoder and left out.
     #[arg(value_name = "RECORD")]
-    record: PathBuf,
+    pub record: PathBuf,
     /// Geodetic latitude of the site, degrees, north positive (|φ| ≤ 89°).
     #[arg(long, allow_hyphen_values = true)]
-    latitude_deg: f64,
+    pub latitude_deg: f64,
     /// Height above the WGS84 ellipsoid, metres (sets the normal gravity).
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-    height_m: f64,
+    pub height_m: f64,
     /// Skew of both sensors' axes from the spin axis, degrees [default: arccos(1/√3) = 54.73561°].
     #[arg(long)]
-    skew_deg: Option<f64>,
+    pub skew_deg: Option<f64>,
     /// Solution method.
     #[arg(long, value_enum, default_value_t = MethodArg::Paper)]
-    method: MethodArg,
+    pub method: MethodArg,
     /// Estimate a linear drift of each sensor jointly with its mean and the once-per-revolution
     /// signal (sine and optimal methods): a drifting bias then does not leak into the heading,
     /// at the price of more noise over few revolutions (2.5× in one part's variance over one
     /// revolution, 1.2× over two).
     #[arg(long)]
-    linear_drift: bool,
+    pub linear_drift: bool,
+    /// Largest |pitch| and |roll| accepted, degrees; beyond it the solution is refused.
+    #[arg(long, default_value_t = 30.0)]
+    pub max_tilt_deg: f64,
+}
+
+impl SolverArgs {
+    /// The record's name as errors and reports show it.
+    pub fn file(&self) -> String {
+        self.record.display().to_string()
+    }
+
+    /// The method and the north finder's configuration these options ask for, checked.
+    pub fn setup(&self) -> Result<(Method, northfinder_core::finder::Config)> {
+        let method = Method::from(self.method);
+        let skew = self.skew_deg.map_or(MAGIC_SKEW, |s| s * DEG);
+        let axis = SensorAxis::skewed(skew);
+        let site = Site {
+            latitude: self.latitude_deg * DEG,
+            height: self.height_m,
+        };
+        if !(self.max_tilt_deg > 0.0 && self.max_tilt_deg < 90.0) {
+            return Err(anyhow!(
+                "--max-tilt-deg {} is out of range (0, 90)",
+                self.max_tilt_deg
+            ));
+        }
+        let mut config = method
+            .config(
+                site,
+                Geometry {
+                    gyro: axis,
+                    accel: axis,
+                },
+            )
+            .map_err(|e| anyhow!("{e}"))?;
+        config.problem.max_tilt = self.max_tilt_deg * DEG;
+        if self.linear_drift {
+            if method.reference() != northfinder_core::Reference::Sine || method == Method::Indexed
+            {
+                return Err(anyhow!(
+                    "--linear-drift needs the sine or optimal method (sine and cosine references)"
+                ));
+            }
+            config.linear_drift = true;
+        }
+        Ok((method, config))
+    }
+}
+
+/// Solves a one-pair record (gyro and accelerometer columns once) with `method` and `config`;
+/// an error that names a sample names its line of `file`.
+pub fn solve_record(
+    record: &Record,
+    method: Method,
+    config: northfinder_core::finder::Config,
+    file: &str,
+) -> Result<Solution> {
+    // `method::run` names the samples of the record as read in both gyro modes (in increment
+    // mode it maps the converted samples' indices back), so the index is the record's.
+    method
+        .run(config, record.samples.iter().copied(), record.gyro)
+        .map_err(|e| core_error(file, |i| record.line(i), e))
+}
+
+/// Solve a record: azimuth, pitch, roll and the sensors' constant drifts.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    #[command(flatten)]
+    solver: SolverArgs,
     /// For a triad record (columns gyro1…3, accel1…3): solve one gyro–accelerometer pairing
     /// `G,A` (1…3 each) instead of combining all three channels.
     #[arg(long, value_name = "G,A")]
     pair: Option<String>,
-    /// Largest |pitch| and |roll| accepted, degrees; beyond it the solution is refused.
-    #[arg(long, default_value_t = 30.0)]
-    max_tilt_deg: f64,
     /// Print one JSON object instead of a table.
     #[arg(long)]
     json: bool,
@@ -63,44 +130,14 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> Result<()> {
-    let file = args.record.display().to_string();
-    let method = Method::from(args.method);
-    let skew = args.skew_deg.map_or(MAGIC_SKEW, |s| s * DEG);
-    let axis = SensorAxis::skewed(skew);
-    let site = Site {
-        latitude: args.latitude_deg * DEG,
-        height: args.height_m,
-    };
-    if !(args.max_tilt_deg > 0.0 && args.max_tilt_deg < 90.0) {
-        return Err(anyhow!(
-            "--max-tilt-deg {} is out of range (0, 90)",
-            args.max_tilt_deg
-        ));
-    }
-    let mut config = method
-        .config(
-            site,
-            Geometry {
-                gyro: axis,
-                accel: axis,
-            },
-        )
-        .map_err(|e| anyhow!("{e}"))?;
-    config.problem.max_tilt = args.max_tilt_deg * DEG;
-    if args.linear_drift {
-        if method.reference() != northfinder_core::Reference::Sine || method == Method::Indexed {
-            return Err(anyhow!(
-                "--linear-drift needs the sine or optimal method (sine and cosine references)"
-            ));
-        }
-        config.linear_drift = true;
-    }
+    let file = args.solver.file();
+    let (method, config) = args.solver.setup()?;
     if args.follow {
         if !(args.idle_s.is_finite() && args.idle_s >= 0.0) {
             return Err(anyhow!("--idle-s {} must be zero or positive", args.idle_s));
         }
         let idle = std::time::Duration::from_secs_f64(args.idle_s);
-        let done = crate::follow::follow(&args.record, config, idle, args.json)?;
+        let done = crate::follow::follow(&args.solver.record, config, idle, args.json)?;
         return if args.json {
             // One object a line, like the revolutions' before it.
             let json = serde_json::to_string(&to_json(
@@ -115,7 +152,7 @@ pub fn run(args: Args) -> Result<()> {
             emit(&table(&done.solution, method, done.rows, done.gyro, &file))
         };
     }
-    let record = Record::read_path(&args.record)?;
+    let record = Record::read_path(&args.solver.record)?;
     if !record.more.is_empty() {
         return solve_triad(&args, method, config, &record, &file);
     }
@@ -126,12 +163,7 @@ pub fn run(args: Args) -> Result<()> {
     }
     let total = record.samples.len();
     let gyro = record.gyro;
-    let lines = record.lines.clone();
-    // `method::run` names the samples of the record as read in both gyro modes (in increment
-    // mode it maps the converted samples' indices back), so the index is the record's.
-    let solution = method
-        .run(config, record.samples, gyro)
-        .map_err(|e| core_error(&file, |i| lines.get(i).copied().unwrap_or(i as u64 + 2), e))?;
+    let solution = solve_record(&record, method, config, &file)?;
     if args.json {
         let json = serde_json::to_string_pretty(&to_json(&solution, method, total, gyro, &args))?;
         emit(&format!("{json}\n"))
@@ -160,8 +192,8 @@ fn to_json(
         "method": method.name(),
         "mean_rate_deg_s": d.mean_rate / DEG,
         "earth_rate_ratio": s.earth_rate_ratio,
-        "latitude_deg": args.latitude_deg,
-        "height_m": args.height_m,
+        "latitude_deg": args.solver.latitude_deg,
+        "height_m": args.solver.height_m,
         "gyro_column": gyro.column(),
         "first_sample": d.first_sample,
         "start_time_s": d.start_time,
