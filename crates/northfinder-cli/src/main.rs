@@ -1,8 +1,10 @@
-//! `northfinder`: simulate a dynamic gyro north finder, solve its records, run its Monte Carlo.
+//! `northfinder`: simulate a dynamic gyro north finder, solve its records, run its Monte Carlo,
+//! plot them.
 
 mod budget;
 mod follow;
 mod montecarlo;
+mod plot;
 mod simulate;
 mod solve;
 
@@ -30,6 +32,7 @@ enum Command {
     Solve(solve::Args),
     Montecarlo(montecarlo::Args),
     Budget(budget::Args),
+    Plot(plot::Args),
 }
 
 /// Where a command's scenario comes from: its file and any overrides.
@@ -91,6 +94,7 @@ fn main() -> ExitCode {
         Command::Solve(args) => solve::run(args),
         Command::Montecarlo(args) => montecarlo::run(args),
         Command::Budget(args) => budget::run(args),
+        Command::Plot(args) => plot::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

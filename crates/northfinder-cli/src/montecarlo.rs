@@ -49,11 +49,20 @@ pub struct Args {
     /// (columns named with their units).
     #[arg(long, value_name = "FILE")]
     per_trial: Option<std::path::PathBuf>,
+    /// Also draw a histogram of the trials' azimuth errors (arcminutes, ′) with its normal fit
+    /// (mean and σ in the legend) into this image; its extension chooses the format: .svg or
+    /// .png.
+    #[arg(long, value_name = "FILE")]
+    histogram: Option<std::path::PathBuf>,
 }
 
 pub fn run(args: Args) -> Result<()> {
     if args.trials == 0 {
         return Err(anyhow!("--trials must be at least 1"));
+    }
+    if let Some(path) = &args.histogram {
+        // A wrong extension is said before the trials run.
+        northfinder_plot::Format::of_path(path)?;
     }
     let scenario = args.input.read()?;
     let method = Method::from(args.method);
@@ -62,6 +71,9 @@ pub fn run(args: Args) -> Result<()> {
     let predicted = northfinder_sim::budget::budget(&scenario, method).ok();
     if let Some(path) = &args.per_trial {
         write_trials(path, &outcome, &scenario)?;
+    }
+    if let Some(path) = &args.histogram {
+        histogram(&outcome, &args).write(path)?;
     }
     if args.json {
         let json = serde_json::to_string_pretty(&to_json(&outcome, &predicted, &args))?;
@@ -236,6 +248,25 @@ fn table(o: &Outcome, b: &Option<Budget>, args: &Args, scenario: &Scenario) -> S
         rayon::current_num_threads()
     );
     out
+}
+
+/// The `--histogram` image: the trials' azimuth errors in arcminutes, with their normal fit.
+fn histogram(o: &Outcome, args: &Args) -> northfinder_plot::Histogram {
+    let name = args.input.scenario.file_name().map_or_else(
+        || args.input.scenario.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    );
+    northfinder_plot::Histogram::new(
+        format!(
+            "Azimuth errors: {name}, {} method, {} trials, seed {}",
+            o.method.name(),
+            o.trials.len(),
+            o.seed
+        ),
+        "azimuth error, estimate − truth (′)",
+        o.trials.iter().map(|t| t.azimuth_error / ARCMIN),
+    )
+    .unit("′")
 }
 
 /// The `--per-trial` CSV: one row a trial, in trial order.

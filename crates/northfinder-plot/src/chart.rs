@@ -235,6 +235,7 @@ impl Render for Chart {
                 log_x: self.log_x,
                 x_range: self.x_range,
                 bottom_margin: 10,
+                y_label_area: None,
             },
         )
     }

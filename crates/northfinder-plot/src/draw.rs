@@ -22,8 +22,8 @@ const PALETTE: [RGBColor; 6] = [
 /// Histogram bar fill.
 const BAR: RGBColor = RGBColor(158, 202, 225);
 
-/// Pixels left of the plot for the y tick labels and the y axis label.
-pub(crate) const Y_LABEL_AREA: u32 = 95;
+/// Pixels left of the plot for the y axis label, besides the tick labels.
+const Y_DESC_WIDTH: f64 = 36.0;
 /// Pixels below the plot for the x tick labels and the x axis label.
 pub(crate) const X_LABEL_AREA: u32 = 55;
 /// Pixels around the chart.
@@ -45,6 +45,27 @@ pub(crate) struct Frame {
     pub x_range: Option<(f64, f64)>,
     /// Pixels below the plot when there are no x tick labels.
     pub bottom_margin: u32,
+    /// Pixels left of the plot for the y labels (the same for stacked panels, so that their
+    /// plots line up); `None`: as the chart's own tick labels need.
+    pub y_label_area: Option<u32>,
+}
+
+/// Pixels left of the plot that the y tick labels and the y axis label need: the widest of the
+/// tick labels at the ends and the middle of the range (13-pixel text, ~0.62 em a digit).
+pub(crate) fn y_label_area(chart: &Chart) -> u32 {
+    let yr = y_range(chart);
+    let f = tick_format(yr, chart.log_y);
+    let mid = if chart.log_y {
+        (yr.0 * yr.1).sqrt()
+    } else {
+        0.5 * (yr.0 + yr.1)
+    };
+    let chars = [yr.0, mid, yr.1]
+        .iter()
+        .map(|v| f(v).chars().count() + 1)
+        .max()
+        .unwrap_or(4);
+    (Y_DESC_WIDTH + chars as f64 * 0.62 * 13.0).clamp(60.0, 140.0) as u32
 }
 
 /// The x range a chart's data spans, padded, or the fixed one.
@@ -356,13 +377,14 @@ pub(crate) fn chart<DB: DrawingBackend>(
     let xr = x_range(chart, frame.log_x, frame.x_range);
     let mut yr = y_range(chart);
     let (w, h) = area.dim_in_pixel();
+    let y_area = frame.y_label_area.unwrap_or_else(|| y_label_area(chart));
     let below = if frame.x_ticks {
         X_LABEL_AREA
     } else {
         frame.bottom_margin
     };
     let plot_px = (
-        f64::from(w.saturating_sub(Y_LABEL_AREA + 2 * MARGIN)).max(50.0),
+        f64::from(w.saturating_sub(y_area + 2 * MARGIN)).max(50.0),
         (f64::from(h) - 1.6 * frame.caption_size - f64::from(below + 2 * MARGIN)).max(50.0),
     );
     let has_legend = chart.series.iter().any(|s| !s.label.is_empty())
@@ -378,12 +400,20 @@ pub(crate) fn chart<DB: DrawingBackend>(
     }
     let x = |r: (f64, f64)| r.0..r.1;
     match (frame.log_x, chart.log_y) {
-        (false, false) => draw_in(area, chart, frame, position, x(xr), x(yr), (xr, yr)),
+        (false, false) => draw_in(
+            area,
+            chart,
+            frame,
+            (position, y_area),
+            x(xr),
+            x(yr),
+            (xr, yr),
+        ),
         (true, false) => draw_in(
             area,
             chart,
             frame,
-            position,
+            (position, y_area),
             LogAxis::new(xr),
             x(yr),
             (xr, yr),
@@ -392,7 +422,7 @@ pub(crate) fn chart<DB: DrawingBackend>(
             area,
             chart,
             frame,
-            position,
+            (position, y_area),
             x(xr),
             LogAxis::new(yr),
             (xr, yr),
@@ -401,7 +431,7 @@ pub(crate) fn chart<DB: DrawingBackend>(
             area,
             chart,
             frame,
-            position,
+            (position, y_area),
             LogAxis::new(xr),
             LogAxis::new(yr),
             (xr, yr),
@@ -414,7 +444,7 @@ fn draw_in<DB, XS, YS>(
     area: &DrawingArea<DB, Shift>,
     chart: &Chart,
     frame: &Frame,
-    position: SeriesLabelPosition,
+    (position, y_area): (SeriesLabelPosition, u32),
     xs: XS,
     ys: YS,
     (xr, yr): ((f64, f64), (f64, f64)),
@@ -430,7 +460,7 @@ where
     builder
         .margin(MARGIN)
         .caption(&chart.title, (FONT_FAMILY, frame.caption_size).into_font())
-        .y_label_area_size(Y_LABEL_AREA);
+        .y_label_area_size(y_area);
     if frame.x_ticks {
         builder.x_label_area_size(X_LABEL_AREA);
     } else {

@@ -18,6 +18,7 @@ pub struct Histogram {
     values: Vec<f64>,
     bins: Option<usize>,
     normal_fit: bool,
+    unit: String,
 }
 
 impl Histogram {
@@ -40,6 +41,7 @@ impl Histogram {
             values: values.into_iter().collect(),
             bins: None,
             normal_fit: true,
+            unit: String::new(),
         }
     }
 
@@ -52,6 +54,13 @@ impl Histogram {
     /// Whether to overlay the normal fit (on by default; it needs two or more distinct values).
     pub fn normal_fit(mut self, on: bool) -> Self {
         self.normal_fit = on;
+        self
+    }
+
+    /// The unit written after the fit's mean and σ in the legend (`"′"`, `" µg"`); none by
+    /// default.
+    pub fn unit(mut self, unit: impl Into<String>) -> Self {
+        self.unit = unit.into();
         self
     }
 
@@ -165,7 +174,12 @@ impl Histogram {
                     (x, scale * (-0.5 * ((x - mean) / std).powi(2)).exp())
                 });
                 chart.push(Series::dashed(
-                    format!("normal fit: mean {}, σ {}", sig(mean), sig(std)),
+                    format!(
+                        "normal fit: mean {}{u}, σ {}{u}",
+                        sig(mean),
+                        sig(std),
+                        u = self.unit
+                    ),
                     curve,
                 ));
             }
@@ -233,6 +247,7 @@ impl Render for Histogram {
                 log_x: false,
                 x_range: None,
                 bottom_margin: 10,
+                y_label_area: None,
             },
         )
     }

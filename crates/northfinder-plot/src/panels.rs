@@ -138,6 +138,7 @@ impl Render for Panels {
         ))
         .map_err(crate::draw_error)?;
         let x_range = Some(self.shared_x());
+        let y_label_area = self.panels.iter().map(draw::y_label_area).max();
         let last = self.panels.len() - 1;
         for (i, panel) in self.panels.iter().enumerate() {
             let bottom = i == last;
@@ -160,6 +161,7 @@ impl Render for Panels {
                     log_x: self.log_x,
                     x_range,
                     bottom_margin: 2,
+                    y_label_area,
                 },
             )?;
         }
