@@ -203,3 +203,95 @@ fn ordinal(n: usize) -> String {
     };
     format!("{n}{suffix}")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use northfinder_core::model::Inputs;
+    use northfinder_core::sensor::MAGIC_SKEW;
+    use northfinder_core::{Attitude, Geometry, SensorAxis, Site};
+
+    /// On a noise-free record the drawn fit is the readings: the convention of the sinusoid
+    /// (phase α + δ, I on cos, Q on sin, D the mean) is the solver's, whatever the spin's
+    /// direction and the sensors' azimuth offsets.
+    #[test]
+    fn the_fit_reproduces_a_noise_free_record() {
+        let site = Site {
+            latitude: 30.0 * DEG,
+            height: 50.0,
+        };
+        let attitude = Attitude {
+            azimuth: 60.0 * DEG,
+            pitch: 1.5 * DEG,
+            roll: -2.0 * DEG,
+        };
+        let geometry = Geometry {
+            gyro: SensorAxis {
+                skew: MAGIC_SKEW,
+                azimuth_offset: 0.3,
+            },
+            accel: SensorAxis {
+                skew: MAGIC_SKEW,
+                azimuth_offset: -0.2,
+            },
+        };
+        let inputs = Inputs::at(&site, &attitude);
+        for (rate, method) in [(-6.0 * DEG, Method::Sine), (5.0 * DEG, Method::Paper)] {
+            let samples: Vec<Sample> = (0..14_400)
+                .map(|k| {
+                    let t = f64::from(k) / 100.0;
+                    let alpha = 200.0 * DEG + rate * t;
+                    Sample {
+                        time: t,
+                        encoder: alpha.rem_euclid(TAU),
+                        gyro: inputs.gyro(&geometry.gyro, alpha, rate),
+                        accel: inputs.accel(&geometry.accel, alpha),
+                    }
+                })
+                .collect();
+            let record = Record::with_output(samples, GyroOutput::Rate);
+            let config = method.config(site, geometry).unwrap();
+            let solution = solve_record(&record, method, config, "test").unwrap();
+            assert!((solution.attitude.azimuth / DEG - 60.0).abs() < 1e-3);
+            let d = &solution.demodulation;
+            let (mut gyro, mut accel) = (0f64, 0f64);
+            for s in &rate_samples(&record).unwrap() {
+                gyro = gyro.max((s.gyro - fit(&d.gyro, 0.3, s.encoder)).abs());
+                accel = accel.max((s.accel - fit(&d.accel, -0.2, s.encoder)).abs());
+            }
+            // Signal amplitudes ~10 °/h and ~0.2 m/s².
+            assert!(gyro < 1e-4 * DEG_PER_HOUR, "gyro residual {gyro} rad/s");
+            assert!(accel < 1e-3 * MICRO_G, "accel residual {accel} m/s²");
+            let panels = panels(
+                "dir/test.csv",
+                method,
+                &solution,
+                &record.samples,
+                (0.3, -0.2),
+                500,
+            );
+            let svg = panels.to_svg().unwrap();
+            for text in [
+                "test.csv",
+                "every 29th of 14400 samples shown",
+                "accel residual (µg)",
+            ] {
+                assert!(svg.contains(text), "{text:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn ordinals() {
+        let o: Vec<String> = [1, 2, 3, 4, 11, 12, 13, 21, 22, 101, 111]
+            .map(ordinal)
+            .into();
+        assert_eq!(
+            o,
+            [
+                "1st", "2nd", "3rd", "4th", "11th", "12th", "13th", "21st", "22nd", "101st",
+                "111th"
+            ]
+        );
+    }
+}
