@@ -1,4 +1,5 @@
-//! `northfinder`: simulate a dynamic gyro north finder, solve its records, run its Monte Carlo.
+//! `northfinder`: simulate a dynamic gyro north finder, solve its records, run its Monte Carlo,
+//! plot them.
 
 #[macro_use]
 mod report;
@@ -6,6 +7,7 @@ mod report;
 mod budget;
 mod follow;
 mod montecarlo;
+mod plot;
 mod simulate;
 mod solve;
 mod sweep;
@@ -37,6 +39,7 @@ enum Command {
     Budget(budget::Args),
     Sweep(sweep::Args),
     Table3(table3::Args),
+    Plot(plot::Args),
 }
 
 /// Where a command's scenario comes from: its file and any overrides.
@@ -100,6 +103,7 @@ fn main() -> ExitCode {
         Command::Budget(args) => budget::run(args),
         Command::Sweep(args) => sweep::run(args),
         Command::Table3(args) => table3::run(args),
+        Command::Plot(args) => plot::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
