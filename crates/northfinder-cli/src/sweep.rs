@@ -103,18 +103,96 @@ pub fn run(args: Args) -> Result<()> {
     }
 }
 
-// ---------------------------------------------------------------------------------------------
-// PLOTTING — NOT YET WIRED (placeholder for the `northfinder-plot` crate, another engineer's).
-// The lead wires it here. What it needs is `outcome.curves()`: per method, the swept values
-// (`outcome.key`, in the key's unit) → the Monte Carlo azimuth σ and the predicted σ (rad; the
-// source of each prediction in `Curve::sources`).
-// ---------------------------------------------------------------------------------------------
+/// The `--plot` image: the azimuth σ against the key, one solid line a method (the Monte Carlo)
+/// and one dashed line its prediction (the budget or the bound).
 fn plot(path: &Path, outcome: &SweepOutcome) -> Result<()> {
-    let _curves = outcome.curves();
-    Err(anyhow!(
-        "--plot `{}`: plotting not yet wired (the results above are complete)",
-        path.display()
-    ))
+    chart(outcome).write(path)?;
+    Ok(())
+}
+
+/// The sweep's chart: log axes where the values (or the σ) span a decade or more.
+pub fn chart(outcome: &SweepOutcome) -> northfinder_plot::Chart {
+    let curves = outcome.curves();
+    let spans_decade = |v: &mut dyn Iterator<Item = f64>| {
+        let (lo, hi) = v.fold((f64::INFINITY, 0.0f64), |(lo, hi), x| {
+            (lo.min(x), hi.max(x))
+        });
+        lo > 0.0 && hi >= 10.0 * lo
+    };
+    let log_x = spans_decade(&mut outcome.values.iter().copied());
+    let log_y = spans_decade(
+        &mut curves
+            .iter()
+            .flat_map(|c| c.sigma.iter().chain(&c.predicted))
+            .copied(),
+    );
+    let name = Path::new(&outcome.file).file_name().map_or_else(
+        || outcome.file.clone(),
+        |n| n.to_string_lossy().into_owned(),
+    );
+    let mut chart = northfinder_plot::Chart::new(
+        format!(
+            "Azimuth error σ against {}: {name}, {} trials a point",
+            outcome.key, outcome.trials
+        ),
+        key_label(&outcome.key),
+        "azimuth error σ (′)",
+    )
+    .log_x(log_x)
+    .log_y(log_y);
+    for c in &curves {
+        let points = |v: &[f64]| {
+            c.values
+                .iter()
+                .zip(v)
+                .map(|(x, y)| (*x, y / ARCMIN))
+                .collect::<Vec<_>>()
+        };
+        chart.push(northfinder_plot::Series::line(
+            format!("{} (Monte Carlo)", c.method.name()),
+            points(&c.sigma),
+        ));
+        let source = if c.sources.iter().all(|s| s.name() == "budget") {
+            "budget"
+        } else if c.sources.iter().all(|s| s.name() == "crlb") {
+            "Cramér–Rao bound"
+        } else {
+            "budget or bound"
+        };
+        chart.push(northfinder_plot::Series::dashed(
+            format!("{} ({source})", c.method.name()),
+            points(&c.predicted),
+        ));
+    }
+    chart
+}
+
+/// An axis label for a scenario key, its unit read off the key's suffix
+/// (`sampling.duration_s` → "sampling.duration_s (s)").
+pub fn key_label(key: &str) -> String {
+    const UNITS: [(&str, &str); 16] = [
+        ("_deg_h_rt_h", "°/h/√h"),
+        ("_deg_rt_h", "°/√h"),
+        ("_ug_rt_hz", "µg/√Hz"),
+        ("_deg_s", "°/s"),
+        ("_deg_h", "°/h"),
+        ("_arcsec", "″"),
+        ("_deg", "°"),
+        ("_ppm", "ppm"),
+        ("_ug", "µg"),
+        ("_hz", "Hz"),
+        ("_mm", "mm"),
+        ("_s", "s"),
+        ("_m", "m"),
+        ("_bits", "bits"),
+        ("bits", "bits"),
+        ("positions", "positions"),
+    ];
+    let unit = UNITS
+        .iter()
+        .find(|(suffix, _)| key.ends_with(suffix))
+        .map_or("relative", |(_, u)| u);
+    format!("{key} ({unit})")
 }
 
 fn spread_json(s: &Spread) -> serde_json::Value {
