@@ -563,7 +563,10 @@ impl Run {
         };
         let (lo, hi) = edges((before.angle, cur.angle, after.angle));
         let (t_lo, t_hi) = edges((before.time, cur.time, after.time));
+        // The arc's rate |dα/dt| and its inverse, two independent divisions (the inverse turns
+        // each piece's angle into its time).
         let rate = (hi - lo).abs() / (t_hi - t_lo);
+        let per_rate = (t_hi - t_lo) / (hi - lo).abs();
         if prev.is_none() {
             self.origin = lo;
             self.origin_time = t_lo;
@@ -657,7 +660,8 @@ impl Run {
                 second_difference,
             });
             p.weight += end - a;
-            p.rate_spread += (rate - self.first_rate) * (rate - self.first_rate) * (end - a) / rate;
+            p.rate_spread +=
+                (rate - self.first_rate) * (rate - self.first_rate) * (end - a) * per_rate;
             p.samples += usize::from(first);
             first = false;
             if !closes {

@@ -42,10 +42,11 @@ impl Stencil {
     /// The stencil of the parabola through `angles`, for the derivatives at `x`.
     pub fn new(angles: [f64; 3], x: f64) -> Self {
         let [a0, a1, a2] = angles;
-        let (h01, h12, h02) = (a1 - a0, a2 - a1, a2 - a0);
-        let d01 = [-1.0 / h01, 1.0 / h01, 0.0];
-        let d12 = [0.0, -1.0 / h12, 1.0 / h12];
-        let d012: [f64; 3] = core::array::from_fn(|j| (d12[j] - d01[j]) / h02);
+        // Three divisions, the rest multiplications.
+        let (i01, i12, i02) = (1.0 / (a1 - a0), 1.0 / (a2 - a1), 1.0 / (a2 - a0));
+        let d01 = [-i01, i01, 0.0];
+        let d12 = [0.0, -i12, i12];
+        let d012: [f64; 3] = core::array::from_fn(|j| (d12[j] - d01[j]) * i02);
         let c = 2.0 * x - a0 - a1;
         Self {
             slope: core::array::from_fn(|j| d01[j] + d012[j] * c),
