@@ -131,10 +131,7 @@ pub fn chart(outcome: &SweepOutcome) -> northfinder_plot::Chart {
         |n| n.to_string_lossy().into_owned(),
     );
     let mut chart = northfinder_plot::Chart::new(
-        format!(
-            "Azimuth error σ against {}: {name}, {} trials a point",
-            outcome.key, outcome.trials
-        ),
+        format!("Azimuth σ: {name}, {} trials a point", outcome.trials),
         key_label(&outcome.key),
         "azimuth error σ (′)",
     )
