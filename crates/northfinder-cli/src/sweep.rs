@@ -219,6 +219,21 @@ fn point_json(p: &Point) -> serde_json::Value {
     })
 }
 
+/// A swept value for the table: six significant digits, trailing zeros dropped (the CSV and the
+/// JSON keep every digit).
+fn significant(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return x.to_string();
+    }
+    let decimals = (5 - x.abs().log10().floor() as i32).clamp(0, 12) as usize;
+    let text = format!("{x:.decimals$}");
+    if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.').to_owned()
+    } else {
+        text
+    }
+}
+
 fn to_json(o: &SweepOutcome) -> serde_json::Value {
     json!({
         "scenario": o.file,
@@ -287,7 +302,7 @@ fn table(o: &SweepOutcome) -> String {
         outln!(
             out,
             "  {:>12} {:<14} {:>9.4} {:>9.4} {:>+9.4} {:>9.4} {:>10.4} {:<7} {:>9.4} {:>9.4} {:>9.4}",
-            p.value,
+            significant(p.value),
             p.method.name(),
             az.std,
             az.rms,

@@ -1,7 +1,8 @@
 //! `cargo bench`: the solver on one record, the streaming core per sample, the Monte Carlo.
 //!
 //! Figures are per iteration; divan prints the median and spread. Monte Carlo trials per second
-//! = 1 / (time per trial); the `montecarlo` bench runs 200 trials on all cores per iteration.
+//! = 1 / (time per trial); the `montecarlo` benches run their trials on all cores per iteration.
+//! The Monte Carlo floor is trials × samples × 2 draws × `gaussian_draw` ÷ cores.
 
 use divan::{black_box, Bencher};
 use northfinder_core::finder::Config;
@@ -60,6 +61,32 @@ fn streaming_push(bencher: Bencher, method: Method) {
         });
 }
 
+/// One fused Monte Carlo trial of the paper scenario ([`northfinder_sim::fused`]): 7200 samples,
+/// two Gaussian draws each, dotted with the traced weights, then solved. Per sample, against
+/// twice `gaussian_draw`: how close a trial comes to the random-number floor.
+#[divan::bench(args = Method::DYNAMIC)]
+fn fused_trial(bencher: Bencher, method: Method) {
+    use northfinder_sim::fused::{Plan, Scratch};
+    let sim = Simulator::new(&paper());
+    let plan = Plan::new(&sim, method).unwrap();
+    let mut scratch = Scratch::default();
+    let mut index = 0;
+    bencher
+        .counter(divan::counter::ItemsCount::new(sim.len()))
+        .bench_local(|| {
+            index += 1;
+            let mut rng = northfinder_sim::simulate::rng(1, index);
+            plan.trial(&mut rng, &mut scratch).unwrap()
+        });
+}
+
+/// Tracing the paper scenario's noise-free record into a fused plan (once per Monte Carlo).
+#[divan::bench(args = Method::DYNAMIC)]
+fn fused_plan(bencher: Bencher, method: Method) {
+    let sim = Simulator::new(&paper());
+    bencher.bench(|| northfinder_sim::fused::Plan::new(&sim, black_box(method)).unwrap());
+}
+
 /// Generating one paper-scenario record (7200 samples, two Gaussian draws each).
 #[divan::bench]
 fn simulate_record(bencher: Bencher) {
@@ -69,13 +96,13 @@ fn simulate_record(bencher: Bencher) {
         .bench(|| sim.record(black_box(3)));
 }
 
-/// 200 Monte Carlo trials of the paper scenario on all cores.
-#[divan::bench(args = Method::DYNAMIC, sample_count = 20)]
-fn montecarlo_200_trials(bencher: Bencher, method: Method) {
+/// 2000 Monte Carlo trials of the paper scenario on all cores (fused).
+#[divan::bench(args = Method::DYNAMIC, sample_count = 10)]
+fn montecarlo_2000_trials(bencher: Bencher, method: Method) {
     let sc = paper();
     bencher
-        .counter(divan::counter::ItemsCount::new(200usize))
-        .bench(|| montecarlo::run(&sc, method, 200, black_box(1)).unwrap());
+        .counter(divan::counter::ItemsCount::new(2000usize))
+        .bench(|| montecarlo::run(&sc, method, 2000, black_box(1)).unwrap());
 }
 
 /// The Gaussian generator alone: one standard normal from Xoshiro256++ (rand_distr's ziggurat),
