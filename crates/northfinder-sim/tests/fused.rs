@@ -92,8 +92,9 @@ fn reversed_spin_south_offset_sensors() {
     );
 }
 
-/// A spin-up the steadiness gate cuts off (the run restarts), a wrapped encoder, deterministic
-/// rate ripple and installation errors: still white-only, still equal.
+/// A spin-up the steadiness gate cuts off (the run restarts), a wrapped, eccentric encoder,
+/// deterministic rate ripple, installation errors, the RLG's scale factor and lock-in, a proof
+/// mass off the axis: still white-only, still equal.
 #[test]
 fn spin_up_wrapped_encoder_ripple() {
     check(
@@ -103,6 +104,10 @@ fn spin_up_wrapped_encoder_ripple() {
             "encoder.wrapped=true",
             "platform.ripple_1x=1e-4",
             "gyro.skew_error_arcsec=5.0",
+            "gyro.scale_factor_ppm=5.0",
+            "gyro.lock_in_deg_s=0.07",
+            "encoder.eccentricity_arcsec=1.0",
+            "accelerometer.radius_mm=30.0",
         ]),
         "spin-up",
     );
