@@ -241,7 +241,7 @@ impl NorthFinder {
         let step = self.checks.check(&s, index)?;
         let angle = match (self.last, step) {
             (Some(last), Some(d)) => {
-                s.encoder + TAU * libm::round((last.angle + d - s.encoder) / TAU)
+                s.encoder + TAU * crate::angle::floor((last.angle + d - s.encoder) / TAU + 0.5)
             }
             _ => s.encoder,
         };

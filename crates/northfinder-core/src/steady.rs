@@ -164,7 +164,7 @@ impl Gate {
             return Verdict::Steady;
         }
         let origin = *self.origin.get_or_insert(time);
-        let index = libm::floor((time - origin) / self.config.window) as u64;
+        let index = crate::angle::floor((time - origin) / self.config.window) as u64;
         let mut verdict = Verdict::Settling;
         if index > self.index {
             verdict = self.close(time);

@@ -11,7 +11,7 @@ fn main() {
     let truth = *sim.truth();
     let config = method.config(truth.site, truth.geometry).unwrap();
     let t = std::time::Instant::now();
-    let n = 2000;
+    let n: usize = std::env::args().nth(2).map_or(2000, |s| s.parse().unwrap());
     let mut acc = 0.0;
     for _ in 0..n {
         let mut finder = NorthFinder::new(config);
