@@ -40,3 +40,36 @@ pub fn wrap_pi(a: f64) -> f64 {
         w
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::floor;
+
+    /// Against libm's floor, at integers, just either side of them, both signs, and beyond 2⁵².
+    #[test]
+    fn floor_matches_libm() {
+        let mut xs = [
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.0,
+            -1.0,
+            3.999_999_999,
+            -3.000_000_001,
+            1e15 + 0.5,
+        ];
+        xs[8] = -xs[8];
+        for x in xs.into_iter().chain([4.6e15, -4.6e15, 1e300, -1e300]) {
+            for y in [
+                x,
+                libm::nextafter(x, f64::INFINITY),
+                libm::nextafter(x, -f64::INFINITY),
+            ] {
+                assert_eq!(floor(y), libm::floor(y), "{y:e}");
+            }
+        }
+        assert!(floor(f64::NAN).is_nan());
+        assert_eq!(floor(f64::INFINITY), f64::INFINITY);
+    }
+}
