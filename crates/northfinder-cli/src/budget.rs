@@ -24,17 +24,7 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<()> {
     let scenario = args.input.read()?;
-    // Every method the scenario's platform allows: the lock-ins for a spinning platform, the
-    // static method for an indexing one (the band-pass only where its ring-down leaves time).
-    let methods: Vec<Method> = if scenario.platform.index.is_some() {
-        vec![Method::Indexed]
-    } else {
-        Method::ALL
-            .into_iter()
-            .filter(|m| *m != Method::Indexed)
-            .collect()
-    };
-    let budgets: Vec<Budget> = methods
+    let budgets: Vec<Budget> = methods_for(&scenario)
         .into_iter()
         .filter_map(|m| budget(&scenario, m).ok())
         .collect();
@@ -59,6 +49,19 @@ pub fn run(args: Args) -> Result<()> {
     }
 }
 
+/// Every method the scenario's platform allows: the lock-ins for a spinning platform, the
+/// static method for an indexing one (the band-pass only where its ring-down leaves time).
+pub fn methods_for(scenario: &northfinder_sim::Scenario) -> Vec<Method> {
+    if scenario.platform.index.is_some() {
+        vec![Method::Indexed]
+    } else {
+        Method::ALL
+            .into_iter()
+            .filter(|m| *m != Method::Indexed)
+            .collect()
+    }
+}
+
 fn to_json(b: &Budget) -> serde_json::Value {
     let terms: Vec<_> = b
         .terms
@@ -79,7 +82,22 @@ fn to_json(b: &Budget) -> serde_json::Value {
     })
 }
 
-fn table(budgets: &[Budget], args: &Args) -> String {
+/// One row of the budget table: a term (or a total) and its azimuth contribution for each
+/// method, in arcmin (`None`: the method has no such term, i.e. zero).
+pub struct Row {
+    /// The term's name, or "total σ", "total bias", "total RMS".
+    pub label: &'static str,
+    /// "σ", "bias", or "" for a total.
+    pub kind: &'static str,
+    /// Each budget's value, arcmin, in the budgets' order.
+    pub values: Vec<Option<f64>>,
+    /// Whether this is one of the totals.
+    pub total: bool,
+}
+
+/// The budgets of a scenario's methods as table rows: every term any method has (in the order
+/// they first appear), then the totals. Shared by this command's table and the `report` page.
+pub fn rows(budgets: &[Budget]) -> Vec<Row> {
     let mut names: Vec<(&'static str, bool)> = Vec::new();
     for b in budgets {
         for t in &b.terms {
@@ -88,6 +106,43 @@ fn table(budgets: &[Budget], args: &Args) -> String {
             }
         }
     }
+    let mut rows: Vec<Row> = names
+        .iter()
+        .map(|&(name, bias)| Row {
+            label: name,
+            kind: if bias { "bias" } else { "σ" },
+            values: budgets
+                .iter()
+                .map(|b| {
+                    b.terms
+                        .iter()
+                        .find(|t| t.name == name)
+                        .map(|t| t.azimuth / ARCMIN)
+                })
+                .collect(),
+            total: false,
+        })
+        .collect();
+    for (label, f) in [
+        ("total σ", Budget::sigma as fn(&Budget) -> f64),
+        ("total bias", Budget::bias),
+        ("total RMS", Budget::rms),
+    ] {
+        rows.push(Row {
+            label,
+            kind: "",
+            values: budgets.iter().map(|b| Some(f(b) / ARCMIN)).collect(),
+            total: true,
+        });
+    }
+    rows
+}
+
+/// What the budget leaves out (the table's last line).
+pub const NOT_PREDICTED: &str =
+    "base sway and vibration, encoder noise, jitter, spin-up (see montecarlo)";
+
+fn table(budgets: &[Budget], args: &Args) -> String {
     let mut out = format!(
         "northfinder budget: {} (azimuth, arcmin; σ terms add in quadrature, biases add)\n",
         args.input.scenario.display()
@@ -97,27 +152,16 @@ fn table(budgets: &[Budget], args: &Args) -> String {
         out += &format!(" {:>14}", b.method.name());
     }
     out += "\n";
-    for (name, bias) in &names {
-        out += &format!("  {:<48} {:>5}", name, if *bias { "bias" } else { "σ" });
-        for b in budgets {
-            match b.terms.iter().find(|t| t.name == *name) {
-                Some(t) => out += &format!(" {:>14.4}", t.azimuth / ARCMIN),
+    for row in rows(budgets) {
+        out += &format!("  {:<48} {:>5}", row.label, row.kind);
+        for v in &row.values {
+            match v {
+                Some(v) => out += &format!(" {:>14.4}", v),
                 None => out += &format!(" {:>14}", "0"),
             }
         }
         out += "\n";
     }
-    for (label, f) in [
-        ("total σ", Budget::sigma as fn(&Budget) -> f64),
-        ("total bias", Budget::bias),
-        ("total RMS", Budget::rms),
-    ] {
-        out += &format!("  {:<48} {:>5}", label, "");
-        for b in budgets {
-            out += &format!(" {:>14.4}", f(b) / ARCMIN);
-        }
-        out += "\n";
-    }
-    out += "  not predicted: base sway and vibration, encoder noise, jitter, spin-up (see montecarlo)\n";
+    out += &format!("  not predicted: {NOT_PREDICTED}\n");
     out
 }

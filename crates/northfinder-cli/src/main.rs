@@ -6,6 +6,7 @@ mod report;
 
 mod budget;
 mod follow;
+mod html;
 mod montecarlo;
 mod plot;
 mod simulate;
@@ -40,6 +41,7 @@ enum Command {
     Sweep(sweep::Args),
     Table3(table3::Args),
     Plot(plot::Args),
+    Report(html::Args),
 }
 
 /// Where a command's scenario comes from: its file and any overrides.
@@ -104,6 +106,7 @@ fn main() -> ExitCode {
         Command::Sweep(args) => sweep::run(args),
         Command::Table3(args) => table3::run(args),
         Command::Plot(args) => plot::run(args),
+        Command::Report(args) => html::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

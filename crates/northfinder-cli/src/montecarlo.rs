@@ -65,7 +65,7 @@ pub fn run(args: Args) -> Result<()> {
         write_trials(path, &outcome, &scenario)?;
     }
     if let Some(path) = &args.histogram {
-        histogram(&outcome, &args).write(path)?;
+        histogram(&outcome, &args.input.scenario).write(path)?;
     }
     if args.json {
         let json = serde_json::to_string_pretty(&to_json(&outcome, &predicted, &args))?;
@@ -100,7 +100,7 @@ fn to_json(o: &Outcome, b: &Option<Budget>, args: &Args) -> serde_json::Value {
 
 /// The azimuth σ white gyro noise alone predicts for the method: the bound, times π/(2√2) for
 /// the square wave.
-fn expected_sigma(method: Method, crlb: f64) -> f64 {
+pub fn expected_sigma(method: Method, crlb: f64) -> f64 {
     match method {
         Method::Paper => crlb * SQUARE_WAVE_PENALTY,
         _ => crlb,
@@ -228,9 +228,9 @@ fn table(o: &Outcome, b: &Option<Budget>, args: &Args, scenario: &Scenario) -> S
 }
 
 /// The `--histogram` image: the trials' azimuth errors in arcminutes, with their normal fit.
-fn histogram(o: &Outcome, args: &Args) -> northfinder_plot::Histogram {
-    let name = args.input.scenario.file_name().map_or_else(
-        || args.input.scenario.display().to_string(),
+pub fn histogram(o: &Outcome, scenario: &std::path::Path) -> northfinder_plot::Histogram {
+    let name = scenario.file_name().map_or_else(
+        || scenario.display().to_string(),
         |n| n.to_string_lossy().into_owned(),
     );
     northfinder_plot::Histogram::new(
