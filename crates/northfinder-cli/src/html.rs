@@ -629,8 +629,9 @@ impl Page<'_> {
             out,
             "<p class=\"how\">How to read this: every key of the scenario, after the overrides, \
              in the units of the parts' data sheets; grey rows are at their defaults (the error \
-             is off). The last column is the key to give to <code>--set</code> or \
-             <code>sweep --param</code>.</p>"
+             is off). The last column is the key as <code>--set</code> and \
+             <code>sweep --param</code> spell it (a <code>[[base.motion]]</code> term numbered by \
+             its place in the file).</p>"
         );
         outln!(out, "<div class=\"parts\">");
         for (part, params) in parameters(self.scenario) {
