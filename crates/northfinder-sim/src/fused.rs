@@ -5,7 +5,7 @@
 //! ([`Simulator::white_only`]), every trial shares one clock, one encoder record and one
 //! noise-free record; trial sample k reads `x_k = s_k + σ·w_k`. The lock-in sums are linear in
 //! the readings ([`northfinder_core::trace`]), so one traced run of the finder over the
-//! noise-free record gives, for every revolution r and every value sum f (mean, cos, sin, trend)
+//! noise-free record gives, for every revolution r and every value sum f (mean, cos, sin)
 //! of each channel, the weights `W_{r,f,k}` with
 //!
 //! ```text
@@ -13,10 +13,11 @@
 //! ```
 //!
 //! and the squared second differences of the white-noise estimate are summed directly. A trial
-//! is then 2n Gaussian draws, 6 multiply-adds per sample (8 with a linear drift) and one solve
+//! is then 2n Gaussian draws, one pass of 6 multiply-adds per sample and one solve
 //! ([`Closed::solve_with`]): the same answer as simulating its record and feeding it through the
 //! finder, to round-off (tested), and the noise drawn in the unfused order from the trial's own
-//! stream, so any thread count gives the same bits.
+//! stream, so any thread count gives the same bits. (A linear-drift fit would need the trend's
+//! sums as well; no Monte Carlo method asks for one, and a plan refuses it.)
 
 use northfinder_core::finder::Closed;
 use northfinder_core::lockin::{Local, Lockin, LockinSums};
@@ -32,8 +33,10 @@ use crate::simulate::{rng, Simulator};
 /// A (gyro, accelerometer) pair: the two channels side by side, as the draws come.
 type Pair = [f64; 2];
 
-/// One revolution's weights of both channels' value sums, over samples `start..`: the mean, cos
-/// and sin sums, and the trend's Σ τ·∫s dα only where a linear drift is fitted, as
+/// The value sums a plan weighs: mean, cos, sin.
+const FIELDS: usize = 3;
+
+/// One revolution's weights of both channels' value sums over samples `start..`, as
 ///
 /// `sum_f = Σ_k W_f,k·(x_k − x_o) = A_f + σ·(Σ_k W_f,k·w_k − w_o·Σ_k W_f,k)`
 ///
@@ -44,11 +47,18 @@ struct Turn {
     sums: Revolution,
     /// The first sample whose reading it weighs.
     start: usize,
-    /// Per field: each sample's (gyro, accelerometer) weights.
-    weights: Vec<Vec<Pair>>,
+    weights: Layout,
     /// Per field: the noise-free part A_f and the weights' total Σ_k W_f,k.
-    clean: Vec<Pair>,
-    total: Vec<Pair>,
+    clean: [Pair; FIELDS],
+    total: [Pair; FIELDS],
+}
+
+/// Each sample's weights, field by field: one number for both channels when their lock-ins are
+/// the same (the usual mounting: half the memory a trial reads), else a pair.
+#[derive(Clone, Debug)]
+enum Layout {
+    Shared(Vec<[f64; FIELDS]>),
+    Own(Vec<[Pair; FIELDS]>),
 }
 
 impl Turn {
@@ -58,25 +68,29 @@ impl Turn {
         unit: &[(LockinSums, LockinSums)],
         plan: &Clean,
     ) -> Self {
-        let fields: &[fn(&LockinSums) -> f64] = if plan.trend {
-            &[|s| s.mean, |s| s.cos, |s| s.sin, |s| s.trend[0]]
-        } else {
-            &[|s| s.mean, |s| s.cos, |s| s.sin]
-        };
-        let weights: Vec<Vec<Pair>> = fields
+        let fields = |s: &LockinSums| [s.mean, s.cos, s.sin];
+        let pairs: Vec<[Pair; FIELDS]> = unit
             .iter()
-            .map(|f| unit.iter().map(|(g, a)| [f(g), f(a)]).collect())
+            .map(|(g, a)| {
+                let (g, a) = (fields(g), fields(a));
+                core::array::from_fn(|f| [g[f], a[f]])
+            })
             .collect();
         let readings = &plan.readings[start..];
         let o = plan.readings[plan.first];
-        let clean = weights
-            .iter()
-            .map(|w| sum_pairs(w.iter().zip(readings).map(|(w, x)| mul(*w, sub(*x, o)))))
-            .collect();
-        let total = weights
-            .iter()
-            .map(|w| sum_pairs(w.iter().copied()))
-            .collect();
+        let mut clean = [[0.0; 2]; FIELDS];
+        let mut total = [[0.0; 2]; FIELDS];
+        for (w, x) in pairs.iter().zip(readings) {
+            for f in 0..FIELDS {
+                clean[f] = add(clean[f], mul(w[f], sub(*x, o)));
+                total[f] = add(total[f], w[f]);
+            }
+        }
+        let weights = if pairs.iter().all(|w| w.iter().all(|p| p[0] == p[1])) {
+            Layout::Shared(pairs.iter().map(|w| w.map(|p| p[0])).collect())
+        } else {
+            Layout::Own(pairs)
+        };
         Self {
             sums,
             start,
@@ -88,22 +102,48 @@ impl Turn {
 
     /// This revolution's sums for a trial's white draws (the first sample's `w_o`).
     fn sums(&self, white: &[Pair], w_o: Pair, sigma: Pair) -> Revolution {
+        let white = &white[self.start..];
+        let dot = match &self.weights {
+            Layout::Shared(w) => dot(w, white, |w, f| [w[f]; 2]),
+            Layout::Own(w) => dot(w, white, |w, f| w[f]),
+        };
         let mut r = self.sums;
-        let mut value = [[0.0; 2]; 4];
-        for (i, w) in self.weights.iter().enumerate() {
-            let dot = dot(w, &white[self.start..]);
-            value[i] = add(self.clean[i], mul(sigma, sub(dot, mul(w_o, self.total[i]))));
-        }
+        let value: [Pair; FIELDS] = core::array::from_fn(|f| {
+            add(
+                self.clean[f],
+                mul(sigma, sub(dot[f], mul(w_o, self.total[f]))),
+            )
+        });
         for (c, sums) in [&mut r.gyro, &mut r.accel].into_iter().enumerate() {
-            sums.mean = value[0][c];
-            sums.cos = value[1][c];
-            sums.sin = value[2][c];
-            if self.weights.len() > 3 {
-                sums.trend[0] = value[3][c];
-            }
+            [sums.mean, sums.cos, sums.sin] = value.map(|v| v[c]);
         }
         r
     }
+}
+
+/// `Σ_k W_f,k ⊙ x_k` for every field in one pass over the draws, in two interleaved partial
+/// sums (`weight(w, f)` the pair of weights of field f).
+#[inline(always)]
+fn dot<W>(w: &[W], x: &[Pair], weight: impl Fn(&W, usize) -> Pair) -> [Pair; FIELDS] {
+    let n = w.len().min(x.len());
+    let (w, x) = (&w[..n], &x[..n]);
+    let mut acc = [[[0.0; 2]; FIELDS]; 2];
+    let (wc, xc) = (w.chunks_exact(2), x.chunks_exact(2));
+    let tail = wc.remainder().iter().zip(xc.remainder());
+    for (ws, xs) in wc.zip(xc) {
+        for l in 0..2 {
+            for f in 0..FIELDS {
+                acc[l][f] = add(acc[l][f], mul(weight(&ws[l], f), xs[l]));
+            }
+        }
+    }
+    let mut out: [Pair; FIELDS] = core::array::from_fn(|f| add(acc[0][f], acc[1][f]));
+    for (w, x) in tail {
+        for (f, o) in out.iter_mut().enumerate() {
+            *o = add(*o, mul(weight(w, f), *x));
+        }
+    }
+    out
 }
 
 fn add(a: Pair, b: Pair) -> Pair {
@@ -118,30 +158,6 @@ fn mul(a: Pair, b: Pair) -> Pair {
     [a[0] * b[0], a[1] * b[1]]
 }
 
-fn sum_pairs(pairs: impl Iterator<Item = Pair>) -> Pair {
-    pairs.fold([0.0; 2], add)
-}
-
-/// `Σ_k w_k ⊙ x_k` of pairs, in four interleaved partial sums (so that the compiler keeps them
-/// in vector registers).
-fn dot(w: &[Pair], x: &[Pair]) -> Pair {
-    let n = w.len().min(x.len());
-    let (w, x) = (&w[..n], &x[..n]);
-    let mut acc = [[0.0; 2]; 4];
-    let (wc, xc) = (w.chunks_exact(4), x.chunks_exact(4));
-    let tail = wc.remainder().iter().zip(xc.remainder());
-    for (ws, xs) in wc.zip(xc) {
-        for l in 0..4 {
-            acc[l] = add(acc[l], mul(ws[l], xs[l]));
-        }
-    }
-    let mut out = add(add(acc[0], acc[2]), add(acc[1], acc[3]));
-    for (w, x) in tail {
-        out = add(out, mul(*w, *x));
-    }
-    out
-}
-
 /// A revolution as traced: the geometry's sums, the first sample weighed, and each sample's unit
 /// responses (gyro, accelerometer).
 type Traced = (Revolution, usize, Vec<(LockinSums, LockinSums)>);
@@ -150,7 +166,6 @@ type Traced = (Revolution, usize, Vec<(LockinSums, LockinSums)>);
 struct Clean {
     readings: Vec<Pair>,
     first: usize,
-    trend: bool,
 }
 
 /// The plan of a fused Monte Carlo: one scenario, one method.
@@ -203,8 +218,8 @@ impl Trace for Recorder {
             if unit.len() <= i {
                 unit.resize(i + 1, Default::default());
             }
-            g.accumulate_moments(&mut unit[i].0, &p.gyro, &local, Some(p.tau));
-            a.accumulate_moments(&mut unit[i].1, &p.accel, &local, Some(p.tau));
+            g.accumulate_moments(&mut unit[i].0, &p.gyro, &local, None);
+            a.accumulate_moments(&mut unit[i].1, &p.accel, &local, None);
         }
         if p.second_difference {
             self.second.push((p.revolution, p.sample));
@@ -234,6 +249,10 @@ impl Plan {
         }
         let truth = sim.truth();
         let config = method.config(truth.site, truth.geometry).ok()?;
+        if config.linear_drift {
+            // The trend's sums would be needed too; no Monte Carlo method fits a drift.
+            return None;
+        }
         let clean = sim.noise_free();
         let mut recorder = Recorder {
             lockins: config.lockins(),
@@ -252,7 +271,6 @@ impl Plan {
         let clean = Clean {
             readings,
             first: recorder.first?,
-            trend: config.linear_drift,
         };
         let whole = closed_revolutions(&recorder);
         let turns = recorder
