@@ -131,9 +131,9 @@ fn dot<W>(w: &[W], x: &[Pair], weight: impl Fn(&W, usize) -> Pair) -> [Pair; FIE
     let (wc, xc) = (w.chunks_exact(2), x.chunks_exact(2));
     let tail = wc.remainder().iter().zip(xc.remainder());
     for (ws, xs) in wc.zip(xc) {
-        for l in 0..2 {
-            for f in 0..FIELDS {
-                acc[l][f] = add(acc[l][f], mul(weight(&ws[l], f), xs[l]));
+        for (acc, (w, x)) in acc.iter_mut().zip(ws.iter().zip(xs)) {
+            for (f, a) in acc.iter_mut().enumerate() {
+                *a = add(*a, mul(weight(w, f), *x));
             }
         }
     }
