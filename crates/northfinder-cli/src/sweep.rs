@@ -110,7 +110,8 @@ fn plot(path: &Path, outcome: &SweepOutcome) -> Result<()> {
     Ok(())
 }
 
-/// The sweep's chart: log axes where the values (or the σ) span a decade or more.
+/// The sweep's chart: log axes where the values (or the σ) span a decade or more; each method's
+/// Monte Carlo σ solid, its prediction dashed, and the Cramér–Rao bound as points.
 pub fn chart(outcome: &SweepOutcome) -> northfinder_plot::Chart {
     let curves = outcome.curves();
     let spans_decade = |v: &mut dyn Iterator<Item = f64>| {
@@ -160,6 +161,24 @@ pub fn chart(outcome: &SweepOutcome) -> northfinder_plot::Chart {
             format!("{} ({source})", c.method.name()),
             points(&c.predicted),
         ));
+    }
+    // The Cramér–Rao bound of the white gyro noise, the floor no method beats (the same for
+    // every dynamic method: the first method's points carry it).
+    if let Some(first) = outcome.methods.first() {
+        let bound: Vec<(f64, f64)> = outcome
+            .series(*first)
+            .filter(|p| p.crlb > 0.0)
+            .map(|p| (p.value, p.crlb / ARCMIN))
+            .collect();
+        let all_bound = curves
+            .iter()
+            .all(|c| c.sources.iter().all(|s| s.name() == "crlb"));
+        if !bound.is_empty() && !all_bound {
+            chart.push(northfinder_plot::Series::points(
+                "Cramér–Rao bound (white gyro noise)",
+                bound,
+            ));
+        }
     }
     chart
 }
