@@ -880,6 +880,11 @@ impl Page<'_> {
                     *out += &num(p.azimuth.std / ARCMIN, 4);
                     *out += &num(p.predicted.sigma / ARCMIN, 4);
                     *out += &format!("<td class=\"n\">{:+.4}</td>", p.azimuth.mean / ARCMIN + 0.0);
+                } else if let Some(r) = o.refusal(i, m) {
+                    *out += &format!(
+                        "<td colspan=\"3\" class=\"refused\">refused: {}</td>",
+                        esc(&r.reason)
+                    );
                 }
             }
             *out += "</tr>\n";

@@ -283,6 +283,11 @@ fn to_json(o: &SweepOutcome) -> serde_json::Value {
         "trials": o.trials,
         "seed": o.seed,
         "points": o.points.iter().map(point_json).collect::<Vec<_>>(),
+        "refused": o
+            .refused
+            .iter()
+            .map(|r| json!({"value": r.value, "method": r.method.name(), "reason": r.reason}))
+            .collect::<Vec<_>>(),
         "wall_s": o.wall_s,
         "threads": rayon::current_num_threads(),
     })
@@ -336,25 +341,47 @@ fn table(o: &SweepOutcome) -> String {
     out += &header([
         "", "", "(′)", "(′)", "(′)", "(′)", "σ (′)", "", "(′)", "(″)", "(″)",
     ]);
-    for p in &o.points {
-        let az = p.azimuth.in_unit(ARCMIN);
-        outln!(
-            out,
-            "  {:>12} {:<14} {:>9.4} {:>9.4} {:>+9.4} {:>9.4} {:>10.4} {:<7} {:>9.4} {:>9.4} {:>9.4}",
-            significant(p.value),
-            p.method.name(),
-            az.std,
-            az.rms,
-            az.mean + 0.0,
-            az.p95_abs,
-            p.predicted.sigma / ARCMIN,
-            p.predicted.source.name(),
-            p.reported_sigma / ARCMIN,
-            p.pitch.std / ARCSEC,
-            p.roll.std / ARCSEC
-        );
+    for (i, &v) in o.values.iter().enumerate() {
+        for &m in &o.methods {
+            if let Some(r) = o.refusal(i, m) {
+                outln!(
+                    out,
+                    "  {:>12} {:<14} refused: {}",
+                    significant(v),
+                    m.name(),
+                    r.reason
+                );
+            }
+            let Some(p) = o.point(i, m) else { continue };
+            row(&mut out, p);
+        }
     }
     outln!(out);
+    table_notes(&mut out, o);
+    out
+}
+
+/// One solved point's row.
+fn row(out: &mut String, p: &Point) {
+    let az = p.azimuth.in_unit(ARCMIN);
+    outln!(
+        out,
+        "  {:>12} {:<14} {:>9.4} {:>9.4} {:>+9.4} {:>9.4} {:>10.4} {:<7} {:>9.4} {:>9.4} {:>9.4}",
+        significant(p.value),
+        p.method.name(),
+        az.std,
+        az.rms,
+        az.mean + 0.0,
+        az.p95_abs,
+        p.predicted.sigma / ARCMIN,
+        p.predicted.source.name(),
+        p.reported_sigma / ARCMIN,
+        p.pitch.std / ARCSEC,
+        p.roll.std / ARCSEC
+    );
+}
+
+fn table_notes(out: &mut String, o: &SweepOutcome) {
     outln!(
         out,
         "  az σ, RMS, bias: the azimuth errors' std, root mean square and mean; p95: the 95th \
@@ -373,7 +400,15 @@ fn table(o: &SweepOutcome) -> String {
         o.wall_s,
         rayon::current_num_threads()
     );
-    out
+    if !o.refused.is_empty() {
+        outln!(
+            out,
+            "  refused: {} of {} points, whose records cannot support a solution (left out of \
+             the CSV and the plot)",
+            o.refused.len(),
+            o.values.len() * o.methods.len()
+        );
+    }
 }
 
 /// The `--csv` file: one row per (value, method), in sweep order.

@@ -2361,7 +2361,8 @@ fn report_refuses_a_bad_scenario_and_an_unwritable_output() {
 fn report_names_the_sweep_point_it_cannot_solve() {
     let dir = tmp();
     let out = dir.path().join("report.html");
-    // Long enough for the band-pass on the scenario itself, not at the sweep's one revolution.
+    // Long enough for the band-pass on the scenario itself, not at the sweep's one revolution:
+    // that point is refused, named on the page, and the rest of the page is made.
     let mut args = report_args(&out);
     args[6] = "2".into(); // --trials
     args[8] = "1".into(); // --sweep-trials
@@ -2374,5 +2375,70 @@ fn report_names_the_sweep_point_it_cannot_solve() {
         ]
         .map(String::from),
     );
-    fails(&args, &["sampling.duration_s", "paper-bandpass"]);
+    ok(&args);
+    let html = std::fs::read_to_string(&out).unwrap();
+    assert!(
+        html.contains("refused: Monte Carlo trial 0"),
+        "no refusal on the page"
+    );
+    assert!(
+        html.contains("at least one whole revolution"),
+        "no reason on the page"
+    );
+}
+
+/// A value the solver cannot support is refused and the sweep goes on; only a sweep with
+/// nothing solved fails, naming the first refusal.
+#[test]
+fn sweep_refuses_points_it_cannot_solve_and_goes_on() {
+    let dir = tmp();
+    let csv = dir.path().join("sweep.csv");
+    // 36 s at 5 °/s is half a revolution.
+    let r = ok(sweep_args(&[
+        "--param",
+        "sampling.duration_s",
+        "--values",
+        "36,72",
+        "--trials",
+        "4",
+        "--csv",
+        p(&csv),
+    ]));
+    assert!(
+        r.stdout
+            .contains("refused: Monte Carlo trial 0: the record holds 0.5000 revolutions"),
+        "{}",
+        r.stdout
+    );
+    assert!(r.stdout.contains("refused: 1 of 2 points"), "{}", r.stdout);
+    let rows = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(
+        rows.lines().count(),
+        2,
+        "header and the one solved point:\n{rows}"
+    );
+    let r = ok(sweep_args(&[
+        "--param",
+        "sampling.duration_s",
+        "--values",
+        "36,72",
+        "--trials",
+        "4",
+        "--json",
+    ]));
+    let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    assert_eq!(v["points"].as_array().unwrap().len(), 1);
+    assert_eq!(v["refused"][0]["value"], 36.0);
+    assert_eq!(v["refused"][0]["method"], "paper");
+    fails(
+        sweep_args(&[
+            "--param",
+            "sampling.duration_s",
+            "--values",
+            "18,36",
+            "--trials",
+            "4",
+        ]),
+        &["sampling.duration_s", "= 18", "revolution"],
+    );
 }

@@ -139,6 +139,10 @@ pub fn run_with(
                 .map(|solution| Trial::new(index, solution, &truth))
                 .map_err(|error| TrialError { index, error })
         })
+        // Every trial, then the first failure in trial order: the same error for any number of
+        // threads (a parallel collect into a Result would return whichever failed first).
+        .collect::<Vec<_>>()
+        .into_iter()
         .collect::<Result<_, _>>()?;
     let wall_s = start.elapsed().as_secs_f64();
     let stats = |f: fn(&Trial) -> f64| Stats::of(results.iter().map(f)).unwrap_or(ZERO);

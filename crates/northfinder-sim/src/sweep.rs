@@ -20,6 +20,10 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 //!
+//! **Refusals.** A (value, method) whose Monte Carlo the solver refuses (the record that value
+//! makes cannot support a solution) is kept as a [`Refusal`] with its reason, and the sweep goes
+//! on; a sweep with nothing solved is an error, the first refusal's.
+//!
 //! **Common random numbers.** Every (value, method) runs with the same seed, so trial i draws its
 //! noise from the same stream `(seed, i)` ([`crate::simulate::rng`]) at every value and for every
 //! method. Two points of a sweep then differ by what the parameter does to the same noise, not by
@@ -372,6 +376,19 @@ pub struct Curve {
     pub sources: Vec<PredictionSource>,
 }
 
+/// A (value, method) whose Monte Carlo the solver refused: the record the value makes cannot
+/// support a solution (too few revolutions, a spin that never settles, an encoder too coarse to
+/// move between samples, …). The sweep goes on without it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Refusal {
+    /// The key's value.
+    pub value: f64,
+    /// The method.
+    pub method: Method,
+    /// Why, as the solver says it (naming the trial).
+    pub reason: String,
+}
+
 /// A whole sweep's results.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SweepOutcome {
@@ -389,8 +406,10 @@ pub struct SweepOutcome {
     pub trials: u64,
     /// The seed of every point.
     pub seed: u64,
-    /// Every (value, method), value-major: for each value, each method in order.
+    /// Every (value, method) solved, value-major: for each value, each method in order.
     pub points: Vec<Point>,
+    /// The (value, method) pairs the solver refused, in the same order.
+    pub refused: Vec<Refusal>,
     /// Wall-clock time of the whole sweep, s.
     pub wall_s: f64,
 }
@@ -403,8 +422,16 @@ impl SweepOutcome {
 
     /// The point at value number `index` (in sweep order) for `method`.
     pub fn point(&self, index: usize, method: Method) -> Option<&Point> {
-        let m = self.methods.iter().position(|&m| m == method)?;
-        self.points.get(index * self.methods.len() + m)
+        let value = *self.values.get(index)?;
+        self.series(method).find(|p| p.value == value)
+    }
+
+    /// The refusal of the value at `index` for `method`, if the solver refused it.
+    pub fn refusal(&self, index: usize, method: Method) -> Option<&Refusal> {
+        let value = *self.values.get(index)?;
+        self.refused
+            .iter()
+            .find(|r| r.method == method && r.value == value)
     }
 
     /// `method`'s curve, or `None` if it was not swept.
@@ -485,15 +512,33 @@ impl Sweep {
         let start = Instant::now();
         let scenarios = self.scenarios(source)?;
         let mut points = Vec::with_capacity(scenarios.len() * self.methods.len());
+        let (mut refused, mut first_refusal) = (Vec::new(), None);
         for (&value, scenario) in self.values.iter().zip(&scenarios) {
             for &method in &self.methods {
-                let o = montecarlo::run_with(scenario, method, self.trials, self.seed, progress)
-                    .map_err(|source| SweepError::Trial {
-                        key: self.key.clone(),
-                        value,
-                        method: method.name(),
-                        source,
-                    })?;
+                let o = match montecarlo::run_with(
+                    scenario,
+                    method,
+                    self.trials,
+                    self.seed,
+                    progress,
+                ) {
+                    Ok(o) => o,
+                    Err(source) => {
+                        let error = SweepError::Trial {
+                            key: self.key.clone(),
+                            value,
+                            method: method.name(),
+                            source,
+                        };
+                        refused.push(Refusal {
+                            value,
+                            method,
+                            reason: source.to_string(),
+                        });
+                        first_refusal.get_or_insert(error);
+                        continue;
+                    }
+                };
                 let errors = |f: fn(&montecarlo::Trial) -> f64| -> Vec<f64> {
                     o.trials.iter().map(f).collect()
                 };
@@ -523,6 +568,12 @@ impl Sweep {
                 });
             }
         }
+        // A sweep with nothing solved is an error: the first refusal's.
+        if points.is_empty() {
+            if let Some(error) = first_refusal {
+                return Err(error);
+            }
+        }
         Ok(SweepOutcome {
             file: source.file.clone(),
             overrides: source.overrides.clone(),
@@ -532,6 +583,7 @@ impl Sweep {
             trials: self.trials,
             seed: self.seed,
             points,
+            refused,
             wall_s: start.elapsed().as_secs_f64(),
         })
     }
