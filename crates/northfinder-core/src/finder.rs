@@ -241,7 +241,8 @@ impl NorthFinder {
         let step = self.checks.check(&s, index)?;
         let angle = match (self.last, step) {
             (Some(last), Some(d)) => {
-                s.encoder + TAU * crate::angle::floor((last.angle + d - s.encoder) / TAU + 0.5)
+                s.encoder
+                    + TAU * crate::angle::floor((last.angle + d - s.encoder) * (1.0 / TAU) + 0.5)
             }
             _ => s.encoder,
         };
@@ -563,10 +564,11 @@ impl Run {
         };
         let (lo, hi) = edges((before.angle, cur.angle, after.angle));
         let (t_lo, t_hi) = edges((before.time, cur.time, after.time));
-        // The arc's rate |dα/dt| and its inverse, two independent divisions (the inverse turns
-        // each piece's angle into its time).
-        let rate = (hi - lo).abs() / (t_hi - t_lo);
-        let per_rate = (t_hi - t_lo) / (hi - lo).abs();
+        // The arc's rate |dα/dt| and its inverse (which turns each piece's angle into its time),
+        // from one division.
+        let (width, span) = ((hi - lo).abs(), t_hi - t_lo);
+        let inverse = 1.0 / (width * span);
+        let (rate, per_rate) = (width * width * inverse, span * span * inverse);
         if prev.is_none() {
             self.origin = lo;
             self.origin_time = t_lo;

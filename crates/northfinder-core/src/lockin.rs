@@ -316,7 +316,7 @@ fn square_moments(lo: f64, hi: f64, c: f64, phase: f64) -> PieceMoments {
     const SIN: [f64; 4] = [1.0, 1.0, -1.0, -1.0];
     let mut m = PieceMoments::default();
     let x_hi = hi + phase;
-    let first = crate::angle::floor((lo + phase) / FRAC_PI_2);
+    let first = crate::angle::floor((lo + phase) * core::f64::consts::FRAC_2_PI);
     // The quadrant's index mod 4 (two's complement keeps it right for negative quadrants).
     let mut q = (first as i64 & 3) as usize;
     let mut k = first + 1.0;

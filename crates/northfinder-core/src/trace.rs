@@ -42,8 +42,14 @@ impl Stencil {
     /// The stencil of the parabola through `angles`, for the derivatives at `x`.
     pub fn new(angles: [f64; 3], x: f64) -> Self {
         let [a0, a1, a2] = angles;
-        // Three divisions, the rest multiplications.
-        let (i01, i12, i02) = (1.0 / (a1 - a0), 1.0 / (a2 - a1), 1.0 / (a2 - a0));
+        // One division, the rest multiplications.
+        let (h01, h12, h02) = (a1 - a0, a2 - a1, a2 - a0);
+        let inverse = 1.0 / (h01 * h12 * h02);
+        let (i01, i12, i02) = (
+            h12 * h02 * inverse,
+            h01 * h02 * inverse,
+            h01 * h12 * inverse,
+        );
         let d01 = [-i01, i01, 0.0];
         let d12 = [0.0, -i12, i12];
         let d012: [f64; 3] = core::array::from_fn(|j| (d12[j] - d01[j]) * i02);
