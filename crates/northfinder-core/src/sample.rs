@@ -52,20 +52,14 @@ impl Checks {
     /// Checks row `index`; returns its encoder step from the previous row, the short way round
     /// (`None` for the first row).
     pub fn check(&mut self, s: &Sample, index: usize) -> Result<Option<f64>, Error> {
-        // x − x is 0 for a finite x and NaN otherwise: one test for the four values, then the
-        // culprit named.
-        let all =
-            (s.time - s.time) + (s.encoder - s.encoder) + (s.gyro - s.gyro) + (s.accel - s.accel);
-        if all != 0.0 {
-            for (value, quantity) in [
-                (s.time, Quantity::Time),
-                (s.encoder, Quantity::Encoder),
-                (s.gyro, Quantity::Gyro),
-                (s.accel, Quantity::Accel),
-            ] {
-                if !value.is_finite() {
-                    return Err(Error::NonFinite { index, quantity });
-                }
+        for (value, quantity) in [
+            (s.time, Quantity::Time),
+            (s.encoder, Quantity::Encoder),
+            (s.gyro, Quantity::Gyro),
+            (s.accel, Quantity::Accel),
+        ] {
+            if !value.is_finite() {
+                return Err(Error::NonFinite { index, quantity });
             }
         }
         let step = match self.last {
