@@ -1,29 +1,47 @@
+//! The streaming north finder under a profiler: the paper scenario's record pushed sample by
+//! sample, N times (default 2000), printing the time per sample. Run it from the repository root
+//! under `perf record` or `valgrind --tool=callgrind`:
+//!
+//! ```sh
+//! cargo build --release -p northfinder-sim --example profile_stream
+//! target/release/examples/profile_stream paper 2000     # or sine, optimal
+//! valgrind --tool=callgrind target/release/examples/profile_stream paper 20
+//! ```
+//!
+//! (`cargo bench -p northfinder-sim -- streaming_push` is the benchmark; this is its profiling
+//! twin, one process doing nothing else.)
+
 use northfinder_core::NorthFinder;
 use northfinder_sim::method::Method;
 use northfinder_sim::simulate::Simulator;
 use northfinder_sim::Scenario;
-fn main() {
-    let m = std::env::args().nth(1).unwrap_or("paper".into());
-    let method = Method::from_name(&m).unwrap();
-    let sc = Scenario::read_path("scenarios/paper.toml".as_ref()).unwrap();
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let name = std::env::args().nth(1).unwrap_or_else(|| "paper".into());
+    let method = Method::from_name(&name).ok_or_else(|| format!("no method `{name}`"))?;
+    let repeats: usize = match std::env::args().nth(2) {
+        Some(n) => n.parse()?,
+        None => 2000,
+    };
+    let sc = Scenario::read_path("scenarios/paper.toml".as_ref())?;
     let sim = Simulator::new(&sc);
     let record = sim.record(1);
     let truth = *sim.truth();
-    let config = method.config(truth.site, truth.geometry).unwrap();
-    let t = std::time::Instant::now();
-    let n: usize = std::env::args().nth(2).map_or(2000, |s| s.parse().unwrap());
-    let mut acc = 0.0;
-    for _ in 0..n {
+    let config = method.config(truth.site, truth.geometry)?;
+    let start = std::time::Instant::now();
+    let mut azimuths = 0.0;
+    for _ in 0..repeats {
         let mut finder = NorthFinder::new(config);
         for s in &record.samples {
-            finder.push(std::hint::black_box(*s)).unwrap();
+            finder.push(std::hint::black_box(*s))?;
         }
-        acc += finder.finish().unwrap().attitude.azimuth;
+        azimuths += finder.finish()?.attitude.azimuth;
     }
-    let el = t.elapsed().as_secs_f64();
+    let per_sample = start.elapsed().as_secs_f64() / (repeats * record.samples.len()) as f64;
     println!(
-        "{m}: {:.1} ns/sample ({:.1} per channel) {acc}",
-        el / (n as f64 * 7200.0) * 1e9,
-        el / (n as f64 * 7200.0) * 1e9 / 2.0
+        "{name}: {:.1} ns a sample ({:.1} per channel); Σ azimuth {azimuths}",
+        per_sample * 1e9,
+        per_sample * 1e9 / 2.0
     );
+    Ok(())
 }
