@@ -111,7 +111,8 @@ fn plot(path: &Path, outcome: &SweepOutcome) -> Result<()> {
 }
 
 /// The sweep's chart: log axes where the values (or the σ) span a decade or more; each method's
-/// Monte Carlo σ solid, its prediction dashed, and the Cramér–Rao bound as points.
+/// Monte Carlo σ solid, its prediction dashed in the same colour, and the Cramér–Rao bound as
+/// points.
 pub fn chart(outcome: &SweepOutcome) -> northfinder_plot::Chart {
     let curves = outcome.curves();
     let spans_decade = |v: &mut dyn Iterator<Item = f64>| {
@@ -138,7 +139,7 @@ pub fn chart(outcome: &SweepOutcome) -> northfinder_plot::Chart {
     )
     .log_x(log_x)
     .log_y(log_y);
-    for c in &curves {
+    for (j, c) in curves.iter().enumerate() {
         let points = |v: &[f64]| {
             c.values
                 .iter()
@@ -146,10 +147,13 @@ pub fn chart(outcome: &SweepOutcome) -> northfinder_plot::Chart {
                 .map(|(x, y)| (*x, y / ARCMIN))
                 .collect::<Vec<_>>()
         };
-        chart.push(northfinder_plot::Series::line(
-            format!("{} (Monte Carlo)", c.method.name()),
-            points(&c.sigma),
-        ));
+        chart.push(
+            northfinder_plot::Series::line(
+                format!("{} (Monte Carlo)", c.method.name()),
+                points(&c.sigma),
+            )
+            .colour(j),
+        );
         let source = if c.sources.iter().all(|s| s.name() == "budget") {
             "budget"
         } else if c.sources.iter().all(|s| s.name() == "crlb") {
@@ -157,10 +161,13 @@ pub fn chart(outcome: &SweepOutcome) -> northfinder_plot::Chart {
         } else {
             "budget or bound"
         };
-        chart.push(northfinder_plot::Series::dashed(
-            format!("{} ({source})", c.method.name()),
-            points(&c.predicted),
-        ));
+        chart.push(
+            northfinder_plot::Series::dashed(
+                format!("{} ({source})", c.method.name()),
+                points(&c.predicted),
+            )
+            .colour(j),
+        );
     }
     // The Cramér–Rao bound of the white gyro noise, the floor no method beats (the same for
     // every dynamic method: the first method's points carry it).
@@ -174,10 +181,10 @@ pub fn chart(outcome: &SweepOutcome) -> northfinder_plot::Chart {
             .iter()
             .all(|c| c.sources.iter().all(|s| s.name() == "crlb"));
         if !bound.is_empty() && !all_bound {
-            chart.push(northfinder_plot::Series::points(
-                "Cramér–Rao bound (white gyro noise)",
-                bound,
-            ));
+            chart.push(
+                northfinder_plot::Series::points("Cramér–Rao bound (white gyro noise)", bound)
+                    .colour(curves.len()),
+            );
         }
     }
     chart

@@ -23,6 +23,7 @@ pub struct Series {
     pub(crate) label: String,
     pub(crate) points: Vec<(f64, f64)>,
     pub(crate) style: Style,
+    pub(crate) colour: Option<usize>,
 }
 
 impl Series {
@@ -37,7 +38,16 @@ impl Series {
             label: label.into(),
             points: points.into_iter().collect(),
             style,
+            colour: None,
         }
+    }
+
+    /// Draws the series in the palette's colour `index` (cycling), so that related series (a
+    /// measurement and its prediction) share one; by default a series takes its own place in
+    /// the chart.
+    pub fn colour(mut self, index: usize) -> Self {
+        self.colour = Some(index);
+        self
     }
 
     /// A solid line with markers ([`Style::Line`]).

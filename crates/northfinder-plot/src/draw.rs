@@ -509,7 +509,7 @@ where
         .map_err(draw_error)?;
     }
     for (i, s) in chart.series.iter().enumerate() {
-        let colour = PALETTE[i % PALETTE.len()];
+        let colour = PALETTE[s.colour.unwrap_or(i) % PALETTE.len()];
         let line = colour.stroke_width(2);
         let pts = s.points.iter().copied();
         let drawn = match s.style {

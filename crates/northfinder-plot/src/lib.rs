@@ -321,6 +321,25 @@ mod tests {
         (be(&bytes[16..20]), be(&bytes[20..24]))
     }
 
+    /// Series given one colour share it; otherwise each takes its place's (the palette's first
+    /// two colours are #0072B2 and #D55E00).
+    #[test]
+    fn series_share_a_colour_when_asked() {
+        let two = |second: Series| {
+            Chart::new("t", "x (s)", "y (′)")
+                .series(Series::line("a", [(1.0, 1.0), (2.0, 2.0)]))
+                .series(second)
+                .to_svg()
+                .unwrap()
+                .to_uppercase()
+        };
+        let own = two(Series::dashed("b", [(1.0, 1.5), (2.0, 2.5)]));
+        assert!(own.contains("#D55E00"), "the second series takes the second colour");
+        let shared = two(Series::dashed("b", [(1.0, 1.5), (2.0, 2.5)]).colour(0));
+        assert!(!shared.contains("#D55E00"), "the shared colour replaces the second");
+        assert!(shared.contains("#0072B2"));
+    }
+
     #[test]
     fn svg_holds_title_labels_and_legend() {
         let svg = chart().log_x(true).log_y(true).to_svg().unwrap();
