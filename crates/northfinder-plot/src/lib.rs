@@ -334,9 +334,15 @@ mod tests {
                 .to_uppercase()
         };
         let own = two(Series::dashed("b", [(1.0, 1.5), (2.0, 2.5)]));
-        assert!(own.contains("#D55E00"), "the second series takes the second colour");
+        assert!(
+            own.contains("#D55E00"),
+            "the second series takes the second colour"
+        );
         let shared = two(Series::dashed("b", [(1.0, 1.5), (2.0, 2.5)]).colour(0));
-        assert!(!shared.contains("#D55E00"), "the shared colour replaces the second");
+        assert!(
+            !shared.contains("#D55E00"),
+            "the shared colour replaces the second"
+        );
         assert!(shared.contains("#0072B2"));
     }
 
