@@ -489,14 +489,11 @@ fn unwrapped_encoder_gives_the_same_answer() {
     assert_eq!(wrapped["samples_used"], unwrapped["samples_used"]);
 }
 
-/// The records of /work/shared/vectors against the answers of an independent implementation.
+/// The records of `vectors/` against the answers of an independent implementation.
 #[test]
 fn solve_agrees_with_the_independent_vectors() {
-    let dir = root().join("../shared/vectors");
-    let Ok(text) = fs::read_to_string(dir.join("vectors.json")) else {
-        eprintln!("skipped: no vectors at {}", dir.display());
-        return;
-    };
+    let dir = root().join("vectors");
+    let text = fs::read_to_string(dir.join("vectors.json")).expect("vectors/vectors.json");
     let vectors: Value = serde_json::from_str(&text).unwrap();
     for v in vectors.as_array().unwrap() {
         let record = dir.join(v["record"].as_str().unwrap());

@@ -1,4 +1,4 @@
-//! The shared test vectors (/work/shared/vectors, see its README): records with their truth and the
+//! The shared test vectors (`vectors/` at the repository root, see its README): records with their truth and the
 //! answers of an independent implementation. The CSVs and vectors.json are parsed here by hand.
 
 use std::collections::BTreeMap;
@@ -7,7 +7,7 @@ use std::f64::consts::PI;
 use northfinder_core::sensor::MAGIC_SKEW;
 use northfinder_core::{Config, Geometry, NorthFinder, Reference, Sample, SensorAxis, Site};
 
-const DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/vectors/");
+const DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../vectors/");
 const DEG: f64 = PI / 180.0;
 
 // ---------------------------------------------------------------------------------------------

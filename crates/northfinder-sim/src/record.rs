@@ -1193,7 +1193,7 @@ mod tests {
     fn reads_paper_noiseless_vector() {
         let path = Path::new(concat!(
             env!("CARGO_MANIFEST_DIR"),
-            "/../../../shared/vectors/paper-noiseless.csv"
+            "/../../vectors/paper-noiseless.csv"
         ));
         let r = Record::read_path(path).unwrap();
         assert_eq!(r.samples.len(), 7200);
