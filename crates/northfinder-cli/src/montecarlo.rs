@@ -1,7 +1,6 @@
 //! `northfinder montecarlo`.
 
 use anyhow::{anyhow, Result};
-use northfinder_core::bound::SQUARE_WAVE_PENALTY;
 use northfinder_core::units::{ARCMIN, ARCSEC, DEG, DEG_PER_HOUR, MICRO_G};
 use northfinder_sim::budget::Budget;
 use northfinder_sim::method::Method;
@@ -98,13 +97,10 @@ fn to_json(o: &Outcome, b: &Option<Budget>, args: &Args) -> serde_json::Value {
     })
 }
 
-/// The azimuth σ white gyro noise alone predicts for the method: the bound, times π/(2√2) for
-/// the square wave.
+/// The azimuth σ white gyro noise alone predicts for the method: the bound times the method's
+/// factor ([`Method::white_noise_factor`]).
 pub fn expected_sigma(method: Method, crlb: f64) -> f64 {
-    match method {
-        Method::Paper => crlb * SQUARE_WAVE_PENALTY,
-        _ => crlb,
-    }
+    crlb * method.white_noise_factor()
 }
 
 fn table(o: &Outcome, b: &Option<Budget>, args: &Args, scenario: &Scenario) -> String {

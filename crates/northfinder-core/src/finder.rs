@@ -290,8 +290,7 @@ impl Closed {
         (done.gyro, done.accel, done.rate) = Default::default();
         (done.gyro_d2, done.accel_d2) = second_differences;
         for r in revolutions.iter().take(run.revolutions as usize) {
-            run.scatter[0].add(&run.gyro_output(&r.gyro, &r.rate));
-            run.scatter[1].add(&run.accel.demodulate(&r.accel));
+            run.scatter_revolution(r);
             run.done.gyro.add(&r.gyro);
             run.done.accel.add(&r.accel);
             run.done.rate.add(&r.rate);
@@ -516,6 +515,12 @@ impl Run {
         solve(&config.problem, &demodulation)
     }
 
+    /// Adds a completed revolution's own lock-in outputs to the scatter.
+    fn scatter_revolution(&mut self, r: &Revolution) {
+        self.scatter[0].add(&self.gyro_output(&r.gyro, &r.rate));
+        self.scatter[1].add(&self.accel.demodulate(&r.accel));
+    }
+
     /// The gyro channel's lock-in output over its sums, with `cos β` times the encoder rate's I
     /// and Q removed when the configuration asks for it (the mean is left as demodulated).
     fn gyro_output(&self, gyro: &LockinSums, rate: &LockinSums) -> crate::lockin::Demodulated {
@@ -670,16 +675,13 @@ impl Run {
                 break;
             }
             let p = &self.partial;
-            self.scatter[0].add(&self.gyro_output(&p.gyro, &p.rate));
-            self.scatter[1].add(&self.accel.demodulate(&p.accel));
-            trace.revolution(
-                self.revolutions,
-                &Revolution {
-                    gyro: p.gyro,
-                    accel: p.accel,
-                    rate: p.rate,
-                },
-            );
+            let revolution = Revolution {
+                gyro: p.gyro,
+                accel: p.accel,
+                rate: p.rate,
+            };
+            self.scatter_revolution(&revolution);
+            trace.revolution(self.revolutions, &revolution);
             self.done.add(&self.partial);
             self.partial = Sums::default();
             self.revolutions += 1;

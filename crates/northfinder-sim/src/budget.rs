@@ -125,14 +125,10 @@ fn random_terms(sc: &Scenario, method: Method) -> Vec<Term> {
     };
     let azimuth = truth.attitude.azimuth;
     // White noise in closed form (Parseval over all the reference's harmonics): the bound over
-    // the whole revolutions' time, times π/(2√2) for the square wave.
+    // the whole revolutions' time, times the method's factor.
     let white = |arw: f64, skew: f64| {
         let time = f64::from(revolutions) / rotation_hz;
-        let penalty = match reference {
-            northfinder_core::Reference::Sine => 1.0,
-            _ => northfinder_core::bound::SQUARE_WAVE_PENALTY,
-        };
-        northfinder_core::bound::azimuth_crlb(arw, time, &site, skew) * penalty
+        northfinder_core::bound::azimuth_crlb(arw, time, &site, skew) * method.white_noise_factor()
     };
     let sigma = |psd: &dyn Fn(f64) -> f64| {
         spectrum::azimuth_sigma(

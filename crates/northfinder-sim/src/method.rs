@@ -65,6 +65,16 @@ impl Method {
         }
     }
 
+    /// The factor by which the method's azimuth σ on white gyro noise exceeds the Cramér–Rao
+    /// bound: π/(2√2) for the paper's square wave (which spends power on its harmonics), 1 for
+    /// the others (behind the band-pass the square wave sees only the fundamental).
+    pub fn white_noise_factor(self) -> f64 {
+        match self {
+            Method::Paper => northfinder_core::bound::SQUARE_WAVE_PENALTY,
+            _ => 1.0,
+        }
+    }
+
     /// The north finder's configuration for this method at `site` with `geometry` (default tilt
     /// limit), checked as [`Config::new`] checks it.
     pub fn config(
