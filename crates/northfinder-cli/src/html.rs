@@ -874,7 +874,7 @@ impl Page<'_> {
         }
         *out += "</tr>\n";
         for (i, v) in o.values.iter().enumerate() {
-            *out += &format!("<tr><td class=\"n\">{}</td>", fmt_value(*v));
+            *out += &format!("<tr><td class=\"n\">{}</td>", sweep::significant(*v));
             for &m in &o.methods {
                 if let Some(p) = o.point(i, m) {
                     *out += &num(p.azimuth.std / ARCMIN, 4);

@@ -267,7 +267,7 @@ fn point_json(p: &Point) -> serde_json::Value {
 
 /// A swept value for the table: six significant digits, trailing zeros dropped (the CSV and the
 /// JSON keep every digit).
-fn significant(x: f64) -> String {
+pub fn significant(x: f64) -> String {
     if x == 0.0 || !x.is_finite() {
         return x.to_string();
     }

@@ -66,7 +66,8 @@ impl Turn {
         sums: Revolution,
         start: usize,
         unit: &[(LockinSums, LockinSums)],
-        plan: &Clean,
+        readings: &[Pair],
+        origin: Pair,
     ) -> Self {
         let fields = |s: &LockinSums| [s.mean, s.cos, s.sin];
         let pairs: Vec<[Pair; FIELDS]> = unit
@@ -76,13 +77,12 @@ impl Turn {
                 core::array::from_fn(|f| [g[f], a[f]])
             })
             .collect();
-        let readings = &plan.readings[start..];
-        let o = plan.readings[plan.first];
+        let readings = &readings[start..];
         let mut clean = [[0.0; 2]; FIELDS];
         let mut total = [[0.0; 2]; FIELDS];
         for (w, x) in pairs.iter().zip(readings) {
             for f in 0..FIELDS {
-                clean[f] = add(clean[f], mul(w[f], sub(*x, o)));
+                clean[f] = add(clean[f], mul(w[f], sub(*x, origin)));
                 total[f] = add(total[f], w[f]);
             }
         }
@@ -161,12 +161,6 @@ fn mul(a: Pair, b: Pair) -> Pair {
 /// A revolution as traced: the geometry's sums, the first sample weighed, and each sample's unit
 /// responses (gyro, accelerometer).
 type Traced = (Revolution, usize, Vec<(LockinSums, LockinSums)>);
-
-/// The noise-free record the plan is built on.
-struct Clean {
-    readings: Vec<Pair>,
-    first: usize,
-}
 
 /// The plan of a fused Monte Carlo: one scenario, one method.
 #[derive(Clone, Debug)]
@@ -268,16 +262,13 @@ impl Plan {
         }
         let closed = finder.close(&mut recorder);
         closed.solve().ok()?;
-        let clean = Clean {
-            readings,
-            first: recorder.first?,
-        };
+        let first = recorder.first?;
         let whole = closed_revolutions(&recorder);
         let turns = recorder
             .turns
             .iter()
             .take(whole)
-            .map(|(sums, start, unit)| Turn::new(*sums, *start, unit, &clean))
+            .map(|(sums, start, unit)| Turn::new(*sums, *start, unit, &readings, readings[first]))
             .collect();
         let second = runs(
             recorder
@@ -288,18 +279,18 @@ impl Plan {
         )
         .into_iter()
         .map(|r| {
-            let x = &clean.readings[r.start - 1..r.end + 1];
+            let x = &readings[r.start - 1..r.end + 1];
             (r.start, x.windows(3).map(second_difference).collect())
         })
         .collect();
         Some(Self {
             sigma: [sim.gyro_noise(), sim.accel_noise()],
-            first: clean.first,
-            first_clean: clean.readings[clean.first],
+            first,
+            first_clean: readings[first],
             closed,
             turns,
             second,
-            samples: clean.readings.len(),
+            samples: readings.len(),
         })
     }
 
