@@ -12,7 +12,7 @@ use core::f64::consts::TAU;
 
 use crate::earth::Site;
 use crate::error::Error;
-use crate::lockin::{Local, Lockin, LockinSums, Piece, Reference};
+use crate::lockin::{Local, Lockin, LockinSums, Piece, Quadrant, Reference, Within};
 use crate::sample::{Checks, Sample};
 use crate::solve::{
     check_setup, solve, Demodulation, Geometry, Noise, Problem, Solution, DEFAULT_MAX_TILT,
@@ -120,6 +120,21 @@ struct Sums {
 }
 
 impl Sums {
+    /// Counts a sample's second differences (gyro, accelerometer).
+    fn second_difference(&mut self, (gyro, accel): (f64, f64)) {
+        self.gyro_d2 += gyro * gyro;
+        self.accel_d2 += accel * accel;
+        self.d2_count += 1.0;
+    }
+
+    /// Counts a piece of `angle` (rad) of an arc whose rate differs by `excess` from the first
+    /// arc's and whose inverse rate is `per_rate`; `first` if it is the arc's first piece.
+    fn arc(&mut self, angle: f64, excess: f64, per_rate: f64, first: bool) {
+        self.weight += angle;
+        self.rate_spread += excess * excess * angle * per_rate;
+        self.samples += usize::from(first);
+    }
+
     fn add(&mut self, other: &Self) {
         self.gyro.add(&other.gyro);
         self.accel.add(&other.accel);
@@ -149,6 +164,9 @@ pub struct NorthFinder {
     direction: f64,
     /// The last sample accepted.
     last: Option<Point>,
+    /// Its encoder reading, and the whole turns added to it to unwrap it.
+    encoder: f64,
+    turns: f64,
     /// The lock-ins over the samples since the steady part (or the candidate for it) began.
     run: Run,
 }
@@ -164,6 +182,8 @@ impl NorthFinder {
             checks: Checks::new(),
             direction: 0.0,
             last: None,
+            encoder: 0.0,
+            turns: 0.0,
         }
     }
 
@@ -239,13 +259,14 @@ impl NorthFinder {
     /// precise as the reading itself.
     fn check(&mut self, s: Sample, index: usize) -> Result<Point, Error> {
         let step = self.checks.check(&s, index)?;
-        let angle = match (self.last, step) {
-            (Some(last), Some(d)) => {
-                s.encoder
-                    + TAU * crate::angle::floor((last.angle + d - s.encoder) * (1.0 / TAU) + 0.5)
+        if let (Some(last), Some(d)) = (self.last, step) {
+            // A step that is the raw difference did not cross the encoder's wrap: the same turns.
+            if d != s.encoder - self.encoder {
+                self.turns = crate::angle::floor((last.angle + d - s.encoder) * (1.0 / TAU) + 0.5);
             }
-            _ => s.encoder,
-        };
+        }
+        self.encoder = s.encoder;
+        let angle = s.encoder + TAU * self.turns;
         self.direction = self.checks.direction();
         Ok(Point {
             index,
@@ -333,6 +354,9 @@ struct Run {
     spin_cos: Option<f64>,
     /// Whether both lock-ins are the same (same reference, same phase): they share moments.
     shared: bool,
+    /// The square wave's quadrant of each lock-in's latest piece (None for the sine): the next
+    /// piece is usually in it.
+    quadrants: [Option<Quadrant>; 2],
     /// Whether the trend's sums are kept ([`Config::linear_drift`]).
     trend: bool,
 }
@@ -382,6 +406,7 @@ impl Run {
             gyro,
             accel,
             shared: gyro == accel,
+            quadrants: [gyro.quadrant(0.0), accel.quadrant(0.0)],
             trend: config.linear_drift,
             older: None,
             prev: None,
@@ -515,6 +540,22 @@ impl Run {
         solve(&config.problem, &demodulation)
     }
 
+    /// Both lock-ins' moments over a piece that lies in the quadrants of the arc before (the
+    /// square wave's usual case); None if it does not, or for the sine.
+    #[inline]
+    fn within(&self, piece: &Piece) -> Option<(Within, Within)> {
+        let wg = self
+            .gyro
+            .moments_within(self.quadrants[0].as_ref()?, piece)?;
+        if self.shared {
+            return Some((wg, wg));
+        }
+        let wa = self
+            .accel
+            .moments_within(self.quadrants[1].as_ref()?, piece)?;
+        Some((wg, wa))
+    }
+
     /// Adds a completed revolution's own lock-in outputs to the scatter.
     fn scatter_revolution(&mut self, r: &Revolution) {
         self.scatter[0].add(&self.gyro_output(&r.gyro, &r.rate));
@@ -609,6 +650,45 @@ impl Run {
             _ => None,
         };
         let (start, b) = (dir * (lo - self.origin), dir * (hi - self.origin));
+        let tau = cur.time - self.first_time;
+        // The usual sample: inside the record, its arc inside one revolution and (the square
+        // wave) inside the quadrants of the arc before, so one piece whose references' moments
+        // are ± the constant's: the loop below would sum the same to the bit, at twice the work.
+        if next.is_some() && b < f64::from(self.revolutions + 1) * TAU - CLOSURE {
+            let piece = Piece {
+                from: self.origin + dir * start,
+                to: self.origin + dir * b,
+                centre: cur.angle,
+            };
+            if let Some((wg, wa)) = self.within(&piece) {
+                let (gyro, accel) = (self.gyro, self.accel);
+                let trend = self.trend.then_some(tau);
+                let p = &mut self.partial;
+                gyro.accumulate_within(&mut p.gyro, &wg, &gyro_local, trend);
+                accel.accumulate_within(&mut p.accel, &wa, &accel_local, trend);
+                if let Some(rate_local) = &rate_local {
+                    gyro.accumulate_within(&mut p.rate, &wg, rate_local, trend);
+                }
+                if let Some(d2) = d2 {
+                    p.second_difference(d2);
+                }
+                p.arc(b - start, rate - self.first_rate, per_rate, true);
+                trace.piece(&Traced {
+                    revolution: self.revolutions,
+                    sample: cur.index,
+                    fit: fit.map(|p| p.index),
+                    stencil,
+                    gyro: wg.moments(),
+                    accel: wa.moments(),
+                    tau,
+                    second_difference: d2.is_some(),
+                });
+                return;
+            }
+        }
+        // Any other: its arc cut at revolution boundaries, each piece's moments searched; the
+        // quadrants then follow the arc's end.
+        self.quadrants = [self.gyro.quadrant(hi), self.accel.quadrant(hi)];
         let mut a = start;
         let mut first = true;
         loop {
@@ -631,8 +711,6 @@ impl Run {
                 centre: cur.angle,
             };
             let (gyro, accel) = (self.gyro, self.accel);
-            let p = &mut self.partial;
-            let tau = cur.time - self.first_time;
             // The reference moments once per piece: the rate channel shares the gyro's, the
             // accelerometer too when it sits at the same phase (the usual mounting).
             let mg = gyro.moments(&piece);
@@ -643,6 +721,7 @@ impl Run {
                 own = accel.moments(&piece);
                 &own
             };
+            let p = &mut self.partial;
             // The trend's sums only where a linear drift is fitted.
             let trend = self.trend.then_some(tau);
             gyro.accumulate_moments(&mut p.gyro, &mg, &gyro_local, trend);
@@ -651,10 +730,8 @@ impl Run {
                 gyro.accumulate_moments(&mut p.rate, &mg, rate_local, trend);
             }
             let second_difference = first && d2.is_some();
-            if let (true, Some((dg, da))) = (first, d2) {
-                p.gyro_d2 += dg * dg;
-                p.accel_d2 += da * da;
-                p.d2_count += 1.0;
+            if let (true, Some(d2)) = (first, d2) {
+                p.second_difference(d2);
             }
             trace.piece(&Traced {
                 revolution: self.revolutions,
@@ -666,10 +743,7 @@ impl Run {
                 tau,
                 second_difference,
             });
-            p.weight += end - a;
-            p.rate_spread +=
-                (rate - self.first_rate) * (rate - self.first_rate) * (end - a) * per_rate;
-            p.samples += usize::from(first);
+            p.arc(end - a, rate - self.first_rate, per_rate, first);
             first = false;
             if !closes {
                 break;

@@ -99,6 +99,15 @@ impl Moments {
         self.second += o.second;
     }
 
+    /// `sign` (±1) times these.
+    fn scaled(&self, sign: f64) -> Self {
+        Self {
+            zeroth: sign * self.zeroth,
+            first: sign * self.first,
+            second: sign * self.second,
+        }
+    }
+
     /// Adds `sign` (±1) times another.
     fn add_signed(&mut self, sign: f64, o: &Self) {
         self.zeroth += sign * o.zeroth;
@@ -173,6 +182,7 @@ impl Lockin {
 
     /// [`Lockin::accumulate`] with the piece's reference moments already computed
     /// ([`Lockin::moments`]): channels that share a reference and a phase share them.
+    #[inline]
     pub fn accumulate_moments(
         &self,
         sums: &mut LockinSums,
@@ -271,11 +281,7 @@ impl Lockin {
 
     /// The moments of this lock-in's references (and of the constant) over a piece.
     pub fn moments(&self, piece: &Piece) -> PieceMoments {
-        let (lo, hi) = if piece.from <= piece.to {
-            (piece.from, piece.to)
-        } else {
-            (piece.to, piece.from)
-        };
+        let (lo, hi) = sorted(piece);
         match self.reference {
             Reference::Square => square_moments(lo, hi, piece.centre, self.phase),
             Reference::Sine => {
@@ -289,6 +295,119 @@ impl Lockin {
         }
     }
 }
+
+/// Where the square wave's references are constant: the quadrant `k·π/2 ≤ α + δ < (k+1)·π/2`
+/// that [`Lockin::quadrant`] found for an angle, and its signs. A finder keeps the latest one, as
+/// the state that [`Lockin::moments_within`] saves a piece's quadrant search with.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Quadrant {
+    /// k, and k + 1.
+    index: f64,
+    next: f64,
+    /// sgn cos(α + δ) and sgn sin(α + δ) in it.
+    cos: f64,
+    sin: f64,
+}
+
+impl Lockin {
+    /// The square wave's quadrant that holds encoder angle `angle` (None for the sine).
+    pub fn quadrant(&self, angle: f64) -> Option<Quadrant> {
+        if self.reference != Reference::Square {
+            return None;
+        }
+        let index = crate::angle::floor((angle + self.phase) * core::f64::consts::FRAC_2_PI);
+        let q = (index as i64 & 3) as usize;
+        Some(Quadrant {
+            index,
+            next: index + 1.0,
+            cos: SQUARE_COS[q],
+            sin: SQUARE_SIN[q],
+        })
+    }
+
+    /// The reference moments of a piece that lies in quadrant `q`, as the constant's and the
+    /// quadrant's signs (None if it does not lie in it): [`Lockin::moments`] to the bit, found
+    /// with three comparisons instead of a search.
+    #[inline]
+    pub fn moments_within(&self, q: &Quadrant, piece: &Piece) -> Option<Within> {
+        let (lo, hi) = sorted(piece);
+        // The tests of `square_moments`, for its one-part case: ⌊(lo+δ)·2/π⌋ = k, and the
+        // quadrant's end (k+1)·π/2 not below hi + δ.
+        let x = (lo + self.phase) * core::f64::consts::FRAC_2_PI;
+        let inside = (x >= q.index) & (x < q.next) & (q.next * FRAC_PI_2 >= hi + self.phase);
+        inside.then(|| Within {
+            one: Moments::constant(1.0, lo, hi, piece.centre),
+            cos: q.cos,
+            sin: q.sin,
+        })
+    }
+
+    /// [`Lockin::accumulate_moments`] for a piece inside one quadrant of the square wave: the
+    /// same sums to the bit (a sign flip is exact), the signs applied to the piece's integral
+    /// `∫ s dα` instead of to each moment, so that one integral serves all three references.
+    #[inline]
+    pub fn accumulate_within(
+        &self,
+        sums: &mut LockinSums,
+        w: &Within,
+        s: &Local,
+        tau: Option<f64>,
+    ) {
+        let one = &w.one;
+        let mean = one.integrate(s);
+        if let Some(tau) = tau {
+            let t = &mut sums.trend;
+            t[0] += tau * mean;
+            t[1] += tau * one.zeroth;
+            t[2] += tau * tau * one.zeroth;
+            t[3] += tau * (w.cos * one.zeroth);
+            t[4] += tau * (w.sin * one.zeroth);
+        }
+        let energy = one.zeroth * one.zeroth;
+        sums.weight += one.zeroth;
+        sums.mean += mean;
+        sums.cos += w.cos * mean;
+        sums.sin += w.sin * mean;
+        sums.cos_weight += w.cos * one.zeroth;
+        sums.sin_weight += w.sin * one.zeroth;
+        sums.cos_energy += energy;
+        sums.sin_energy += energy;
+    }
+}
+
+/// A piece's reference moments inside one quadrant of the square wave
+/// ([`Lockin::moments_within`]): the constant's, and the signs of the cos-type and sin-type
+/// references there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Within {
+    one: Moments,
+    cos: f64,
+    sin: f64,
+}
+
+impl Within {
+    /// The same moments in the general form.
+    pub fn moments(&self) -> PieceMoments {
+        PieceMoments {
+            one: self.one,
+            cos: self.one.scaled(self.cos),
+            sin: self.one.scaled(self.sin),
+        }
+    }
+}
+
+/// The ends of a piece in increasing order.
+fn sorted(piece: &Piece) -> (f64, f64) {
+    if piece.from <= piece.to {
+        (piece.from, piece.to)
+    } else {
+        (piece.to, piece.from)
+    }
+}
+
+/// sgn cos and sgn sin of α + δ in quadrant q (mod 4) of α + δ.
+const SQUARE_COS: [f64; 4] = [1.0, -1.0, -1.0, 1.0];
+const SQUARE_SIN: [f64; 4] = [1.0, 1.0, -1.0, -1.0];
 
 impl LockinSums {
     /// Adds another set of sums (e.g. a finished revolution) to these.
@@ -312,8 +431,6 @@ impl LockinSums {
 /// ([`Moments::constant`]): in quadrant q (mod 4) of α+δ, sgn cos = +, −, −, + and
 /// sgn sin = +, +, −, −. The constant's moments are the parts' unsigned ones summed.
 fn square_moments(lo: f64, hi: f64, c: f64, phase: f64) -> PieceMoments {
-    const COS: [f64; 4] = [1.0, -1.0, -1.0, 1.0];
-    const SIN: [f64; 4] = [1.0, 1.0, -1.0, -1.0];
     let mut m = PieceMoments::default();
     let x_hi = hi + phase;
     let first = crate::angle::floor((lo + phase) * core::f64::consts::FRAC_2_PI);
@@ -329,8 +446,8 @@ fn square_moments(lo: f64, hi: f64, c: f64, phase: f64) -> PieceMoments {
         };
         let part = Moments::constant(1.0, u, v, c);
         m.one.add(&part);
-        m.cos.add_signed(COS[q], &part);
-        m.sin.add_signed(SIN[q], &part);
+        m.cos.add_signed(SQUARE_COS[q], &part);
+        m.sin.add_signed(SQUARE_SIN[q], &part);
         if v >= hi {
             break;
         }
@@ -380,8 +497,8 @@ fn odd_even_moments(e: f64) -> (f64, f64) {
         let e2 = e * e;
         let e3 = e * e2;
         (
-            e3 * (1.0 / 3.0 - e2 * (1.0 / 30.0 - e2 * (1.0 / 840.0 - e2 / 45360.0))),
-            e3 * (1.0 / 3.0 - e2 * (1.0 / 10.0 - e2 * (1.0 / 168.0 - e2 / 6480.0))),
+            e3 * (1.0 / 3.0 - e2 * (1.0 / 30.0 - e2 * (1.0 / 840.0 - e2 * (1.0 / 45360.0)))),
+            e3 * (1.0 / 3.0 - e2 * (1.0 / 10.0 - e2 * (1.0 / 168.0 - e2 * (1.0 / 6480.0)))),
         )
     } else {
         let q = libm::sin(e) - e * libm::cos(e);

@@ -51,7 +51,26 @@ impl Checks {
 
     /// Checks row `index`; returns its encoder step from the previous row, the short way round
     /// (`None` for the first row).
+    #[inline]
     pub fn check(&mut self, s: &Sample, index: usize) -> Result<Option<f64>, Error> {
+        // The usual row, in one branch: finite, later, and a step the short way in the spin's
+        // direction no larger than the limit (which is below π, so the raw difference is the
+        // step; a non-finite encoder fails the bounds). Anything else goes through the rules one by one, to name what is wrong.
+        if let Some((time, encoder)) = self.last {
+            let d = s.encoder - encoder;
+            let forward = d * self.direction;
+            let finite = s.time.is_finite() & s.gyro.is_finite() & s.accel.is_finite();
+            if finite & (s.time > time) & (forward > 0.0) & (forward <= MAX_STEP) {
+                self.last = Some((s.time, s.encoder));
+                return Ok(Some(d));
+            }
+        }
+        self.check_each(s, index)
+    }
+
+    /// [`Checks::check`], rule by rule.
+    #[inline(never)]
+    fn check_each(&mut self, s: &Sample, index: usize) -> Result<Option<f64>, Error> {
         for (value, quantity) in [
             (s.time, Quantity::Time),
             (s.encoder, Quantity::Encoder),

@@ -449,3 +449,94 @@ fn bandpass_resonator_at_its_centre() {
     }
     assert!(worst < 2e-4, "residual {worst}");
 }
+
+/// The square wave's quadrant shortcut ([`Lockin::moments_within`], [`Lockin::accumulate_within`])
+/// against the general search ([`Lockin::moments`], [`Lockin::accumulate_moments`]): for pieces
+/// anywhere on the circle (negative, unwrapped far out, either order, ending on a switch), a
+/// piece inside the quadrant gives the same moments and the same sums to the bit, and a piece
+/// that leaves it is refused.
+#[test]
+fn quadrant_shortcut_is_the_search_to_the_bit() {
+    use std::f64::consts::FRAC_PI_2;
+    // xorshift64*: a fixed, dependency-free stream of test angles.
+    let mut state = 0x9E37_79B9_7F4A_7C15_u64;
+    let mut uniform = move || {
+        state ^= state >> 12;
+        state ^= state << 25;
+        state ^= state >> 27;
+        (state.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let (mut inside, mut outside) = (0, 0);
+    for phase in [0.0, 0.3, -1.2, FRAC_PI_2, 2.5] {
+        let lockin = Lockin {
+            reference: Reference::Square,
+            phase,
+        };
+        for _ in 0..4000 {
+            let centre = (uniform() - 0.5) * 2000.0;
+            let width = 1e-4 + uniform() * 0.3;
+            let (lo, hi) = (centre - width * uniform(), centre + width * uniform());
+            // One in four ends exactly on a switch.
+            let hi = if uniform() < 0.25 {
+                let k = ((hi + phase) / FRAC_PI_2).floor();
+                k * FRAC_PI_2 - phase
+            } else {
+                hi
+            };
+            if hi <= lo {
+                continue;
+            }
+            let piece = if uniform() < 0.5 {
+                Piece {
+                    from: lo,
+                    to: hi,
+                    centre,
+                }
+            } else {
+                Piece {
+                    from: hi,
+                    to: lo,
+                    centre,
+                }
+            };
+            let quadrant = lockin
+                .quadrant(if uniform() < 0.5 { lo } else { hi })
+                .unwrap();
+            let general = lockin.moments(&piece);
+            let s = Local {
+                value: uniform() - 0.5,
+                slope: uniform() - 0.5,
+                curvature: uniform() - 0.5,
+            };
+            match lockin.moments_within(&quadrant, &piece) {
+                Some(w) => {
+                    inside += 1;
+                    assert_eq!(w.moments(), general, "{piece:?} at phase {phase}");
+                    for tau in [None, Some(3.5)] {
+                        let (mut a, mut b) = (LockinSums::default(), LockinSums::default());
+                        a.mean = 0.25;
+                        b.mean = 0.25;
+                        lockin.accumulate_within(&mut a, &w, &s, tau);
+                        lockin.accumulate_moments(&mut b, &general, &s, tau);
+                        assert_eq!(a, b, "{piece:?} at phase {phase}");
+                    }
+                }
+                None => {
+                    outside += 1;
+                    // Refused: the piece leaves the quadrant (its ends are in different
+                    // quadrants, or its low end is not in this one).
+                    let q = |x: f64| ((x + phase) * std::f64::consts::FRAC_2_PI).floor();
+                    let k = q(lo.min(hi));
+                    let same = lockin.quadrant(lo).unwrap() == quadrant;
+                    let ends_in_k = (k + 1.0) * FRAC_PI_2 >= hi + phase;
+                    assert!(!(same && ends_in_k), "{piece:?} refused at phase {phase}");
+                }
+            }
+        }
+    }
+    // Both branches are exercised.
+    assert!(
+        inside > 1000 && outside > 1000,
+        "{inside} inside, {outside} outside"
+    );
+}
