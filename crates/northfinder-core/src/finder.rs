@@ -90,7 +90,7 @@ impl Config {
     }
 }
 
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 struct Point {
     index: usize,
     time: f64,
@@ -162,9 +162,9 @@ pub struct NorthFinder {
     checks: Checks,
     /// +1 or −1 once the first step is known, 0 before.
     direction: f64,
-    /// The last sample accepted.
-    last: Option<Point>,
-    /// Its encoder reading, and the whole turns added to it to unwrap it.
+    /// The last sample's unwrapped angle, its encoder reading, and the whole turns added to the
+    /// reading to unwrap it.
+    angle: f64,
     encoder: f64,
     turns: f64,
     /// The lock-ins over the samples since the steady part (or the candidate for it) began.
@@ -181,7 +181,7 @@ impl NorthFinder {
             pushed: 0,
             checks: Checks::new(),
             direction: 0.0,
-            last: None,
+            angle: 0.0,
             encoder: 0.0,
             turns: 0.0,
         }
@@ -225,7 +225,6 @@ impl NorthFinder {
     ) -> Result<Option<u32>, Error> {
         let index = self.pushed;
         let new = self.check(sample, index)?;
-        self.last = Some(new);
         self.pushed += 1;
         if self.gate.judge(new.time, new.angle) == Verdict::Restart {
             self.run = Run::new(&self.config);
@@ -257,16 +256,17 @@ impl NorthFinder {
     /// the reading plus whole turns, chosen so that the unwrapped step is the short way round.
     /// Adding 2π·turns to each reading, rather than summing steps, keeps the unwrapped angle as
     /// precise as the reading itself.
+    #[inline]
     fn check(&mut self, s: Sample, index: usize) -> Result<Point, Error> {
         let step = self.checks.check(&s, index)?;
-        if let (Some(last), Some(d)) = (self.last, step) {
+        if let Some(d) = step {
             // A step that is the raw difference did not cross the encoder's wrap: the same turns.
             if d != s.encoder - self.encoder {
-                self.turns = crate::angle::floor((last.angle + d - s.encoder) * (1.0 / TAU) + 0.5);
+                self.turns = crate::angle::floor((self.angle + d - s.encoder) * (1.0 / TAU) + 0.5);
             }
         }
-        self.encoder = s.encoder;
         let angle = s.encoder + TAU * self.turns;
+        (self.angle, self.encoder) = (angle, s.encoder);
         self.direction = self.checks.direction();
         Ok(Point {
             index,
@@ -325,10 +325,10 @@ impl Closed {
 struct Run {
     gyro: Lockin,
     accel: Lockin,
-    /// The three latest samples: k − 2, k − 1, k.
-    older: Option<Point>,
-    prev: Option<Point>,
-    cur: Option<Point>,
+    /// The three latest samples, k − 2, k − 1, k, of the `count` so far in the run (the first
+    /// `3 − count` unset).
+    window: [Point; 3],
+    count: usize,
     /// The index of the run's first sample in the record, and its time.
     first_index: usize,
     first_time: f64,
@@ -408,9 +408,8 @@ impl Run {
             shared: gyro == accel,
             quadrants: [gyro.quadrant(0.0), accel.quadrant(0.0)],
             trend: config.linear_drift,
-            older: None,
-            prev: None,
-            cur: None,
+            window: [Point::default(); 3],
+            count: 0,
             first_index: 0,
             first_time: 0.0,
             origin: 0.0,
@@ -431,31 +430,29 @@ impl Run {
 
     /// Adds a sample (already checked and unwrapped); `direction` is the spin's sign.
     fn push(&mut self, new: Point, direction: f64, trace: &mut impl Trace) {
-        if self.cur.is_none() {
+        if self.count == 0 {
             self.first_index = new.index;
             self.first_time = new.time;
         }
         self.direction = direction;
-        if let (Some(first), Some(second)) = (self.prev, self.cur) {
-            let fit = [first, second, new];
-            if self.older.is_none() {
+        let w = &mut self.window;
+        (w[0], w[1], w[2]) = (w[1], w[2], new);
+        self.count += 1;
+        if self.count >= 3 {
+            let fit = self.window;
+            if self.count == 3 {
                 self.process(None, &fit[0], Some(&fit[1]), &fit, trace);
             }
             self.process(Some(&fit[0]), &fit[1], Some(&fit[2]), &fit, trace);
         }
-        self.older = self.prev;
-        self.prev = self.cur;
-        self.cur = Some(new);
     }
 
     /// Closes the last sample's arc.
     fn finish(&mut self, trace: &mut impl Trace) {
-        if let (Some(older), Some(prev), Some(cur)) = (self.older, self.prev, self.cur) {
-            let fit = [older, prev, cur];
+        if self.count >= 3 {
+            let fit = self.window;
             self.process(Some(&fit[1]), &fit[2], None, &fit, trace);
-            self.older = None;
-            self.prev = None;
-            self.cur = None;
+            self.count = 0;
         }
     }
 
@@ -540,6 +537,14 @@ impl Run {
         solve(&config.problem, &demodulation)
     }
 
+    /// Moves the square wave's quadrants to those of encoder angle `angle` (the end of an arc
+    /// whose moments were searched).
+    fn follow_quadrants(&mut self, angle: f64) {
+        if self.quadrants[0].is_some() {
+            self.quadrants = [self.gyro.quadrant(angle), self.accel.quadrant(angle)];
+        }
+    }
+
     /// Both lock-ins' moments over a piece that lies in the quadrants of the arc before (the
     /// square wave's usual case); None if it does not, or for the sine.
     #[inline]
@@ -591,6 +596,9 @@ impl Run {
 
     /// Processes sample `cur`, between its neighbours `prev` and `next` (None at the ends of the
     /// record), with its derivatives from the parabola through `fit`.
+    // Inlined into its three callers: in the usual sample's, both neighbours are known to exist
+    // and the ends' cases fold away (a fifth of the streaming core's time, measured).
+    #[inline(always)]
     fn process(
         &mut self,
         prev: Option<&Point>,
@@ -631,9 +639,12 @@ impl Run {
         // Only the optimal method uses it: the others skip its work.
         let rate_local = self.spin_cos.map(|_| {
             let [p0, p1, p2] = fit;
-            let d01 = (p1.angle - p0.angle) / (p1.time - p0.time);
-            let d12 = (p2.angle - p1.angle) / (p2.time - p1.time);
-            let d012 = (d12 - d01) / (p2.time - p0.time);
+            // The three steps' inverses from one division.
+            let (h01, h12, h02) = (p1.time - p0.time, p2.time - p1.time, p2.time - p0.time);
+            let inverse = 1.0 / (h01 * h12 * h02);
+            let d01 = (p1.angle - p0.angle) * (h12 * h02 * inverse);
+            let d12 = (p2.angle - p1.angle) * (h01 * h02 * inverse);
+            let d012 = (d12 - d01) * (h01 * h12 * inverse);
             let value = d01 + d012 * (2.0 * cur.time - p0.time - p1.time);
             Local {
                 value,
@@ -660,35 +671,53 @@ impl Run {
                 to: self.origin + dir * b,
                 centre: cur.angle,
             };
-            if let Some((wg, wa)) = self.within(&piece) {
-                let (gyro, accel) = (self.gyro, self.accel);
-                let trend = self.trend.then_some(tau);
+            let (gyro, accel) = (self.gyro, self.accel);
+            let trend = self.trend.then_some(tau);
+            let (mg, ma) = if let Some((wg, wa)) = self.within(&piece) {
                 let p = &mut self.partial;
                 gyro.accumulate_within(&mut p.gyro, &wg, &gyro_local, trend);
                 accel.accumulate_within(&mut p.accel, &wa, &accel_local, trend);
                 if let Some(rate_local) = &rate_local {
                     gyro.accumulate_within(&mut p.rate, &wg, rate_local, trend);
                 }
-                if let Some(d2) = d2 {
-                    p.second_difference(d2);
+                (wg.moments(), wa.moments())
+            } else {
+                // The sine, or a square wave's switch inside the arc.
+                let mg = gyro.moments(&piece);
+                let ma = if self.shared {
+                    mg
+                } else {
+                    accel.moments(&piece)
+                };
+                let p = &mut self.partial;
+                gyro.accumulate_moments(&mut p.gyro, &mg, &gyro_local, trend);
+                accel.accumulate_moments(&mut p.accel, &ma, &accel_local, trend);
+                if let Some(rate_local) = &rate_local {
+                    gyro.accumulate_moments(&mut p.rate, &mg, rate_local, trend);
                 }
-                p.arc(b - start, rate - self.first_rate, per_rate, true);
-                trace.piece(&Traced {
-                    revolution: self.revolutions,
-                    sample: cur.index,
-                    fit: fit.map(|p| p.index),
-                    stencil,
-                    gyro: wg.moments(),
-                    accel: wa.moments(),
-                    tau,
-                    second_difference: d2.is_some(),
-                });
-                return;
+                self.follow_quadrants(hi);
+                (mg, ma)
+            };
+            let p = &mut self.partial;
+            if let Some(d2) = d2 {
+                p.second_difference(d2);
             }
+            p.arc(b - start, rate - self.first_rate, per_rate, true);
+            trace.piece(&Traced {
+                revolution: self.revolutions,
+                sample: cur.index,
+                fit: fit.map(|p| p.index),
+                stencil,
+                gyro: mg,
+                accel: ma,
+                tau,
+                second_difference: d2.is_some(),
+            });
+            return;
         }
         // Any other: its arc cut at revolution boundaries, each piece's moments searched; the
         // quadrants then follow the arc's end.
-        self.quadrants = [self.gyro.quadrant(hi), self.accel.quadrant(hi)];
+        self.follow_quadrants(hi);
         let mut a = start;
         let mut first = true;
         loop {
@@ -768,8 +797,9 @@ impl Run {
     }
 }
 
-/// A sample's value with its derivatives in α, all taken from `offset` (the run's first reading,
-/// so that a large constant part costs no precision), by the parabola's [`Stencil`].
+/// A sample's value, taken from `offset` (the run's first reading, so that a large constant part
+/// costs no precision), with its derivatives in α by the parabola's [`Stencil`] (whose
+/// differences cancel the constant part by themselves).
 fn local(
     stencil: &Stencil,
     fit: &[Point; 3],
@@ -777,7 +807,7 @@ fn local(
     offset: f64,
     reading: impl Fn(&Point) -> f64,
 ) -> Local {
-    let (slope, curvature) = stencil.apply(fit.map(|p| reading(&p) - offset));
+    let (slope, curvature) = stencil.apply(fit.map(|p| reading(&p)));
     Local {
         value: value - offset,
         slope,

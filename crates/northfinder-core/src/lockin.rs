@@ -471,8 +471,7 @@ fn sine_moments(lo: f64, hi: f64, c: f64, phase: f64) -> (Moments, Moments) {
     let e = 0.5 * (hi - lo);
     let d = m - c;
     let (sx, cx) = libm::sincos(m + phase);
-    let se = libm::sin(e);
-    let (q, p) = odd_even_moments(e);
+    let (se, q, p) = half_width_moments(e);
     let cos0 = 2.0 * cx * se;
     let sin0 = 2.0 * sx * se;
     (
@@ -489,20 +488,27 @@ fn sine_moments(lo: f64, hi: f64, c: f64, phase: f64) -> (Moments, Moments) {
     )
 }
 
-/// `q(e) = sin e − e·cos e = ∫₀ᵉ t·sin t dt` and `p(e) = ∫₀ᵉ t²·cos t dt = e²·sin e − 2q(e)`, by
-/// their Taylor series where the closed forms would cancel:
+/// `sin e`, `q(e) = sin e − e·cos e = ∫₀ᵉ t·sin t dt` and `p(e) = ∫₀ᵉ t²·cos t dt =
+/// e²·sin e − 2q(e)` of a half-width e, by their Taylor series for the small half-widths of a
+/// sample's arc (where the closed forms of q and p would cancel; to |e| < 0.05 each series'
+/// first omitted term is below 10⁻¹⁶ of its sum):
+/// `sin e = e − e³/6 + e⁵/120 − e⁷/5040 + e⁹/362880`,
 /// `q = e³/3 − e⁵/30 + e⁷/840 − e⁹/45360`, `p = e³/3 − e⁵/10 + e⁷/168 − e⁹/6480`.
-fn odd_even_moments(e: f64) -> (f64, f64) {
+fn half_width_moments(e: f64) -> (f64, f64, f64) {
     if e.abs() < 0.05 {
         let e2 = e * e;
         let e3 = e * e2;
         (
+            e * (1.0
+                - e2 * (1.0 / 6.0
+                    - e2 * (1.0 / 120.0 - e2 * (1.0 / 5040.0 - e2 * (1.0 / 362880.0))))),
             e3 * (1.0 / 3.0 - e2 * (1.0 / 30.0 - e2 * (1.0 / 840.0 - e2 * (1.0 / 45360.0)))),
             e3 * (1.0 / 3.0 - e2 * (1.0 / 10.0 - e2 * (1.0 / 168.0 - e2 * (1.0 / 6480.0)))),
         )
     } else {
-        let q = libm::sin(e) - e * libm::cos(e);
-        (q, e * e * libm::sin(e) - 2.0 * q)
+        let (sin, cos) = libm::sincos(e);
+        let q = sin - e * cos;
+        (sin, q, e * e * sin - 2.0 * q)
     }
 }
 

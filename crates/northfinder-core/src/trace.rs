@@ -32,38 +32,57 @@ use crate::lockin::{LockinSums, PieceMoments};
 /// which holds for unequal steps and, at a record's ends, extrapolates to the end sample.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Stencil {
-    /// cⱼ: s' = Σ cⱼ·s_j.
-    pub slope: [f64; 3],
-    /// dⱼ: s'' = Σ dⱼ·s_j.
-    pub curvature: [f64; 3],
+    /// 1/(α₁ − α₀), 1/(α₂ − α₁), 1/(α₂ − α₀).
+    inverse: [f64; 3],
+    /// 2x − α₀ − α₁.
+    lever: f64,
 }
 
 impl Stencil {
     /// The stencil of the parabola through `angles`, for the derivatives at `x`.
+    #[inline]
     pub fn new(angles: [f64; 3], x: f64) -> Self {
         let [a0, a1, a2] = angles;
         // One division, the rest multiplications.
         let (h01, h12, h02) = (a1 - a0, a2 - a1, a2 - a0);
         let inverse = 1.0 / (h01 * h12 * h02);
-        let (i01, i12, i02) = (
-            h12 * h02 * inverse,
-            h01 * h02 * inverse,
-            h01 * h12 * inverse,
-        );
-        let d01 = [-i01, i01, 0.0];
-        let d12 = [0.0, -i12, i12];
-        let d012: [f64; 3] = core::array::from_fn(|j| (d12[j] - d01[j]) * i02);
-        let c = 2.0 * x - a0 - a1;
         Self {
-            slope: core::array::from_fn(|j| d01[j] + d012[j] * c),
-            curvature: d012.map(|d| 2.0 * d),
+            inverse: [
+                h12 * h02 * inverse,
+                h01 * h02 * inverse,
+                h01 * h12 * inverse,
+            ],
+            lever: 2.0 * x - a0 - a1,
         }
     }
 
-    /// `(s', s'')` of the readings `s`.
+    /// `(s', s'')` of the readings `s`, by the divided differences (a constant added to every
+    /// reading cancels in them exactly).
+    #[inline]
     pub fn apply(&self, s: [f64; 3]) -> (f64, f64) {
-        let dot = |w: &[f64; 3]| w[0] * s[0] + w[1] * s[1] + w[2] * s[2];
-        (dot(&self.slope), dot(&self.curvature))
+        let [i01, i12, i02] = self.inverse;
+        let d01 = (s[1] - s[0]) * i01;
+        let d012 = ((s[2] - s[1]) * i12 - d01) * i02;
+        (d01 + d012 * self.lever, 2.0 * d012)
+    }
+
+    /// cⱼ: s' = Σ cⱼ·s_j.
+    pub fn slope(&self) -> [f64; 3] {
+        let (d01, d012) = self.weights();
+        core::array::from_fn(|j| d01[j] + d012[j] * self.lever)
+    }
+
+    /// dⱼ: s'' = Σ dⱼ·s_j.
+    pub fn curvature(&self) -> [f64; 3] {
+        self.weights().1.map(|d| 2.0 * d)
+    }
+
+    /// The weights of s[0,1] and s[0,1,2].
+    fn weights(&self) -> ([f64; 3], [f64; 3]) {
+        let [i01, i12, i02] = self.inverse;
+        let d01 = [-i01, i01, 0.0];
+        let d12 = [0.0, -i12, i12];
+        (d01, core::array::from_fn(|j| (d12[j] - d01[j]) * i02))
     }
 }
 

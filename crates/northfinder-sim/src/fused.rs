@@ -202,11 +202,12 @@ impl Trace for Recorder {
         let (_, start, unit) = &mut self.turns[r];
         let (g, a) = self.lockins;
         // Reading j's weight in each sum: the sum's response to a unit reading at j alone.
+        let (slope, curvature) = (p.stencil.slope(), p.stencil.curvature());
         for (j, &index) in p.fit.iter().enumerate() {
             let local = Local {
                 value: if index == p.sample { 1.0 } else { 0.0 },
-                slope: p.stencil.slope[j],
-                curvature: p.stencil.curvature[j],
+                slope: slope[j],
+                curvature: curvature[j],
             };
             let i = index - *start;
             if unit.len() <= i {
