@@ -105,21 +105,25 @@ fn montecarlo_2000_trials(bencher: Bencher, method: Method) {
         .bench(|| montecarlo::run(&sc, method, 2000, black_box(1)).unwrap());
 }
 
-/// The Gaussian generator alone: one standard normal from Xoshiro256++ (rand_distr's ziggurat),
-/// the floor under any Monte Carlo (a paper-scenario sample needs two).
+/// The Gaussian generator alone: standard normals from Xoshiro256++ (rand_distr's ziggurat),
+/// the floor under any Monte Carlo (a paper-scenario sample needs two). The draws fill a buffer
+/// from a generator held in a local, as a trial's do (its state in registers): summing them
+/// would time the additions' latency chain, and a generator reached through the closure's
+/// capture would time its state's loads and stores.
 #[divan::bench]
 fn gaussian_draw(bencher: Bencher) {
     use rand::Rng;
     let mut rng = northfinder_sim::simulate::rng(1, 0);
+    let mut buffer = vec![0.0f64; 1000];
     bencher
-        .counter(divan::counter::ItemsCount::new(1000usize))
+        .counter(divan::counter::ItemsCount::new(buffer.len()))
         .bench_local(|| {
-            let mut sum = 0.0f64;
-            for _ in 0..1000 {
-                let x: f64 = rng.sample(rand_distr::StandardNormal);
-                sum += x;
+            let mut local = rng.clone();
+            for x in buffer.iter_mut() {
+                *x = local.sample(rand_distr::StandardNormal);
             }
-            sum
+            rng = local;
+            black_box(&mut buffer);
         });
 }
 
