@@ -13,7 +13,9 @@
 //! ```
 //!
 //! and the squared second differences of the white-noise estimate are summed directly. A trial
-//! is then 2n Gaussian draws, one pass of 6 multiply-adds per sample and one solve
+//! is then 2n Gaussian draws, one pass over them (a multiply-add per sample and channel for each
+//! of the three sums, or for one where the square wave's cos and sin weights are ± the mean's,
+//! the square wave inside a quadrant), the second differences, and one solve
 //! ([`Closed::solve_with`]): the same answer as simulating its record and feeding it through the
 //! finder, to round-off (tested), and the noise drawn in the unfused order from the trial's own
 //! stream, so any thread count gives the same bits. (A linear-drift fit would need the trend's
@@ -54,11 +56,95 @@ struct Turn {
 }
 
 /// Each sample's weights, field by field: one number for both channels when their lock-ins are
-/// the same (the usual mounting: half the memory a trial reads), else a pair.
+/// the same (the usual mounting: half the memory a trial reads), in [`Block`]s; else a pair.
 #[derive(Clone, Debug)]
 enum Layout {
-    Shared(Vec<[f64; FIELDS]>),
+    Shared(Vec<Block>),
     Own(Vec<[Pair; FIELDS]>),
+}
+
+/// Consecutive samples' shared weights, from sample `start` of the revolution's.
+#[derive(Clone, Debug)]
+struct Block {
+    start: usize,
+    weights: Weights,
+}
+
+#[derive(Clone, Debug)]
+enum Weights {
+    /// Samples whose cos and sin weights are their mean weight times fixed signs: the square
+    /// wave's, away from its switches (a sample and both neighbours of its parabola inside one
+    /// quadrant, every moment a sign flip of the constant's). Their sums are one dot product,
+    /// `A = Σ_k W_mean,k·x_k`, then A, cos·A and sin·A: a third of the work and the memory.
+    Signed { cos: f64, sin: f64, mean: Vec<f64> },
+    /// Any others, all three fields.
+    Any(Vec<[f64; FIELDS]>),
+}
+
+impl Block {
+    /// The blocks of a revolution's shared weights: runs of samples with the same signs, and
+    /// runs of the others.
+    fn split(weights: &[[f64; FIELDS]]) -> Vec<Block> {
+        // The signs (cos, sin) that turn a sample's mean weight into its other two, exactly.
+        let signs = |[m, c, s]: [f64; FIELDS]| {
+            let sign = |x: f64| {
+                if x == m {
+                    Some(1.0)
+                } else if x == -m {
+                    Some(-1.0)
+                } else {
+                    None
+                }
+            };
+            (m != 0.0).then_some(())?;
+            Some((sign(c)?, sign(s)?))
+        };
+        let mut blocks: Vec<Block> = Vec::new();
+        for (k, &w) in weights.iter().enumerate() {
+            let here = signs(w);
+            match (blocks.last_mut(), here) {
+                (
+                    Some(Block {
+                        weights: Weights::Signed { cos, sin, mean },
+                        ..
+                    }),
+                    Some(signs),
+                ) if (*cos, *sin) == signs => mean.push(w[0]),
+                (
+                    Some(Block {
+                        weights: Weights::Any(any),
+                        ..
+                    }),
+                    None,
+                ) => any.push(w),
+                (_, Some((cos, sin))) => blocks.push(Block {
+                    start: k,
+                    weights: Weights::Signed {
+                        cos,
+                        sin,
+                        mean: vec![w[0]],
+                    },
+                }),
+                (_, None) => blocks.push(Block {
+                    start: k,
+                    weights: Weights::Any(vec![w]),
+                }),
+            }
+        }
+        blocks
+    }
+
+    /// The block's `Σ_k W_f,k ⊙ x_k` for every field, `x` the revolution's draws.
+    fn dot(&self, x: &[Pair]) -> [Pair; FIELDS] {
+        let x = &x[self.start..];
+        match &self.weights {
+            Weights::Signed { cos, sin, mean } => {
+                let a = dot(mean, x, |w, _| [*w; 2]);
+                [a[0], mul([*cos; 2], a[0]), mul([*sin; 2], a[0])]
+            }
+            Weights::Any(w) => dot(w, x, |w, f| [w[f]; 2]),
+        }
+    }
 }
 
 impl Turn {
@@ -87,7 +173,8 @@ impl Turn {
             }
         }
         let weights = if pairs.iter().all(|w| w.iter().all(|p| p[0] == p[1])) {
-            Layout::Shared(pairs.iter().map(|w| w.map(|p| p[0])).collect())
+            let shared: Vec<[f64; FIELDS]> = pairs.iter().map(|w| w.map(|p| p[0])).collect();
+            Layout::Shared(Block::split(&shared))
         } else {
             Layout::Own(pairs)
         };
@@ -104,7 +191,10 @@ impl Turn {
     fn sums(&self, white: &[Pair], w_o: Pair, sigma: Pair) -> Revolution {
         let white = &white[self.start..];
         let dot = match &self.weights {
-            Layout::Shared(w) => dot(w, white, |w, f| [w[f]; 2]),
+            Layout::Shared(blocks) => blocks.iter().fold([[0.0; 2]; FIELDS], |sum, b| {
+                let d = b.dot(white);
+                core::array::from_fn(|f| add(sum[f], d[f]))
+            }),
             Layout::Own(w) => dot(w, white, |w, f| w[f]),
         };
         let mut r = self.sums;
@@ -347,4 +437,67 @@ fn closed_revolutions(recorder: &Recorder) -> usize {
         .iter()
         .take_while(|(sums, _, _)| sums.gyro.weight > 0.0)
         .count()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The weights a block list stands for, sample by sample.
+    fn weights_of(blocks: &[Block]) -> Vec<[f64; FIELDS]> {
+        let mut out = Vec::new();
+        for b in blocks {
+            assert_eq!(b.start, out.len(), "blocks are consecutive");
+            match &b.weights {
+                Weights::Signed { cos, sin, mean } => {
+                    out.extend(mean.iter().map(|&m| [m, cos * m, sin * m]))
+                }
+                Weights::Any(w) => out.extend(w),
+            }
+        }
+        out
+    }
+
+    /// Quadrant runs, switches between them, zero weights and negative zeros: the blocks give
+    /// back every weight to the bit, the signed runs are whole quadrants, and the dot products
+    /// agree with the three-field one to round-off.
+    #[test]
+    fn blocks_are_the_weights() {
+        let mut weights = Vec::new();
+        for (q, (c, s)) in [(1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)]
+            .into_iter()
+            .enumerate()
+        {
+            for k in 0..50 {
+                let m = 1e-3 * (1.0 + (k as f64 * 0.37 + q as f64).sin());
+                weights.push([m, c * m, s * m]);
+            }
+            // A switch: the sample whose arc it cuts, and a zero-weight one.
+            weights.push([2e-3, 0.5e-3, -1e-3]);
+            weights.push([0.0, 0.0, -0.0]);
+        }
+        let blocks = Block::split(&weights);
+        assert_eq!(weights_of(&blocks), weights);
+        let signed = blocks
+            .iter()
+            .filter(|b| matches!(b.weights, Weights::Signed { .. }))
+            .count();
+        assert_eq!((signed, blocks.len()), (4, 8));
+        let x: Vec<Pair> = (0..weights.len())
+            .map(|k| [(k as f64).cos(), (k as f64 * 0.5).sin()])
+            .collect();
+        let whole = dot(&weights, &x, |w, f| [w[f]; 2]);
+        let parts = blocks.iter().fold([[0.0; 2]; FIELDS], |sum, b| {
+            let d = b.dot(&x);
+            core::array::from_fn(|f| add(sum[f], d[f]))
+        });
+        for f in 0..FIELDS {
+            for c in 0..2 {
+                assert!(
+                    (whole[f][c] - parts[f][c]).abs() < 1e-15,
+                    "{whole:?} {parts:?}"
+                );
+            }
+        }
+    }
 }
