@@ -400,16 +400,39 @@ impl Plan {
         // Σ (Δ²s_k + σ·Δ²w_k)², both channels at once.
         let mut second = [0.0; 2];
         for (start, clean) in &self.second {
-            for (d, w) in clean.iter().zip(white[start - 1..].windows(3)) {
-                let d = add(*d, mul(sigma, second_difference(w)));
-                second = add(second, mul(d, d));
-            }
+            second = add(second, squares(clean, &white[start - 1..], sigma));
         }
         turns.clear();
         turns.extend(self.turns.iter().map(|t| t.sums(white, w_o, sigma)));
         self.closed
             .solve_with(turns, (first[0], first[1]), (second[0], second[1]))
     }
+}
+
+/// `Σ_k (Δ²s_k + σ·Δ²w_k)²` over a run of consecutive samples, both channels at once: `clean`
+/// the run's noise-free second differences, `white` its draws from the sample before it. The
+/// draws slide through registers, and two interleaved partial sums halve the additions' chain.
+#[inline(always)]
+fn squares(clean: &[Pair], white: &[Pair], sigma: Pair) -> Pair {
+    let term = |d: &Pair, [a, b, c]: [Pair; 3]| {
+        let e = add(*d, mul(sigma, second_difference(&[a, b, c])));
+        mul(e, e)
+    };
+    let white = &white[..clean.len() + 2];
+    let (mut a, mut b) = (white[0], white[1]);
+    let mut sums = [[0.0; 2]; 2];
+    let pairs = clean.chunks_exact(2);
+    let last = pairs.remainder().first();
+    for (ds, cs) in pairs.zip(white[2..].chunks_exact(2)) {
+        sums[0] = add(sums[0], term(&ds[0], [a, b, cs[0]]));
+        sums[1] = add(sums[1], term(&ds[1], [b, cs[0], cs[1]]));
+        (a, b) = (cs[0], cs[1]);
+    }
+    let mut sum = add(sums[0], sums[1]);
+    if let Some(d) = last {
+        sum = add(sum, term(d, [a, b, white[clean.len() + 1]]));
+    }
+    sum
 }
 
 /// `x_{k+1} − 2x_k + x_{k−1}` of three consecutive pairs.
