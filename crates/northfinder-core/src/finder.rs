@@ -742,12 +742,12 @@ impl Run {
             let (gyro, accel) = (self.gyro, self.accel);
             // The reference moments once per piece: the rate channel shares the gyro's, the
             // accelerometer too when it sits at the same phase (the usual mounting).
-            let mg = gyro.moments(&piece);
+            let mg = searched(&gyro, &piece);
             let own;
             let ma = if self.shared {
                 &mg
             } else {
-                own = accel.moments(&piece);
+                own = searched(&accel, &piece);
                 &own
             };
             let p = &mut self.partial;
@@ -795,6 +795,13 @@ impl Run {
             a = boundary;
         }
     }
+}
+
+/// [`Lockin::moments`] kept out of line, for the pieces of arcs that a revolution boundary cuts
+/// (two a revolution): the usual sample's path stays small.
+#[inline(never)]
+fn searched(lockin: &Lockin, piece: &Piece) -> crate::lockin::PieceMoments {
+    lockin.moments(piece)
 }
 
 /// A sample's value, taken from `offset` (the run's first reading, so that a large constant part

@@ -279,7 +279,9 @@ impl Lockin {
         ))
     }
 
-    /// The moments of this lock-in's references (and of the constant) over a piece.
+    /// The moments of this lock-in's references (and of the constant) over a piece (inlined: the
+    /// sine's, a call away, cost a sixth of the streaming core's time, measured).
+    #[inline(always)]
     pub fn moments(&self, piece: &Piece) -> PieceMoments {
         let (lo, hi) = sorted(piece);
         match self.reference {
@@ -466,6 +468,7 @@ fn square_moments(lo: f64, hi: f64, c: f64, phase: f64) -> PieceMoments {
 /// ∫ cos:            M₀ = 2·cos x·sin e,   M₁ = d·M₀ − 2·sin x·q,   M₂ = d²·M₀ − 4d·sin x·q + 2·cos x·p
 /// ∫ sin:            M₀ = 2·sin x·sin e,   M₁ = d·M₀ + 2·cos x·q,   M₂ = d²·M₀ + 4d·cos x·q + 2·sin x·p
 /// ```
+#[inline(always)]
 fn sine_moments(lo: f64, hi: f64, c: f64, phase: f64) -> (Moments, Moments) {
     let m = 0.5 * (lo + hi);
     let e = 0.5 * (hi - lo);
@@ -494,6 +497,7 @@ fn sine_moments(lo: f64, hi: f64, c: f64, phase: f64) -> (Moments, Moments) {
 /// first omitted term is below 10⁻¹⁶ of its sum):
 /// `sin e = e − e³/6 + e⁵/120 − e⁷/5040 + e⁹/362880`,
 /// `q = e³/3 − e⁵/30 + e⁷/840 − e⁹/45360`, `p = e³/3 − e⁵/10 + e⁷/168 − e⁹/6480`.
+#[inline(always)]
 fn half_width_moments(e: f64) -> (f64, f64, f64) {
     if e.abs() < 0.05 {
         let e2 = e * e;
