@@ -8,6 +8,9 @@
 //! valgrind --tool=callgrind target/release/examples/profile_stream paper 20
 //! ```
 //!
+//! `profile_stream simulate:SCENARIO.toml N` instead generates N records of a scenario (the record
+//! generator's profile, e.g. `simulate:scenarios/navigation-grade.toml 2`).
+//!
 //! (`cargo bench -p northfinder-sim -- streaming_push` is the benchmark; this is its profiling
 //! twin, one process doing nothing else.)
 
@@ -18,6 +21,9 @@ use northfinder_sim::Scenario;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let name = std::env::args().nth(1).unwrap_or_else(|| "paper".into());
+    if let Some(path) = name.strip_prefix("simulate:") {
+        return simulate(path);
+    }
     let method = Method::from_name(&name).ok_or_else(|| format!("no method `{name}`"))?;
     let repeats: usize = match std::env::args().nth(2) {
         Some(n) => n.parse()?,
@@ -42,6 +48,29 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "{name}: {:.1} ns a sample ({:.1} per channel); Σ azimuth {azimuths}",
         per_sample * 1e9,
         per_sample * 1e9 / 2.0
+    );
+    Ok(())
+}
+
+/// Generates N records of the scenario at `path`, printing the rate.
+fn simulate(path: &str) -> Result<(), Box<dyn std::error::Error>> {
+    let repeats: u64 = match std::env::args().nth(2) {
+        Some(n) => n.parse()?,
+        None => 10,
+    };
+    let sim = Simulator::new(&Scenario::read_path(path.as_ref())?);
+    let start = std::time::Instant::now();
+    let mut sum = 0.0;
+    for seed in 0..repeats {
+        sum += sim
+            .samples(northfinder_sim::simulate::rng(seed, 0))
+            .map(|s| s.gyro)
+            .sum::<f64>();
+    }
+    let samples = repeats as f64 * sim.len() as f64;
+    println!(
+        "{path}: {:.0} samples/s; Σ gyro {sum}",
+        samples / start.elapsed().as_secs_f64()
     );
     Ok(())
 }
