@@ -12,7 +12,7 @@ use core::f64::consts::TAU;
 
 use crate::earth::Site;
 use crate::error::Error;
-use crate::lockin::{Local, Lockin, LockinSums, Piece, Quadrant, Reference, Within};
+use crate::lockin::{Local, Lockin, LockinSums, Piece, PieceMoments, Quadrant, Reference, Within};
 use crate::sample::{Checks, Sample};
 use crate::solve::{
     check_setup, solve, Demodulation, Geometry, Noise, Problem, Solution, DEFAULT_MAX_TILT,
@@ -119,7 +119,33 @@ struct Sums {
     samples: usize,
 }
 
+/// A sample's local models: the gyro's, the accelerometer's, and the encoder rate's when the
+/// spin is removed.
+#[derive(Clone, Copy, Debug)]
+struct Locals {
+    gyro: Local,
+    accel: Local,
+    rate: Option<Local>,
+}
+
 impl Sums {
+    /// Adds a piece with the gyro's and the accelerometer's reference moments `(mg, ma)` to
+    /// every channel's lock-in (the rate's with the gyro's reference).
+    #[inline(always)]
+    fn moments(
+        &mut self,
+        (gyro, accel): (&Lockin, &Lockin),
+        (mg, ma): (&PieceMoments, &PieceMoments),
+        locals: &Locals,
+        trend: Option<f64>,
+    ) {
+        gyro.accumulate_moments(&mut self.gyro, mg, &locals.gyro, trend);
+        accel.accumulate_moments(&mut self.accel, ma, &locals.accel, trend);
+        if let Some(rate) = &locals.rate {
+            gyro.accumulate_moments(&mut self.rate, mg, rate, trend);
+        }
+    }
+
     /// Counts a sample's second differences (gyro, accelerometer).
     fn second_difference(&mut self, (gyro, accel): (f64, f64)) {
         self.gyro_d2 += gyro * gyro;
@@ -662,6 +688,22 @@ impl Run {
         };
         let (start, b) = (dir * (lo - self.origin), dir * (hi - self.origin));
         let tau = cur.time - self.first_time;
+        let locals = Locals {
+            gyro: gyro_local,
+            accel: accel_local,
+            rate: rate_local,
+        };
+        // What a trace is told of a piece.
+        let traced = |revolution, gyro, accel, second_difference| Traced {
+            revolution,
+            sample: cur.index,
+            fit: fit.map(|p| p.index),
+            stencil,
+            gyro,
+            accel,
+            tau,
+            second_difference,
+        };
         // The usual sample: inside the record, its arc inside one revolution and (the square
         // wave) inside the quadrants of the arc before, so one piece whose references' moments
         // are ± the constant's: the loop below would sum the same to the bit, at twice the work.
@@ -675,10 +717,10 @@ impl Run {
             let trend = self.trend.then_some(tau);
             let (mg, ma) = if let Some((wg, wa)) = self.within(&piece) {
                 let p = &mut self.partial;
-                gyro.accumulate_within(&mut p.gyro, &wg, &gyro_local, trend);
-                accel.accumulate_within(&mut p.accel, &wa, &accel_local, trend);
-                if let Some(rate_local) = &rate_local {
-                    gyro.accumulate_within(&mut p.rate, &wg, rate_local, trend);
+                gyro.accumulate_within(&mut p.gyro, &wg, &locals.gyro, trend);
+                accel.accumulate_within(&mut p.accel, &wa, &locals.accel, trend);
+                if let Some(rate) = &locals.rate {
+                    gyro.accumulate_within(&mut p.rate, &wg, rate, trend);
                 }
                 (wg.moments(), wa.moments())
             } else {
@@ -689,12 +731,8 @@ impl Run {
                 } else {
                     accel.moments(&piece)
                 };
-                let p = &mut self.partial;
-                gyro.accumulate_moments(&mut p.gyro, &mg, &gyro_local, trend);
-                accel.accumulate_moments(&mut p.accel, &ma, &accel_local, trend);
-                if let Some(rate_local) = &rate_local {
-                    gyro.accumulate_moments(&mut p.rate, &mg, rate_local, trend);
-                }
+                self.partial
+                    .moments((&gyro, &accel), (&mg, &ma), &locals, trend);
                 self.follow_quadrants(hi);
                 (mg, ma)
             };
@@ -703,16 +741,7 @@ impl Run {
                 p.second_difference(d2);
             }
             p.arc(b - start, rate - self.first_rate, per_rate, true);
-            trace.piece(&Traced {
-                revolution: self.revolutions,
-                sample: cur.index,
-                fit: fit.map(|p| p.index),
-                stencil,
-                gyro: mg,
-                accel: ma,
-                tau,
-                second_difference: d2.is_some(),
-            });
+            trace.piece(&traced(self.revolutions, mg, ma, d2.is_some()));
             return;
         }
         // Any other: its arc cut at revolution boundaries, each piece's moments searched; the
@@ -750,28 +779,15 @@ impl Run {
                 own = searched(&accel, &piece);
                 &own
             };
-            let p = &mut self.partial;
             // The trend's sums only where a linear drift is fitted.
             let trend = self.trend.then_some(tau);
-            gyro.accumulate_moments(&mut p.gyro, &mg, &gyro_local, trend);
-            accel.accumulate_moments(&mut p.accel, ma, &accel_local, trend);
-            if let Some(rate_local) = &rate_local {
-                gyro.accumulate_moments(&mut p.rate, &mg, rate_local, trend);
-            }
+            let p = &mut self.partial;
+            p.moments((&gyro, &accel), (&mg, ma), &locals, trend);
             let second_difference = first && d2.is_some();
             if let (true, Some(d2)) = (first, d2) {
                 p.second_difference(d2);
             }
-            trace.piece(&Traced {
-                revolution: self.revolutions,
-                sample: cur.index,
-                fit: fit.map(|p| p.index),
-                stencil,
-                gyro: mg,
-                accel: *ma,
-                tau,
-                second_difference,
-            });
+            trace.piece(&traced(self.revolutions, mg, *ma, second_difference));
             p.arc(end - a, rate - self.first_rate, per_rate, first);
             first = false;
             if !closes {
@@ -800,7 +816,7 @@ impl Run {
 /// [`Lockin::moments`] kept out of line, for the pieces of arcs that a revolution boundary cuts
 /// (two a revolution): the usual sample's path stays small.
 #[inline(never)]
-fn searched(lockin: &Lockin, piece: &Piece) -> crate::lockin::PieceMoments {
+fn searched(lockin: &Lockin, piece: &Piece) -> PieceMoments {
     lockin.moments(piece)
 }
 
