@@ -419,11 +419,17 @@ fn too_few_revolutions() {
 #[test]
 fn non_finite_values() {
     type Spoil = fn(&mut Sample);
-    let cases: [(Spoil, Quantity, &str); 4] = [
+    // Each quantity NaN and infinite: a later time or a forward step alone must not let one
+    // through the row checks' one-branch path.
+    let cases: [(Spoil, Quantity, &str); 8] = [
         (|s| s.time = f64::NAN, Quantity::Time, "time"),
+        (|s| s.time = f64::INFINITY, Quantity::Time, "time"),
         (|s| s.encoder = f64::INFINITY, Quantity::Encoder, "encoder"),
+        (|s| s.encoder = f64::NAN, Quantity::Encoder, "encoder"),
         (|s| s.gyro = f64::NAN, Quantity::Gyro, "gyro"),
+        (|s| s.gyro = f64::INFINITY, Quantity::Gyro, "gyro"),
         (|s| s.accel = f64::NEG_INFINITY, Quantity::Accel, "accel"),
+        (|s| s.accel = f64::NAN, Quantity::Accel, "accel"),
     ];
     for (spoil, quantity, word) in cases {
         let e = push_bad(|last| {
