@@ -78,8 +78,41 @@ pub struct Spin {
     start: f64,
     rate: f64,
     spin_up: f64,
-    tones: Vec<Tone>,
+    tones: Vec<Ripple>,
     index: Option<Index>,
+}
+
+/// A drawn ripple tone, with cos φ kept: the constant of its angle's integral, which every
+/// instant would otherwise evaluate again (half the navigation-grade generator's cosines).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Ripple {
+    tone: Tone,
+    cos_phase: f64,
+}
+
+impl Ripple {
+    fn new(tone: Tone) -> Self {
+        Self {
+            tone,
+            cos_phase: tone.phase.cos(),
+        }
+    }
+
+    /// The tone's phase ωt + φ at time t.
+    fn phase(&self, t: f64) -> f64 {
+        self.tone.frequency * t + self.tone.phase
+    }
+
+    /// Its part of the relative rate, a·sin(ωt + φ), from the sine of its phase.
+    fn rate(&self, sin: f64) -> f64 {
+        self.tone.relative * sin
+    }
+
+    /// Its part of the angle over the nominal rate, `∫₀ᵗ a·sin(ωu + φ) du = a·(cos φ − cos(ωt + φ))/ω`,
+    /// from the cosine of its phase.
+    fn angle(&self, cos: f64) -> f64 {
+        self.tone.relative * (self.cos_phase - cos) / self.tone.frequency
+    }
 }
 
 impl Platform {
@@ -106,7 +139,7 @@ impl Platform {
             start: self.start,
             rate: self.rate,
             spin_up: self.spin_up,
-            tones,
+            tones: tones.into_iter().map(Ripple::new).collect(),
             index: self.index,
         }
     }
@@ -129,9 +162,9 @@ impl Spin {
         };
         let (mut da, mut dr) = (0.0, 0.0);
         for k in &self.tones {
-            let (s, c) = (k.frequency * t + k.phase).sin_cos();
-            da += k.relative * (k.phase.cos() - c) / k.frequency;
-            dr += k.relative * s;
+            let (s, c) = k.phase(t).sin_cos();
+            da += k.angle(c);
+            dr += k.rate(s);
         }
         angle = self.start + angle + w * da;
         rate += w * dr;
@@ -180,11 +213,7 @@ impl Spin {
         } else {
             w * (t - 0.5 * r)
         };
-        let ripple: f64 = self
-            .tones
-            .iter()
-            .map(|k| k.relative * (k.phase.cos() - (k.frequency * t + k.phase).cos()) / k.frequency)
-            .sum();
+        let ripple: f64 = self.tones.iter().map(|k| k.angle(k.phase(t).cos())).sum();
         self.start + nominal + w * ripple
     }
 
@@ -201,11 +230,7 @@ impl Spin {
         } else {
             w * t / r
         };
-        let ripple: f64 = self
-            .tones
-            .iter()
-            .map(|k| k.relative * (k.frequency * t + k.phase).sin())
-            .sum();
+        let ripple: f64 = self.tones.iter().map(|k| k.rate(k.phase(t).sin())).sum();
         nominal + w * ripple
     }
 }
