@@ -188,9 +188,8 @@ pub struct NorthFinder {
     checks: Checks,
     /// +1 or −1 once the first step is known, 0 before.
     direction: f64,
-    /// The last sample's unwrapped angle, its encoder reading, and the whole turns added to the
-    /// reading to unwrap it.
-    angle: f64,
+    /// The last sample's encoder reading, and the whole turns added to it to unwrap it (its
+    /// unwrapped angle `encoder + 2π·turns`).
     encoder: f64,
     turns: f64,
     /// The lock-ins over the samples since the steady part (or the candidate for it) began.
@@ -207,7 +206,6 @@ impl NorthFinder {
             pushed: 0,
             checks: Checks::new(),
             direction: 0.0,
-            angle: 0.0,
             encoder: 0.0,
             turns: 0.0,
         }
@@ -288,11 +286,12 @@ impl NorthFinder {
         if let Some(d) = step {
             // A step that is the raw difference did not cross the encoder's wrap: the same turns.
             if d != s.encoder - self.encoder {
-                self.turns = crate::angle::floor((self.angle + d - s.encoder) * (1.0 / TAU) + 0.5);
+                let last = self.encoder + TAU * self.turns;
+                self.turns = crate::angle::floor((last + d - s.encoder) * (1.0 / TAU) + 0.5);
             }
         }
+        self.encoder = s.encoder;
         let angle = s.encoder + TAU * self.turns;
-        (self.angle, self.encoder) = (angle, s.encoder);
         self.direction = self.checks.direction();
         Ok(Point {
             index,
