@@ -1,7 +1,5 @@
 //! [`Chart`]: one x–y plot of several series.
 
-use std::path::Path;
-
 use crate::draw::{self, Frame};
 use crate::{DataError, Error, Render};
 
@@ -148,20 +146,7 @@ impl Chart {
         &self.title
     }
 
-    /// Writes the chart to `path`: SVG or PNG as its extension says.
-    pub fn write(&self, path: impl AsRef<Path>) -> Result<(), Error> {
-        crate::write(self, path.as_ref())
-    }
-
-    /// The chart as an SVG document (for inlining into HTML).
-    pub fn to_svg(&self) -> Result<String, Error> {
-        crate::to_svg(self)
-    }
-
-    /// The chart as the bytes of a PNG file.
-    pub fn to_png(&self) -> Result<Vec<u8>, Error> {
-        crate::to_png(self)
-    }
+    outputs!("the chart", "The chart");
 
     /// Checks the data for drawing with the x axis logarithmic or not (`log_x`) and the x range
     /// `x_range`.

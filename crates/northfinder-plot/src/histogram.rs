@@ -1,7 +1,5 @@
 //! [`Histogram`]: the distribution of a set of values, with its normal fit.
 
-use std::path::Path;
-
 use crate::chart::{Bars, Chart, Series};
 use crate::draw::Frame;
 use crate::{DataError, Error, Render};
@@ -101,20 +99,7 @@ impl Histogram {
         bins.clamp(1, Self::MAX_BINS)
     }
 
-    /// Writes the histogram to `path`: SVG or PNG as its extension says.
-    pub fn write(&self, path: impl AsRef<Path>) -> Result<(), Error> {
-        crate::write(self, path.as_ref())
-    }
-
-    /// The histogram as an SVG document (for inlining into HTML).
-    pub fn to_svg(&self) -> Result<String, Error> {
-        crate::to_svg(self)
-    }
-
-    /// The histogram as the bytes of a PNG file.
-    pub fn to_png(&self) -> Result<Vec<u8>, Error> {
-        crate::to_png(self)
-    }
+    outputs!("the histogram", "The histogram");
 
     fn problem(&self) -> Option<DataError> {
         if self.values.is_empty() {

@@ -27,6 +27,27 @@
 //! ```
 #![warn(missing_docs)]
 
+/// A figure type's three outputs, `write`, `to_svg` and `to_png` (one home for them; `$the`
+/// and `$The` name the figure in their docs), over its [`Render`].
+macro_rules! outputs {
+    ($the:literal, $The:literal) => {
+        #[doc = concat!("Writes ", $the, " to `path`: SVG or PNG as its extension says.")]
+        pub fn write(&self, path: impl AsRef<std::path::Path>) -> Result<(), crate::Error> {
+            crate::write(self, path.as_ref())
+        }
+
+        #[doc = concat!($The, " as an SVG document (for inlining into HTML).")]
+        pub fn to_svg(&self) -> Result<String, crate::Error> {
+            crate::to_svg(self)
+        }
+
+        #[doc = concat!($The, " as the bytes of a PNG file.")]
+        pub fn to_png(&self) -> Result<Vec<u8>, crate::Error> {
+            crate::to_png(self)
+        }
+    };
+}
+
 mod chart;
 mod draw;
 mod histogram;

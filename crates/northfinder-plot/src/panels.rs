@@ -1,7 +1,5 @@
 //! [`Panels`]: charts stacked vertically on one shared x axis.
 
-use std::path::Path;
-
 use crate::chart::Chart;
 use crate::draw::{self, Frame, X_LABEL_AREA};
 use crate::{DataError, Error, Render};
@@ -62,20 +60,7 @@ impl Panels {
         self.panels.push(chart);
     }
 
-    /// Writes the panels to `path`: SVG or PNG as its extension says.
-    pub fn write(&self, path: impl AsRef<Path>) -> Result<(), Error> {
-        crate::write(self, path.as_ref())
-    }
-
-    /// The panels as an SVG document (for inlining into HTML).
-    pub fn to_svg(&self) -> Result<String, Error> {
-        crate::to_svg(self)
-    }
-
-    /// The panels as the bytes of a PNG file.
-    pub fn to_png(&self) -> Result<Vec<u8>, Error> {
-        crate::to_png(self)
-    }
+    outputs!("the panels", "The panels");
 
     /// The shared x range: the fixed one, or the padded span of every panel's data.
     fn shared_x(&self) -> (f64, f64) {
