@@ -7,13 +7,10 @@ use northfinder_core::Error;
 use northfinder_sim::method::Method;
 use northfinder_sim::montecarlo::run;
 use northfinder_sim::simulate::Simulator;
-use northfinder_sim::Scenario;
 
-fn paper(set: &[&str]) -> Scenario {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/paper.toml");
-    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
-    Scenario::read_path_with(path.as_ref(), &set).unwrap()
-}
+mod common;
+
+use common::{noise_free_paper, paper};
 
 /// Noise-free, eight revolutions: after the 206-s ring-down, the filtered lock-in finds the
 /// heading. What the ring-down leaves (e⁻⁹ of the start's transient, spread over the remaining
@@ -22,9 +19,7 @@ fn paper(set: &[&str]) -> Scenario {
 #[test]
 fn clean_record_passes_through() {
     for rate in ["5.0", "-5.0"] {
-        let sc = paper(&[
-            "gyro.white_noise_deg_h=0.0",
-            "accelerometer.white_noise_ug=0.0",
+        let sc = noise_free_paper(&[
             "sampling.duration_s=576.0",
             &format!("platform.rate_deg_s={rate}"),
         ]);

@@ -5,13 +5,10 @@ use northfinder_core::units::DEG_PER_HOUR;
 use northfinder_sim::budget::{budget, noise_free};
 use northfinder_sim::method::Method;
 use northfinder_sim::montecarlo::run;
-use northfinder_sim::Scenario;
 
-fn scenario(name: &str, set: &[&str]) -> Scenario {
-    let path = format!("{}/../../scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
-    Scenario::read_path_with(path.as_ref(), &set).unwrap()
-}
+mod common;
+
+use common::scenario;
 
 /// The paper scenario's budget is its white noise: the Cramér–Rao bound for the sine and the
 /// optimal methods, π/(2√2) times it for the paper's (Parseval, to the 0.5% the spectral window's

@@ -8,11 +8,9 @@ use northfinder_sim::method::Method;
 use northfinder_sim::simulate::{rng, Simulator};
 use northfinder_sim::Scenario;
 
-fn paper_with(overrides: &[&str]) -> Scenario {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/paper.toml");
-    let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    Scenario::read_path_with(path.as_ref(), &o).unwrap()
-}
+mod common;
+
+use common::paper;
 
 /// |a − b| ≤ tol·(|a| + |b|) + floor, field by field. Round-off in sums of ~10⁴ terms of
 /// relative precision 1e-16 stays below 1e-11 relative; the floors are ~1e-9 of each quantity's
@@ -62,14 +60,14 @@ fn check(scenario: &Scenario, what: &str) {
 
 #[test]
 fn paper_scenario() {
-    check(&paper_with(&[]), "paper");
+    check(&paper(&[]), "paper");
 }
 
 /// Five revolutions: the per-revolution scatter gives the σ, and samples straddle boundaries.
 #[test]
 fn several_revolutions_and_a_partial_one() {
     check(
-        &paper_with(&["sampling.duration_s=390.0", "vehicle.azimuth_deg=301.0"]),
+        &paper(&["sampling.duration_s=390.0", "vehicle.azimuth_deg=301.0"]),
         "5.4 revolutions",
     );
 }
@@ -79,7 +77,7 @@ fn several_revolutions_and_a_partial_one() {
 #[test]
 fn reversed_spin_south_offset_sensors() {
     check(
-        &paper_with(&[
+        &paper(&[
             "platform.rate_deg_s=-7.0",
             "platform.start_deg=123.4",
             "site.latitude_deg=-41.0",
@@ -98,7 +96,7 @@ fn reversed_spin_south_offset_sensors() {
 #[test]
 fn spin_up_wrapped_encoder_ripple() {
     check(
-        &paper_with(&[
+        &paper(&[
             "platform.spin_up_s=6.0",
             "sampling.duration_s=90.0",
             "encoder.wrapped=true",
@@ -124,9 +122,9 @@ fn other_randomness_is_not_fused() {
         "accelerometer.lsb_ug=1.0",
         "gyro.output=\"increments\"",
     ] {
-        let sim = Simulator::new(&paper_with(&[o]));
+        let sim = Simulator::new(&paper(&[o]));
         assert!(Plan::new(&sim, Method::Paper).is_none(), "{o}");
     }
-    let sim = Simulator::new(&paper_with(&[]));
+    let sim = Simulator::new(&paper(&[]));
     assert!(Plan::new(&sim, Method::PaperBandPass).is_none());
 }

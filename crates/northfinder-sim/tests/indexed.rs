@@ -8,22 +8,10 @@ use northfinder_core::Error;
 use northfinder_sim::method::Method;
 use northfinder_sim::montecarlo::run;
 use northfinder_sim::simulate::Simulator;
-use northfinder_sim::Scenario;
 
-fn paper(set: &[&str]) -> Scenario {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/paper.toml");
-    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
-    Scenario::read_path_with(path.as_ref(), &set).unwrap()
-}
+mod common;
 
-fn noise_free(set: &[&str]) -> Scenario {
-    let mut all = vec![
-        "gyro.white_noise_deg_h=0.0",
-        "accelerometer.white_noise_ug=0.0",
-    ];
-    all.extend_from_slice(set);
-    paper(&all)
-}
+use common::{noise_free_paper, paper};
 
 /// Noise-free, 3, 4 and 6 positions, both move directions, all octants: the heading, pitch and
 /// roll to 1e-6°, the drifts to 1e-9 relative (at rest the spin term is zero, so the drift is the
@@ -33,7 +21,7 @@ fn noise_free_positions_solve_exactly() {
     for positions in [3, 4, 6] {
         for rate in ["5.0", "-5.0"] {
             for azimuth in [20.0, 110.0, 200.0, 290.0, 359.0] {
-                let sc = noise_free(&[
+                let sc = noise_free_paper(&[
                     &format!("platform.index={{positions={positions},dwell_s=10.0,move_s=2.0}}"),
                     &format!("platform.rate_deg_s={rate}"),
                     &format!("vehicle.azimuth_deg={azimuth}"),
@@ -62,7 +50,7 @@ fn noise_free_positions_solve_exactly() {
 /// is what the tilt terms alone leave, tan φ·|tilt| ≈ 0.577·0.044 = 0.025 of the expected.
 #[test]
 fn what_a_static_method_cannot_do_is_refused() {
-    let two = noise_free(&["platform.index={positions=2,dwell_s=10.0,move_s=2.0}"]);
+    let two = noise_free_paper(&["platform.index={positions=2,dwell_s=10.0,move_s=2.0}"]);
     let sim = Simulator::new(&two);
     let err = Method::Indexed
         .solve(sim.truth(), sim.record(1).samples)
@@ -71,7 +59,7 @@ fn what_a_static_method_cannot_do_is_refused() {
         matches!(err, Error::TooFewPositions { positions: 2 }),
         "{err}"
     );
-    let locked = noise_free(&[
+    let locked = noise_free_paper(&[
         "platform.index={positions=4,dwell_s=10.0,move_s=2.0}",
         "gyro.lock_in_deg_s=0.05",
     ]);
@@ -113,7 +101,7 @@ fn triad_needs_only_two_positions() {
     use northfinder_sim::simulate::rng;
     use northfinder_sim::triad;
     for azimuth in [30.0, 120.0, 210.0, 300.0] {
-        let sc = noise_free(&[
+        let sc = noise_free_paper(&[
             "platform.index={positions=2,dwell_s=10.0,move_s=2.0}",
             "triad.enabled=true",
             &format!("vehicle.azimuth_deg={azimuth}"),
@@ -139,8 +127,9 @@ fn triad_needs_only_two_positions() {
 /// noise-free, the heading stays within 0.01′ (kept, the ringing's 1 °/h would cost minutes).
 #[test]
 fn ringing_after_the_moves_is_left_out() {
-    let sc =
-        noise_free(&["platform.index={positions=4,dwell_s=15.0,move_s=3.0,ringing_arcsec=30.0}"]);
+    let sc = noise_free_paper(&[
+        "platform.index={positions=4,dwell_s=15.0,move_s=3.0,ringing_arcsec=30.0}",
+    ]);
     let sim = Simulator::new(&sc);
     let truth = *sim.truth();
     let s = Method::Indexed

@@ -6,12 +6,10 @@ use northfinder_core::units::{ARCSEC, DEG_PER_HOUR, MICRO_G};
 use northfinder_sim::method::Method;
 use northfinder_sim::montecarlo::{run, Outcome};
 use northfinder_sim::simulate::Simulator;
-use northfinder_sim::Scenario;
 
-fn paper() -> Scenario {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/paper.toml");
-    Scenario::read_path(path.as_ref()).unwrap()
-}
+mod common;
+
+use common::paper;
 
 fn on_threads(threads: usize, f: impl FnOnce() -> Outcome + Send) -> Outcome {
     rayon::ThreadPoolBuilder::new()
@@ -24,7 +22,7 @@ fn on_threads(threads: usize, f: impl FnOnce() -> Outcome + Send) -> Outcome {
 /// Everything but the wall time must be bit-identical on 1 and 2 threads.
 #[test]
 fn identical_for_one_and_two_threads() {
-    let sc = paper();
+    let sc = paper(&[]);
     let one = on_threads(1, || run(&sc, Method::Paper, 64, 9).unwrap());
     let two = on_threads(2, || run(&sc, Method::Paper, 64, 9).unwrap());
     assert_eq!(one.trials, two.trials);
@@ -47,7 +45,7 @@ fn identical_for_one_and_two_threads() {
 /// equal to round-off (1e-12 rad is 2e-7″; the azimuth's noise is 1e-4 rad).
 #[test]
 fn simulated_record_is_trial_zero() {
-    let sc = paper();
+    let sc = paper(&[]);
     let sim = Simulator::new(&sc);
     let record = sim.record(5);
     let solution = Method::Paper.solve(sim.truth(), record.samples).unwrap();
@@ -70,11 +68,11 @@ fn simulated_record_is_trial_zero() {
 ///   4 of those (6.3%) of its expectation: π/(2√2) × the Cramér–Rao bound for the square wave,
 ///   the bound itself for the sine reference (the tilt's coupling adds < 0.1%, see below);
 /// - the mean within 4 standard errors σ/√n of zero;
-/// - the drift estimates' σ within 10% of σ_sample/√7200 (the bound; 6 standard errors);
+/// - the drift estimates' σ within 10% of σ_sample/√7200 (6 standard errors);
 /// - pitch and roll σ below 1″ (expected ≈ 0.1″: 20 µg/√3600 ÷ (g sin β) × π/(2√2)).
 #[test]
 fn paper_scenario_statistics() {
-    let sc = paper();
+    let sc = paper(&[]);
     let n = 2000;
     let samples = sc.samples() as f64;
     let gyro_sigma_mean = sc.gyro.white_noise_deg_h * DEG_PER_HOUR / samples.sqrt();

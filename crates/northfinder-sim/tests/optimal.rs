@@ -7,13 +7,10 @@ use northfinder_core::units::{ARCMIN, DEG};
 use northfinder_sim::method::Method;
 use northfinder_sim::montecarlo::run;
 use northfinder_sim::simulate::Simulator;
-use northfinder_sim::Scenario;
 
-fn paper(set: &[&str]) -> Scenario {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/paper.toml");
-    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
-    Scenario::read_path_with(path.as_ref(), &set).unwrap()
-}
+mod common;
+
+use common::{noise_free_paper, paper};
 
 /// Noise-free, with a 2·10⁻⁴ ripple at 1× and 2× the rotation frequency (which costs the paper's
 /// and the sine lock-in degrees; a larger one the steadiness gate would rightly call unsteady):
@@ -25,9 +22,7 @@ fn paper(set: &[&str]) -> Scenario {
 fn noise_free_ripple_is_removed() {
     for azimuth in [10.0, 60.0, 100.0, 170.0, 190.0, 260.0, 280.0, 350.0] {
         for rate in ["5.0", "-5.0"] {
-            let sc = paper(&[
-                "gyro.white_noise_deg_h=0.0",
-                "accelerometer.white_noise_ug=0.0",
+            let sc = noise_free_paper(&[
                 &format!("vehicle.azimuth_deg={azimuth}"),
                 &format!("platform.rate_deg_s={rate}"),
                 "platform.ripple_1x=2e-4",
@@ -133,11 +128,7 @@ fn long_records_report_the_revolutions_scatter() {
 fn linear_drift_is_fitted_jointly() {
     use northfinder_core::units::DEG_PER_HOUR;
     for duration in ["72.0", "144.0"] {
-        let sc = paper(&[
-            "gyro.white_noise_deg_h=0.0",
-            "accelerometer.white_noise_ug=0.0",
-            &format!("sampling.duration_s={duration}"),
-        ]);
+        let sc = noise_free_paper(&[&format!("sampling.duration_s={duration}")]);
         let sim = Simulator::new(&sc);
         let truth = *sim.truth();
         let k = 0.05 * DEG_PER_HOUR / 60.0;

@@ -86,7 +86,7 @@ fn random_walks_have_their_allan_value_and_slope() {
 
 /// Bias instability 0.003 °/h (gyro) and 7 µg (accelerometer): the Allan deviation stays within
 /// 10% of the floor over τ = 3…300 s (the record, 10⁶ s at 1 Hz, leaves a relative standard
-/// error of ≤ 1% there, so 10% is both the tolerance and ≫ Z standard errors).
+/// error of ≤ 1% there, so 10% is both the specified tolerance and ≫ Z standard errors).
 #[test]
 fn bias_instability_shows_its_floor() {
     let (g, a) = noise(

@@ -11,7 +11,7 @@ use northfinder_sim::scenario::Scenario;
 use northfinder_sim::simulate::Simulator;
 use northfinder_sim::Record;
 
-/// Angles must come back within 1e-6°, drifts within 1e-9 relative (the bounds). With an
+/// Angles must come back within 1e-6°, drifts within 1e-9 relative. With an
 /// *unwrapped* encoder far from zero, f64 records themselves set a floor that can be larger: the
 /// gyro reads its drift on top of cos β·α̇ (≈ 10⁶ × a 0.01 °/h drift), and the rate comes from the
 /// encoder angles at the window's ends, whose last bit is ulp(|α|) ≈ |α|·2.2e-16. Over a window

@@ -5,6 +5,10 @@ use northfinder_core::units::DEG;
 use northfinder_sim::scenario::ScenarioError;
 use northfinder_sim::Scenario;
 
+mod common;
+
+use common::scenario_path;
+
 const MINIMAL: &str =
     "[site]\nlatitude_deg = 45.0\n[vehicle]\nazimuth_deg = 10.0\npitch_deg = 0.0\n\
                        roll_deg = 0.0\n[platform]\nrate_deg_s = 5.0\n[sampling]\nrate_hz = 100.0\n\
@@ -12,8 +16,7 @@ const MINIMAL: &str =
 
 #[test]
 fn paper_scenario_has_design_numbers() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/paper.toml");
-    let s = Scenario::read_path(path.as_ref()).unwrap();
+    let s = Scenario::read_path(&scenario_path("paper")).unwrap();
     // DESIGN.md §6, number for number.
     assert_eq!((s.site.latitude_deg, s.site.height_m), (30.0, 50.0));
     assert_eq!(
@@ -244,15 +247,11 @@ fn overrides_set_keys_and_name_their_faults() {
     }
 }
 
-/// The shipped navigation-grade scenario is valid and has the issue's instrument: 5 °/s,
+/// The shipped navigation-grade scenario is valid and has the specified instrument: 5 °/s,
 /// 100 Hz, 144 s, 45° N, and every error class switched on.
 #[test]
 fn navigation_grade_scenario() {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../scenarios/navigation-grade.toml"
-    );
-    let s = Scenario::read_path(path.as_ref()).unwrap();
+    let s = Scenario::read_path(&scenario_path("navigation-grade")).unwrap();
     assert_eq!(
         (
             s.platform.rate_deg_s,

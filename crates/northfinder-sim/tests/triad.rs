@@ -9,12 +9,13 @@ use northfinder_sim::simulate::{rng, Simulator};
 use northfinder_sim::triad;
 use northfinder_sim::Scenario;
 
-fn paper(set: &[&str]) -> Scenario {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/paper.toml");
+mod common;
+
+/// The paper scenario with the triad on and the overrides `set`.
+fn triad_paper(set: &[&str]) -> Scenario {
     let mut all = vec!["triad.enabled=true"];
     all.extend_from_slice(set);
-    let all: Vec<String> = all.iter().map(|s| s.to_string()).collect();
-    Scenario::read_path_with(path.as_ref(), &all).unwrap()
+    common::paper(&all)
 }
 
 /// Noise-free: every channel, every one of the nine gyro–accelerometer pairings and the combined
@@ -24,7 +25,7 @@ fn paper(set: &[&str]) -> Scenario {
 fn noise_free_channels_and_pairings_agree() {
     for azimuth in [15.0, 100.0, 190.0, 275.0] {
         for rate in ["5.0", "-5.0"] {
-            let sc = paper(&[
+            let sc = triad_paper(&[
                 "gyro.white_noise_deg_h=0.0",
                 "accelerometer.white_noise_ug=0.0",
                 &format!("vehicle.azimuth_deg={azimuth}"),
@@ -72,12 +73,9 @@ fn noise_free_channels_and_pairings_agree() {
 /// honest: the within-2σ fraction within 4 binomial SE (2.6%) of 0.954.
 #[test]
 fn three_channels_give_root_three_less_sigma() {
-    let single = {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/paper.toml");
-        Scenario::read_path(path.as_ref()).unwrap()
-    };
+    let single = common::paper(&[]);
     let one = run(&single, Method::Optimal, 1000, 8).unwrap();
-    let three = run(&paper(&[]), Method::Optimal, 1000, 8).unwrap();
+    let three = run(&triad_paper(&[]), Method::Optimal, 1000, 8).unwrap();
     let ratio = three.azimuth.std / one.azimuth.std * 3f64.sqrt();
     assert!((ratio - 1.0).abs() < 0.13, "σ ratio × √3 = {ratio}");
     let f = three.azimuth_within_2sigma;
@@ -87,7 +85,7 @@ fn three_channels_give_root_three_less_sigma() {
 /// A triad record survives its CSV: written, read, the same readings bit for bit.
 #[test]
 fn triad_record_round_trip() {
-    let sc = paper(&[]);
+    let sc = triad_paper(&[]);
     let sim = Simulator::new(&sc);
     let record = sim.record(3);
     assert_eq!(record.more.len(), record.samples.len());

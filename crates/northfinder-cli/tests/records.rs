@@ -1,0 +1,127 @@
+//! `solve` on bad records: each is refused cleanly, with a message naming the file and, where
+//! there is one, the line and the column.
+//!
+//! Every test runs the real binary (`CARGO_BIN_EXE_northfinder`) in a fresh temporary directory.
+
+use std::fs;
+
+mod common;
+
+use common::*;
+
+#[test]
+fn missing_record_file() {
+    let dir = tmp();
+    let path = dir.path().join("no-such-record.csv");
+    solve_fails(&path, &["no-such-record.csv"]);
+}
+
+#[test]
+fn empty_record_file() {
+    let dir = tmp();
+    let path = dir.path().join("empty.csv");
+    fs::write(&path, "").unwrap();
+    solve_fails(&path, &["empty.csv", "empty"]);
+}
+
+#[test]
+fn header_only_record() {
+    let dir = tmp();
+    let path = dir.path().join("header.csv");
+    fs::write(&path, "time_s,encoder_rad,gyro_rad_s,accel_m_s2\n").unwrap();
+    solve_fails(&path, &["header.csv", "empty"]);
+}
+
+/// The paper record spoilt in one way each; every one is refused, naming the file, and the line
+/// and the column where it has them.
+const BAD_EDITS: [BadEdit; 10] = [
+    // gyro_rad_s (the third column) dropped from every row.
+    BadEdit {
+        file: "no-gyro.csv",
+        edit: |l| drop_gyro_column(l),
+        needles: &["no-gyro.csv", "gyro_rad_s"],
+    },
+    // A non-numeric value.
+    ABC_ACCEL,
+    // A NaN.
+    NAN_GYRO,
+    // Time not increasing.
+    BadEdit {
+        file: "time.csv",
+        edit: |l| set_field(l, 100, 0, "0.5"),
+        needles: &["time.csv", "line 100"],
+    },
+    // The encoder going backwards.
+    BadEdit {
+        file: "back.csv",
+        edit: |l| step_encoder(l, 3001, -1e-4),
+        needles: &["back.csv", "line 3001", "backwards"],
+    },
+    // The encoder stands still.
+    BadEdit {
+        file: "stall.csv",
+        edit: |l| stall_encoder(l, 501),
+        needles: &["stall.csv", "line 501"],
+    },
+    // A row with a field missing.
+    BadEdit {
+        file: "short-row.csv",
+        edit: |l| {
+            let f: Vec<&str> = l[41].split(',').collect();
+            l[41] = f[..3].join(",");
+        },
+        needles: &["short-row.csv", "line 42"],
+    },
+    // Infinite and overflowing values.
+    BadEdit {
+        file: "inf.csv",
+        edit: |l| set_field(l, 77, 1, "inf"),
+        needles: &["inf.csv", "line 77", "inf"],
+    },
+    BadEdit {
+        file: "inf.csv",
+        edit: |l| set_field(l, 77, 1, "-1e999"),
+        needles: &["inf.csv", "line 77", "-1e999"],
+    },
+    // Less than one revolution.
+    BadEdit {
+        file: "short.csv",
+        edit: |l| l.truncate(3001),
+        needles: &["short.csv", "revolution"],
+    },
+];
+
+#[test]
+fn bad_records_fail_cleanly() {
+    let dir = tmp();
+    let (csv, _) = paper_record(dir.path(), 7);
+    let base = lines(&csv);
+    for bad in &BAD_EDITS {
+        solve_fails(&bad.write(dir.path(), &base), bad.needles);
+    }
+    // A directory instead of a file.
+    solve_fails(dir.path(), &[p(dir.path())]);
+    // Non-UTF-8 bytes.
+    let path = dir.path().join("binary.csv");
+    let mut bytes = fs::read(&csv).unwrap();
+    bytes[100] = 0xff;
+    fs::write(&path, bytes).unwrap();
+    solve_fails(&path, &["binary.csv"]);
+}
+
+/// The record reader skips blank lines, and counts them in its own messages' line numbers;
+/// a sample refused by the solver must be named by its line of the file too.
+#[test]
+fn encoder_error_names_the_file_line_despite_blank_lines() {
+    let dir = tmp();
+    let (csv, _) = paper_record(dir.path(), 7);
+    let path = edited(dir.path(), "back-blank.csv", &lines(&csv), |l| {
+        step_encoder(l, 3001, -1e-4);
+        l.insert(1, String::new()); // the bad row is now on line 3002
+    });
+    assert_eq!(
+        lines(&path)[3001].split(',').nth(1).unwrap(),
+        (field(&lines(&csv), 3000, 1) - 1e-4).to_string()
+    );
+    solve_fails(&path, &["back-blank.csv", "line 3002", "backwards"]);
+}
