@@ -3,7 +3,7 @@
 use anyhow::Result;
 use northfinder_core::units::ARCMIN;
 use northfinder_sim::budget::{budget, Budget};
-use northfinder_sim::method::Method;
+use northfinder_solve::Method;
 use serde_json::json;
 
 use crate::emit;

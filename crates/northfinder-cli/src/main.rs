@@ -17,7 +17,7 @@ mod table3;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
-use northfinder_sim::method::Method;
+use northfinder_solve::Method;
 
 /// Dynamic gyro north finding: true north, pitch and roll from a ring laser gyro and an
 /// accelerometer spinning on a single-axis platform.

@@ -3,10 +3,10 @@
 use anyhow::{anyhow, Result};
 use northfinder_core::units::{ARCMIN, ARCSEC, DEG, DEG_PER_HOUR, MICRO_G};
 use northfinder_sim::budget::Budget;
-use northfinder_sim::method::Method;
 use northfinder_sim::montecarlo::{self, Outcome};
 use northfinder_sim::stats::Stats;
 use northfinder_sim::Scenario;
+use northfinder_solve::Method;
 use serde_json::json;
 
 use crate::{emit, report, MethodArg};

@@ -8,11 +8,9 @@ use northfinder_core::lockin::Demodulated;
 use northfinder_core::units::{DEG, DEG_PER_HOUR, MICRO_G};
 use northfinder_core::{Sample, Solution};
 use northfinder_plot::{Chart, Format, Panels, Series};
-use northfinder_sim::method::Method;
-use northfinder_sim::record::GyroOutput;
-use northfinder_sim::Record;
+use northfinder_solve::{Channels, GyroOutput, Method, Pairing, Record};
 
-use crate::solve::{solve_record, SolverArgs};
+use crate::solve::SolverArgs;
 
 /// One milli-g, m/s².
 const MILLI_G: f64 = 1e3 * MICRO_G;
@@ -46,15 +44,15 @@ pub fn run(args: Args) -> Result<()> {
         return Err(anyhow!("--max-points must be at least 2"));
     }
     let file = args.solver.file();
-    let (method, config) = args.solver.setup()?;
+    let (method, setup) = args.solver.setup()?;
     let record = Record::read_path(&args.solver.record)?;
-    if !record.more.is_empty() {
+    if record.layout.channels == Channels::Triad {
         return Err(anyhow!(
             "plot draws a record of one gyro and one accelerometer; `{file}` is a triad record \
              (solve it with `northfinder solve`, --pair G,A for one pairing)"
         ));
     }
-    let solution = solve_record(&record, method, config, &file)?;
+    let solution = northfinder_solve::solve(&record, &file, &setup, method, Pairing::All)?;
     let samples = rate_samples(&record).map_err(|e| anyhow!("record `{file}`: {e}"))?;
     let d = &solution.demodulation;
     let used = if method == Method::Indexed {
@@ -63,7 +61,7 @@ pub fn run(args: Args) -> Result<()> {
         let end = (d.first_sample + d.samples_used).min(samples.len());
         &samples[d.first_sample.min(end)..end]
     };
-    let geometry = config.problem.geometry;
+    let geometry = setup.geometry;
     let panels = panels(
         &file,
         method,
@@ -79,13 +77,14 @@ pub fn run(args: Args) -> Result<()> {
 /// The record's samples with the gyro as a rate: an increment record's rows become the mean
 /// rate over each interval at its midpoint, one sample a row (as the solver sees them).
 fn rate_samples(record: &Record) -> Result<Vec<Sample>, northfinder_core::Error> {
-    match record.gyro {
-        GyroOutput::Rate => Ok(record.samples.clone()),
+    let samples = record.samples(0, 0);
+    match record.layout.gyro {
+        GyroOutput::Rate => Ok(samples.collect()),
         GyroOutput::Increment => {
             let mut midpoints = northfinder_core::increments::Midpoints::new();
-            let mut out = Vec::with_capacity(record.samples.len());
-            for row in &record.samples {
-                out.extend(midpoints.push(*row)?);
+            let mut out = Vec::with_capacity(record.len());
+            for row in samples {
+                out.extend(midpoints.push(row)?);
             }
             Ok(out)
         }
@@ -249,9 +248,10 @@ mod tests {
                     }
                 })
                 .collect();
-            let record = Record::with_output(samples, GyroOutput::Rate);
-            let config = method.config(site, geometry).unwrap();
-            let solution = solve_record(&record, method, config, "test").unwrap();
+            let record = Record::pair(samples, GyroOutput::Rate);
+            let setup = northfinder_solve::Setup::new(site, geometry).unwrap();
+            let solution =
+                northfinder_solve::solve(&record, "test", &setup, method, Pairing::All).unwrap();
             assert!((solution.attitude.azimuth / DEG - 60.0).abs() < 1e-3);
             let d = &solution.demodulation;
             let (mut gyro, mut accel) = (0f64, 0f64);
@@ -266,7 +266,7 @@ mod tests {
                 "dir/test.csv",
                 method,
                 &solution,
-                &record.samples,
+                &record.samples(0, 0).collect::<Vec<_>>(),
                 (0.3, -0.2),
                 500,
             );

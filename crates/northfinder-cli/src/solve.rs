@@ -5,10 +5,8 @@ use std::path::PathBuf;
 use anyhow::{anyhow, Result};
 use northfinder_core::sensor::MAGIC_SKEW;
 use northfinder_core::units::{ARCMIN, DEG, DEG_PER_HOUR, MICRO_G};
-use northfinder_core::{Geometry, SensorAxis, Site, Solution};
-use northfinder_sim::method::Method;
-use northfinder_sim::record::GyroOutput;
-use northfinder_sim::Record;
+use northfinder_core::{Geometry, SensorAxis, Site};
+use northfinder_solve::{Channels, GyroOutput, Method, Pairing, Setup, Solved};
 use serde_json::json;
 
 use crate::{emit, MethodArg};
@@ -54,8 +52,8 @@ impl SolverArgs {
         self.record.display().to_string()
     }
 
-    /// The method and the north finder's configuration these options ask for, checked.
-    pub fn setup(&self) -> Result<(Method, northfinder_core::finder::Config)> {
+    /// The method and the setup these options ask for, checked.
+    pub fn setup(&self) -> Result<(Method, Setup)> {
         let method = Method::from(self.method);
         let skew = self.skew_deg.map_or(MAGIC_SKEW, |s| s * DEG);
         let axis = SensorAxis::skewed(skew);
@@ -69,42 +67,24 @@ impl SolverArgs {
                 self.max_tilt_deg
             ));
         }
-        let mut config = method
-            .config(
-                site,
-                Geometry {
-                    gyro: axis,
-                    accel: axis,
-                },
-            )
-            .map_err(|e| anyhow!("{e}"))?;
-        config.problem.max_tilt = self.max_tilt_deg * DEG;
+        let mut setup = Setup::new(
+            site,
+            Geometry {
+                gyro: axis,
+                accel: axis,
+            },
+        )?;
+        setup.max_tilt = self.max_tilt_deg * DEG;
         if self.linear_drift {
-            if method.reference() != northfinder_core::Reference::Sine || method == Method::Indexed
-            {
+            if !method.fits_linear_drift() {
                 return Err(anyhow!(
                     "--linear-drift needs the sine or optimal method (sine and cosine references)"
                 ));
             }
-            config.linear_drift = true;
+            setup.linear_drift = true;
         }
-        Ok((method, config))
+        Ok((method, setup))
     }
-}
-
-/// Solves a one-pair record (gyro and accelerometer columns once) with `method` and `config`;
-/// an error that names a sample names its line of `file`.
-pub fn solve_record(
-    record: &Record,
-    method: Method,
-    config: northfinder_core::finder::Config,
-    file: &str,
-) -> Result<Solution> {
-    // `method::run` names the samples of the record as read in both gyro modes (in increment
-    // mode it maps the converted samples' indices back), so the index is the record's.
-    method
-        .run(config, record.samples.iter().copied(), record.gyro)
-        .map_err(|e| core_error(file, |i| record.line(i), e))
 }
 
 /// Solve a record: azimuth, pitch, roll and the sensors' constant drifts.
@@ -131,56 +111,61 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<()> {
     let file = args.solver.file();
-    let (method, config) = args.solver.setup()?;
-    if args.follow {
+    let (method, setup) = args.solver.setup()?;
+    let pairing = pairing(args.pair.as_deref())?;
+    let solved = if args.follow {
         if !(args.idle_s.is_finite() && args.idle_s >= 0.0) {
             return Err(anyhow!("--idle-s {} must be zero or positive", args.idle_s));
         }
         let idle = std::time::Duration::from_secs_f64(args.idle_s);
-        let done = crate::follow::follow(&args.solver.record, config, idle, args.json)?;
-        return if args.json {
-            // One object a line, like the revolutions' before it.
-            let json = serde_json::to_string(&to_json(
-                &done.solution,
-                method,
-                done.rows,
-                done.gyro,
-                &args,
-            ))?;
-            emit(&format!("{json}\n"))
-        } else {
-            emit(&table(&done.solution, method, done.rows, done.gyro, &file))
-        };
-    }
-    let record = Record::read_path(&args.solver.record)?;
-    if !record.more.is_empty() {
-        return solve_triad(&args, method, config, &record, &file);
-    }
-    if args.pair.is_some() {
-        return Err(anyhow!(
-            "--pair needs a triad record (columns gyro1…3, accel1…3); `{file}` has one pair"
-        ));
-    }
-    let total = record.samples.len();
-    let gyro = record.gyro;
-    let solution = solve_record(&record, method, config, &file)?;
+        crate::follow::follow(
+            &args.solver.record,
+            &setup,
+            method,
+            pairing,
+            idle,
+            args.json,
+        )?
+    } else {
+        northfinder_solve::solve_path(&args.solver.record, &setup, method, pairing)?
+    };
     if args.json {
-        let json = serde_json::to_string_pretty(&to_json(&solution, method, total, gyro, &args))?;
+        let v = to_json(&solved, method, pairing, &args);
+        // Following, one object a line, like the revolutions' before it.
+        let json = if args.follow {
+            serde_json::to_string(&v)?
+        } else {
+            serde_json::to_string_pretty(&v)?
+        };
         emit(&format!("{json}\n"))
     } else {
-        emit(&table(&solution, method, total, gyro, &file))
+        emit(&table(&solved, method, pairing, &file))
     }
 }
 
-fn to_json(
-    s: &Solution,
-    method: Method,
-    total: usize,
-    gyro: GyroOutput,
-    args: &Args,
-) -> serde_json::Value {
+/// The pairing `--pair G,A` asks for (1-based on the command line).
+fn pairing(text: Option<&str>) -> Result<Pairing> {
+    let Some(text) = text else {
+        return Ok(Pairing::All);
+    };
+    let parsed: Option<(usize, usize)> = text
+        .split_once(',')
+        .and_then(|(g, a)| Some((g.trim().parse().ok()?, a.trim().parse().ok()?)));
+    match parsed {
+        Some((g, a)) if (1..=3).contains(&g) && (1..=3).contains(&a) => Ok(Pairing::Pair {
+            gyro: g - 1,
+            accel: a - 1,
+        }),
+        _ => Err(anyhow!(
+            "--pair `{text}`: expected G,A with G and A each 1, 2 or 3"
+        )),
+    }
+}
+
+fn to_json(solved: &Solved, method: Method, pairing: Pairing, args: &Args) -> serde_json::Value {
+    let (s, total, gyro) = (&solved.solution, solved.rows, solved.layout.gyro);
     let d = &s.demodulation;
-    json!({
+    let mut v = json!({
         "azimuth_deg": s.attitude.azimuth / DEG,
         "pitch_deg": s.attitude.pitch / DEG,
         "roll_deg": s.attitude.roll / DEG,
@@ -200,17 +185,35 @@ fn to_json(
         "azimuth_sigma_deg": s.sigma.azimuth / DEG,
         "pitch_sigma_deg": s.sigma.pitch / DEG,
         "roll_sigma_deg": s.sigma.roll / DEG,
-    })
+    });
+    if solved.layout.channels == Channels::Triad {
+        v["channels"] = json!(3);
+        v["pair"] = match pairing {
+            Pairing::Pair { gyro, accel } => json!([gyro + 1, accel + 1]),
+            Pairing::All => serde_json::Value::Null,
+        };
+    }
+    v
 }
 
-fn table(s: &Solution, method: Method, total: usize, gyro: GyroOutput, file: &str) -> String {
+fn table(solved: &Solved, method: Method, pairing: Pairing, file: &str) -> String {
+    let (s, total, gyro) = (&solved.solution, solved.rows, solved.layout.gyro);
     let d = &s.demodulation;
+    let what = match (solved.layout.channels, pairing) {
+        (Channels::Pair, _) => String::new(),
+        (Channels::Triad, Pairing::Pair { gyro, accel }) => format!(
+            " (triad, gyro {} with accelerometer {})",
+            gyro + 1,
+            accel + 1
+        ),
+        (Channels::Triad, Pairing::All) => " (triad, three channels combined)".to_owned(),
+    };
     let a = &s.attitude;
     let plural = if d.revolutions == 1 { "" } else { "s" };
     // The azimuth as printed: rounded to the digits shown, and 360 shown as 0.
     let azimuth = (a.azimuth / DEG * 1e5).round() / 1e5 % 360.0;
     [
-        format!("northfinder solve: {file}, {} method", method.name()),
+        format!("northfinder solve: {file}, {} method{what}", method.name()),
         format!(
             "  {total} samples, {} whole revolution{plural} used ({} samples from t = {:.3} s)",
             d.revolutions, d.samples_used, d.start_time
@@ -260,72 +263,4 @@ fn dms(deg: f64) -> String {
         rest / 600,
         (rest % 600) as f64 / 10.0
     )
-}
-
-/// A triad record: every channel combined, or the pairing `--pair G,A`.
-fn solve_triad(
-    args: &Args,
-    method: Method,
-    config: northfinder_core::finder::Config,
-    record: &Record,
-    file: &str,
-) -> Result<()> {
-    use northfinder_sim::triad;
-    let channels = triad::channels(config.problem.geometry);
-    let readings = triad::readings(record);
-    let site = config.problem.site;
-    let pair = match &args.pair {
-        None => None,
-        Some(text) => {
-            let parsed: Option<(usize, usize)> = text
-                .split_once(',')
-                .and_then(|(g, a)| Some((g.trim().parse().ok()?, a.trim().parse().ok()?)));
-            match parsed {
-                Some((g, a)) if (1..=3).contains(&g) && (1..=3).contains(&a) => {
-                    Some((g - 1, a - 1))
-                }
-                _ => {
-                    return Err(anyhow!(
-                        "--pair `{text}`: expected G,A with G and A each 1, 2 or 3"
-                    ))
-                }
-            }
-        }
-    };
-    let solution = match pair {
-        Some(p) => triad::solve_pair(method, site, &channels, &readings, record.gyro, p),
-        None => triad::solve(method, site, &channels, &readings, record.gyro),
-    }
-    .map_err(|e| core_error(file, |i| record.line(i), e))?;
-    let total = record.samples.len();
-    if args.json {
-        let mut v = to_json(&solution, method, total, record.gyro, args);
-        v["channels"] = serde_json::json!(3);
-        v["pair"] = match pair {
-            Some((g, a)) => serde_json::json!([g + 1, a + 1]),
-            None => serde_json::Value::Null,
-        };
-        emit(&format!("{}\n", serde_json::to_string_pretty(&v)?))
-    } else {
-        let what = match pair {
-            Some((g, a)) => format!("triad, gyro {} with accelerometer {}", g + 1, a + 1),
-            None => "triad, three channels combined".to_owned(),
-        };
-        let text = table(&solution, method, total, record.gyro, file);
-        let (first, rest) = text.split_once('\n').unwrap_or((&text, ""));
-        emit(&format!("{first} ({what})\n{rest}"))
-    }
-}
-
-/// A core error about a record, naming the file's line (`line` of the sample index) where the
-/// error names a sample.
-pub fn core_error(
-    file: &str,
-    line: impl FnOnce(usize) -> u64,
-    e: northfinder_core::Error,
-) -> anyhow::Error {
-    match e.index() {
-        Some(i) => anyhow!("record `{file}`, line {}: {}", line(i), e.problem()),
-        None => anyhow!("record `{file}`: {e}"),
-    }
 }

@@ -4,8 +4,8 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{anyhow, Context, Result};
 use northfinder_core::units::{ARCMIN, ARCSEC};
-use northfinder_sim::method::Method;
 use northfinder_sim::sweep::{self, Point, Source, Spread, Sweep, SweepOutcome};
+use northfinder_solve::Method;
 use serde_json::json;
 
 use crate::{emit, report, MethodArg};

@@ -6,11 +6,11 @@
 
 use divan::{black_box, Bencher};
 use northfinder_core::finder::Config;
-use northfinder_core::NorthFinder;
-use northfinder_sim::method::Method;
+use northfinder_core::{NorthFinder, Sample};
 use northfinder_sim::montecarlo;
 use northfinder_sim::simulate::Simulator;
 use northfinder_sim::Scenario;
+use northfinder_solve::{Method, Pairing};
 
 fn main() {
     // The streaming north finder's whole state lives in this value: no heap.
@@ -32,13 +32,18 @@ fn solve_record(bencher: Bencher, method: Method) {
     let sc = paper();
     let sim = Simulator::new(&sc);
     let record = sim.record(1);
-    let truth = *sim.truth();
+    let setup = sim.setup().unwrap();
     bencher
-        .counter(divan::counter::ItemsCount::new(record.samples.len()))
+        .counter(divan::counter::ItemsCount::new(record.len()))
         .bench(|| {
-            method
-                .solve(&truth, black_box(record.samples.iter().copied()))
-                .unwrap()
+            northfinder_solve::solve_rows(
+                &setup,
+                method,
+                record.layout,
+                Pairing::All,
+                black_box(record.rows.iter().copied()),
+            )
+            .unwrap()
         });
 }
 
@@ -47,14 +52,13 @@ fn solve_record(bencher: Bencher, method: Method) {
 fn streaming_push(bencher: Bencher, method: Method) {
     let sc = paper();
     let sim = Simulator::new(&sc);
-    let record = sim.record(1);
-    let truth = *sim.truth();
-    let config: Config = method.config(truth.site, truth.geometry).unwrap();
+    let samples: Vec<Sample> = sim.record(1).samples(0, 0).collect();
+    let config: Config = sim.setup().unwrap().config(method).unwrap();
     bencher
-        .counter(divan::counter::ItemsCount::new(record.samples.len()))
+        .counter(divan::counter::ItemsCount::new(samples.len()))
         .bench(|| {
             let mut finder = NorthFinder::new(config);
-            for s in &record.samples {
+            for s in &samples {
                 finder.push(black_box(*s)).unwrap();
             }
             finder

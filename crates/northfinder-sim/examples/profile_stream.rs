@@ -15,9 +15,9 @@
 //! twin, one process doing nothing else.)
 
 use northfinder_core::NorthFinder;
-use northfinder_sim::method::Method;
 use northfinder_sim::simulate::Simulator;
 use northfinder_sim::Scenario;
+use northfinder_solve::Method;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let name = std::env::args().nth(1).unwrap_or_else(|| "paper".into());
@@ -31,19 +31,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let sc = Scenario::read_path("scenarios/paper.toml".as_ref())?;
     let sim = Simulator::new(&sc);
-    let record = sim.record(1);
-    let truth = *sim.truth();
-    let config = method.config(truth.site, truth.geometry)?;
+    let samples: Vec<_> = sim.record(1).samples(0, 0).collect();
+    let config = sim.setup()?.config(method)?;
     let start = std::time::Instant::now();
     let mut azimuths = 0.0;
     for _ in 0..repeats {
         let mut finder = NorthFinder::new(config);
-        for s in &record.samples {
+        for s in &samples {
             finder.push(std::hint::black_box(*s))?;
         }
         azimuths += finder.finish()?.attitude.azimuth;
     }
-    let per_sample = start.elapsed().as_secs_f64() / (repeats * record.samples.len()) as f64;
+    let per_sample = start.elapsed().as_secs_f64() / (repeats * samples.len()) as f64;
     println!(
         "{name}: {:.1} ns a sample ({:.1} per channel); Σ azimuth {azimuths}",
         per_sample * 1e9,

@@ -24,11 +24,11 @@
 use northfinder_core::units::{DEG, DEG_PER_HOUR, MICRO_G};
 use northfinder_core::Solution;
 
-use crate::method::Method;
 use crate::process::{BiasInstability, GaussMarkov};
 use crate::scenario::{AccelSpec, BaseSpec, EncoderSpec, GyroSpec, Scenario};
 use crate::simulate::Simulator;
 use crate::spectrum;
+use northfinder_solve::{Method, SolveError};
 
 /// One term of a budget.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -83,7 +83,7 @@ pub struct BudgetError {
     /// The term.
     pub term: &'static str,
     /// The solver's refusal.
-    pub error: northfinder_core::Error,
+    pub error: SolveError,
 }
 
 /// The budget of `scenario` for `method`. The random terms of the lock-in methods come from
@@ -115,7 +115,8 @@ fn random_terms(sc: &Scenario, method: Method) -> Vec<Term> {
     if method == Method::PaperBandPass {
         // What the band-pass's ring-down leaves; behind the filter the square wave's harmonics
         // see nothing, so its windows are the sine's.
-        steady -= crate::bandpass::SETTLE_TIME_CONSTANTS * crate::bandpass::Q
+        steady -= northfinder_solve::bandpass::SETTLE_TIME_CONSTANTS
+            * northfinder_solve::bandpass::Q
             / (std::f64::consts::PI * rotation_hz);
     }
     let revolutions = ((steady * rotation_hz + 1e-9).floor() as u32).max(1);
@@ -217,7 +218,8 @@ fn static_terms(sc: &Scenario) -> Vec<Term> {
     };
     let period = index.dwell_s + index.move_s;
     let cycles = (sc.sampling.duration_s / period).floor().max(1.0);
-    let used = cycles * (index.dwell_s - crate::indexed::SETTLE).max(0.0) + crate::indexed::SETTLE;
+    let used = cycles * (index.dwell_s - northfinder_solve::indexed::SETTLE).max(0.0)
+        + northfinder_solve::indexed::SETTLE;
     let (g, a) = (&sc.gyro, &sc.accelerometer);
     let arw = ((g.white_noise_deg_h * DEG_PER_HOUR).powi(2) / fs
         + (g.angle_random_walk_deg_rt_h * DEG / 60.0).powi(2))
@@ -348,19 +350,7 @@ pub fn noise_free(sc: &Scenario) -> Scenario {
     s
 }
 
-fn solve(sc: &Scenario, method: Method) -> Result<Solution, northfinder_core::Error> {
-    let sim = Simulator::new(sc);
-    let truth = *sim.truth();
-    if sim.nominal_channels().len() > 1 {
-        let readings: Vec<_> = sim.readings(crate::simulate::rng(0, 0)).collect();
-        return crate::triad::solve(
-            method,
-            truth.site,
-            sim.nominal_channels(),
-            &readings,
-            sim.output(),
-        );
-    }
-    let record = sim.record(0);
-    method.solve_output(&truth, record.samples, sim.output())
+/// The noise-free record of `sc` (trial 0 of seed 0) solved by `method`.
+fn solve(sc: &Scenario, method: Method) -> Result<Solution, SolveError> {
+    Simulator::new(sc).solve(method, crate::simulate::rng(0, 0))
 }

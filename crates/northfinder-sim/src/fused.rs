@@ -29,8 +29,8 @@ use rand::Rng;
 use rand_distr::Distribution;
 use rand_distr::StandardNormal;
 
-use crate::method::Method;
 use crate::simulate::{rng, Simulator};
+use northfinder_solve::Method;
 
 /// A (gyro, accelerometer) pair: the two channels side by side, as the draws come.
 type Pair = [f64; 2];
@@ -332,8 +332,7 @@ impl Plan {
         if !sim.white_only() || !Method::DYNAMIC.contains(&method) {
             return None;
         }
-        let truth = sim.truth();
-        let config = method.config(truth.site, truth.geometry).ok()?;
+        let config = sim.setup().ok()?.config(method).ok()?;
         if config.linear_drift {
             // The trend's sums would be needed too; no Monte Carlo method fits a drift.
             return None;

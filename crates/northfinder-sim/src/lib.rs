@@ -6,26 +6,20 @@
 #![warn(missing_docs)]
 
 pub mod allan;
-pub mod bandpass;
 pub mod base;
 pub mod budget;
 pub mod drift;
 pub mod encoder;
 pub mod fused;
-pub mod indexed;
-pub mod method;
 pub mod montecarlo;
 pub mod pendulous;
 pub mod platform;
 pub mod process;
-pub mod record;
 pub mod rlg;
 pub mod scenario;
 pub mod simulate;
 pub mod spectrum;
 pub mod stats;
 pub mod sweep;
-pub mod triad;
 
-pub use record::Record;
 pub use scenario::Scenario;

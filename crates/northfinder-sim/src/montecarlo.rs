@@ -10,14 +10,14 @@ use std::time::Instant;
 
 use northfinder_core::angle::wrap_pi;
 use northfinder_core::bound::azimuth_crlb;
-use northfinder_core::{Error, Solution};
+use northfinder_core::Solution;
 use rayon::prelude::*;
 
 use crate::fused::{Plan, Scratch};
-use crate::method::Method;
 use crate::scenario::{Scenario, Truth};
 use crate::simulate::{rng, Simulator};
 use crate::stats::Stats;
+use northfinder_solve::{Method, SolveError};
 
 /// One trial: its solution and its errors (estimate − truth, SI; azimuth wrapped to (−π, π]).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -60,7 +60,7 @@ pub struct TrialError {
     /// The trial's index.
     pub index: u64,
     /// Why it failed.
-    pub error: Error,
+    pub error: SolveError,
 }
 
 /// A whole run.
@@ -121,18 +121,9 @@ pub fn run_with(
         .map_init(Scratch::default, |scratch, index| {
             let solution = if let Some(plan) = &plan {
                 plan.trial(&mut rng(seed, index), scratch)
-            } else if sim.nominal_channels().len() > 1 {
-                // A triad: every channel solved and combined.
-                let readings: Vec<_> = sim.readings(rng(seed, index)).collect();
-                crate::triad::solve(
-                    method,
-                    truth.site,
-                    sim.nominal_channels(),
-                    &readings,
-                    sim.output(),
-                )
+                    .map_err(SolveError::Core)
             } else {
-                method.solve_output(&truth, sim.samples(rng(seed, index)), sim.output())
+                sim.solve(method, rng(seed, index))
             };
             progress();
             solution

@@ -42,9 +42,11 @@ use crate::drift::{Drift, DriftState};
 use crate::encoder::Encoder;
 use crate::pendulous::Pendulous;
 use crate::platform::{Platform, Spin, Tone};
-use crate::record::{GyroOutput, Record};
 use crate::rlg::{simpson, Counter, Rlg};
 use crate::scenario::{GyroOutputSpec, Scenario, Truth};
+use northfinder_solve::{
+    Channels, GyroOutput, Layout, Method, Pairing, Record, Row, Setup, SolveError,
+};
 
 /// The random stream of trial `trial` of a run seeded with `seed`.
 ///
@@ -125,17 +127,11 @@ impl Simulator {
         );
         let fs = scenario.sampling.rate_hz;
         let rate = p.rate_deg_s * DEG;
-        // Channel k is turned by 120°·k round the spin axis (a triad), its errors its own.
-        let turned = |axis: SensorAxis, k: usize| SensorAxis {
-            azimuth_offset: axis.azimuth_offset + TAU / 3.0 * k as f64,
-            ..axis
+        // A triad's channel k is turned by 120°·k round the spin axis, its errors its own.
+        let nominal = match scenario.channels() {
+            1 => vec![truth.geometry],
+            _ => northfinder_solve::triad::channels(truth.geometry),
         };
-        let nominal: Vec<Geometry> = (0..scenario.channels())
-            .map(|k| Geometry {
-                gyro: turned(truth.geometry.gyro, k),
-                accel: turned(truth.geometry.accel, k),
-            })
-            .collect();
         let channels = nominal
             .iter()
             .map(|n| Geometry {
@@ -278,25 +274,40 @@ impl Simulator {
 
     /// A whole record from trial 0 of `seed`.
     pub fn record(&self, seed: u64) -> Record {
-        if self.channels.len() > 1 {
-            let (samples, more) = self
-                .readings(rng(seed, 0))
-                .map(|r| {
-                    (
-                        Sample {
-                            time: r.time,
-                            encoder: r.encoder,
-                            gyro: r.gyro[0],
-                            accel: r.accel[0],
-                        },
-                        [r.gyro[1], r.gyro[2], r.accel[1], r.accel[2]],
-                    )
-                })
-                .unzip();
-            return Record::triad(samples, more, self.output);
+        Record::new(self.layout(), self.readings(rng(seed, 0)).collect())
+    }
+
+    /// What the records' columns hold: one pair or a triad, rates or increments.
+    pub fn layout(&self) -> Layout {
+        Layout {
+            channels: if self.channels.len() > 1 {
+                Channels::Triad
+            } else {
+                Channels::Pair
+            },
+            gyro: self.output,
         }
-        let samples = self.samples(rng(seed, 0)).collect();
-        Record::with_output(samples, self.output)
+    }
+
+    /// What the solver is told: the site and the nominal geometry (channel 1's), checked.
+    pub fn setup(&self) -> Result<Setup, northfinder_core::Error> {
+        Setup::new(self.truth.site, self.truth.geometry)
+    }
+
+    /// A trial's readings, drawn from `rng`, solved by `method` as a user would solve its
+    /// record: every channel, with the default options.
+    pub fn solve<R: Rng + Clone + Jump>(
+        &self,
+        method: Method,
+        rng: R,
+    ) -> Result<northfinder_core::Solution, SolveError> {
+        northfinder_solve::solve_rows(
+            &self.setup()?,
+            method,
+            self.layout(),
+            Pairing::All,
+            self.readings(rng),
+        )
     }
 
     /// Whether a trial's readings are a fixed record plus white noise and nothing else random:
@@ -388,27 +399,14 @@ struct Channel<R> {
     own: Option<(R, R)>,
 }
 
-/// Every channel's readings at one instant.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Reading {
-    /// The row's time, s.
-    pub time: f64,
-    /// The encoder, rad.
-    pub encoder: f64,
-    /// Each channel's gyro reading (rate or increment); unused channels 0.
-    pub gyro: [f64; 3],
-    /// Each channel's accelerometer reading, m/s².
-    pub accel: [f64; 3],
-}
-
 /// The readings of every channel, one instant at a time.
 #[derive(Clone, Debug)]
 pub struct Readings<'a, R>(Stream<'a, R>);
 
 impl<R: Rng + Clone + Jump> Iterator for Readings<'_, R> {
-    type Item = Reading;
+    type Item = Row;
 
-    fn next(&mut self) -> Option<Reading> {
+    fn next(&mut self) -> Option<Row> {
         (self.0.k < self.0.sim.samples).then(|| self.0.next_reading())
     }
 }
@@ -512,7 +510,7 @@ impl<'a, R: Rng + Clone + Jump> Stream<'a, R> {
         }
     }
 
-    fn next_reading(&mut self) -> Reading {
+    fn next_reading(&mut self) -> Row {
         let sim = self.sim;
         let dt = 1.0 / sim.sample_rate;
         let time = self.k as f64 / sim.sample_rate;
@@ -540,7 +538,7 @@ impl<'a, R: Rng + Clone + Jump> Stream<'a, R> {
             let nodes = [0.25, 0.5, 0.75].map(|f| self.at(start + f * h));
             (start, h, nodes)
         });
-        let mut reading = Reading {
+        let mut reading = Row {
             time,
             encoder,
             gyro: [0.0; 3],

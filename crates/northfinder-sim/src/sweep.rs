@@ -2,7 +2,7 @@
 //! each method at each value, and the spread of its errors beside the azimuth σ predicted for it.
 //!
 //! ```no_run
-//! use northfinder_sim::method::Method;
+//! use northfinder_solve::Method;
 //! use northfinder_sim::sweep::{self, Source, Sweep};
 //!
 //! let source = Source::read_path("scenarios/paper.toml".as_ref(), Vec::new())?;
@@ -43,10 +43,10 @@ use std::path::Path;
 use std::time::Instant;
 
 use crate::budget::budget;
-use crate::method::Method;
 use crate::montecarlo::{self, TrialError};
 use crate::scenario::{Scenario, ScenarioError};
 use crate::stats::{quantile, Stats};
+use northfinder_solve::Method;
 
 /// Where a sweep's scenario comes from: its TOML text, the name used for it in messages, and
 /// the base overrides (`table.key=value`, as for [`Scenario::read_path_with`]).

@@ -4,11 +4,12 @@
 use northfinder_core::angle::wrap_pi;
 use northfinder_core::units::{ARCMIN, DEG};
 use northfinder_core::Error;
-use northfinder_sim::method::Method;
 use northfinder_sim::montecarlo::run;
 use northfinder_sim::simulate::Simulator;
+use northfinder_solve::Method;
 
 mod common;
+use northfinder_solve::GyroOutput;
 
 use common::{noise_free_paper, paper};
 
@@ -25,9 +26,13 @@ fn clean_record_passes_through() {
         ]);
         let sim = Simulator::new(&sc);
         let truth = *sim.truth();
-        let s = Method::PaperBandPass
-            .solve(&truth, sim.record(1).samples)
-            .unwrap();
+        let s = common::solve(
+            Method::PaperBandPass,
+            &truth,
+            sim.record(1).samples(0, 0),
+            GyroOutput::Rate,
+        )
+        .unwrap();
         let err = wrap_pi(s.attitude.azimuth - truth.attitude.azimuth);
         assert!(err.abs() < 0.1 * ARCMIN, "ω {rate}: {}′", err / ARCMIN);
         assert!(((s.attitude.pitch - truth.attitude.pitch) / DEG).abs() < 0.1 / 60.0);
@@ -43,9 +48,13 @@ fn clean_record_passes_through() {
 fn short_record_is_refused() {
     let sc = paper(&[]);
     let sim = Simulator::new(&sc);
-    let err = Method::PaperBandPass
-        .solve(sim.truth(), sim.record(1).samples)
-        .unwrap_err();
+    let err = common::solve(
+        Method::PaperBandPass,
+        sim.truth(),
+        sim.record(1).samples(0, 0),
+        GyroOutput::Rate,
+    )
+    .unwrap_err();
     assert!(matches!(err, Error::TooFewRevolutions { .. }), "{err}");
 }
 

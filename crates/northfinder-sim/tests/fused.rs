@@ -4,9 +4,9 @@
 
 use northfinder_core::Solution;
 use northfinder_sim::fused::{Plan, Scratch};
-use northfinder_sim::method::Method;
 use northfinder_sim::simulate::{rng, Simulator};
 use northfinder_sim::Scenario;
+use northfinder_solve::Method;
 
 mod common;
 
@@ -46,9 +46,13 @@ fn check(scenario: &Scenario, what: &str) {
         let mut scratch = Scratch::default();
         for trial in 0..4 {
             let fused = plan.trial(&mut rng(7, trial), &mut scratch).unwrap();
-            let unfused = method
-                .solve_output(sim.truth(), sim.samples(rng(7, trial)), sim.output())
-                .unwrap();
+            let unfused = common::solve(
+                method,
+                sim.truth(),
+                sim.samples(rng(7, trial)),
+                sim.output(),
+            )
+            .unwrap();
             assert_close(
                 &fused,
                 &unfused,

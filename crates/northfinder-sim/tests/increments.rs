@@ -58,11 +58,13 @@ use northfinder_core::increments::Midpoints;
 use northfinder_core::model::Inputs;
 use northfinder_core::units::DEG;
 use northfinder_core::Sample;
-use northfinder_sim::method::Method;
-use northfinder_sim::record::GyroOutput;
 use northfinder_sim::scenario::{Scenario, Truth};
 use northfinder_sim::simulate::Simulator;
-use northfinder_sim::Record;
+use northfinder_solve::record::GyroOutput;
+use northfinder_solve::Method;
+use northfinder_solve::Record;
+
+mod common;
 
 const ANGLE_TOL_DEG: f64 = 1e-6;
 
@@ -242,32 +244,31 @@ impl Signal {
 /// The increment record of the rate record's instants: same times, encoder and accelerometer,
 /// the gyro column replaced by the increment over the interval ending at each row.
 fn increment_record(rate: &Record, signal: &Signal) -> Record {
-    let samples = rate
-        .samples
-        .iter()
+    let samples: Vec<Sample> = rate
+        .samples(0, 0)
         .enumerate()
         .map(|(k, s)| {
             let before = if k == 0 {
                 s.time - signal.dt
             } else {
-                rate.samples[k - 1].time
+                rate.rows[k - 1].time
             };
             Sample {
                 gyro: signal.increment(before, s.time),
-                ..*s
+                ..s
             }
         })
         .collect();
-    Record::with_output(samples, GyroOutput::Increment)
+    Record::pair(samples, GyroOutput::Increment)
 }
 
 fn records(c: &Case) -> (Record, Record, Signal) {
     let sim = Simulator::new(&scenario(c));
     let rate = sim.record(0);
-    assert_eq!(rate.gyro, GyroOutput::Rate);
+    assert_eq!(rate.layout.gyro, GyroOutput::Rate);
     let signal = Signal::new(c, sim.truth());
     // The simulator's rate record is the signal of the module docs, sampled.
-    for s in rate.samples.iter().step_by(97) {
+    for s in rate.samples(0, 0).step_by(97) {
         let want = signal.rate(signal.alpha(s.time));
         assert!(
             (s.gyro - want).abs() < 1e-15,
@@ -329,10 +330,10 @@ fn az_diff_deg(a: f64, b: f64) -> f64 {
 fn closed_form_increment_matches_simpson() {
     for c in &CASES {
         let (rate, inc, signal) = records(c);
-        for k in (1..rate.samples.len()).step_by(311) {
-            let (t_a, t_b) = (rate.samples[k - 1].time, rate.samples[k].time);
+        for k in (1..rate.len()).step_by(311) {
+            let (t_a, t_b) = (rate.rows[k - 1].time, rate.rows[k].time);
             let simpson = signal.increment_simpson(t_a, t_b, 16);
-            let exact = inc.samples[k].gyro;
+            let exact = inc.rows[k].gyro[0];
             // Simpson's error for a sinusoid of ωΔt ≤ 0.005 rad over 16 panels is far below the
             // round-off of the sum, ~1e-16 of the increment.
             assert!(
@@ -354,18 +355,18 @@ fn increment_record_solves_like_the_rate_record() {
         let (rate, inc, signal) = records(c);
         let truth = signal.truth;
 
-        let converted: Vec<Sample> = Midpoints::convert(inc.samples.iter().copied())
+        let converted: Vec<Sample> = Midpoints::convert(inc.samples(0, 0))
             .collect::<Result<_, _>>()
             .unwrap();
-        assert_eq!(converted.len(), rate.samples.len());
+        assert_eq!(converted.len(), rate.len());
         let (a, a_a) = (signal.mean(), signal.accel_mean());
         let h = signal.omega * signal.dt;
         for (k, s) in converted.iter().enumerate().step_by(53) {
-            let r = &rate.samples[k];
+            let r = &rate.rows[k];
             let before = if k == 0 {
                 r.time - signal.dt
             } else {
-                rate.samples[k - 1].time
+                rate.rows[k - 1].time
             };
             let mid = 0.5 * (before + r.time);
             assert!((s.time - mid).abs() < 1e-12, "{c:?}, midpoint {k}");
@@ -396,10 +397,11 @@ fn increment_record_solves_like_the_rate_record() {
         let predicted_az = az_diff_deg(az, exact.0);
         let predicted_tilt = [(pitch - exact.1) / DEG, (roll - exact.2) / DEG];
         for method in Method::DYNAMIC {
-            let from_rates = method.solve(&truth, rate.samples.clone()).unwrap();
-            let from_increments = method
-                .solve_output(&truth, inc.samples.clone(), GyroOutput::Increment)
-                .unwrap_or_else(|e| panic!("{c:?} {method:?}: {e}"));
+            let from_rates =
+                common::solve(method, &truth, rate.samples(0, 0), GyroOutput::Rate).unwrap();
+            let from_increments =
+                common::solve(method, &truth, inc.samples(0, 0), GyroOutput::Increment)
+                    .unwrap_or_else(|e| panic!("{c:?} {method:?}: {e}"));
             let (r, i, t) = (
                 &from_rates.attitude,
                 &from_increments.attitude,
@@ -505,19 +507,19 @@ fn increment_records_of_whole_revolutions_keep_them_all() {
         };
         let rows = 7200 * revolutions as usize;
         let (rate, inc, signal) = records(&c);
-        assert_eq!(inc.samples.len(), rows);
+        assert_eq!(inc.len(), rows);
         let truth = signal.truth;
         // The simulator's own increment record of the same scenario: its first row covers
         // (t₀ − Δt, t₀] as well.
         let simulated = Simulator::new(&scenario_with_output(&c, "increments")).record(0);
-        assert_eq!(simulated.gyro, GyroOutput::Increment);
-        assert_eq!(simulated.samples.len(), rows);
+        assert_eq!(simulated.layout.gyro, GyroOutput::Increment);
+        assert_eq!(simulated.len(), rows);
         for method in Method::DYNAMIC {
-            let from_rates = method.solve(&truth, rate.samples.clone()).unwrap();
+            let from_rates =
+                common::solve(method, &truth, rate.samples(0, 0), GyroOutput::Rate).unwrap();
             assert_eq!(from_rates.demodulation.revolutions, revolutions);
             for record in [&inc, &simulated] {
-                let s = method
-                    .solve_output(&truth, record.samples.clone(), GyroOutput::Increment)
+                let s = common::solve(method, &truth, record.samples(0, 0), GyroOutput::Increment)
                     .unwrap_or_else(|e| panic!("{revolutions} revolutions {method:?}: {e}"));
                 let d = &s.demodulation;
                 assert_eq!(d.revolutions, revolutions, "{method:?}");
@@ -547,11 +549,10 @@ fn increments_taken_for_rates_shift_the_heading_by_half_a_sample() {
         let dt = signal.dt;
         let h = signal.omega * dt;
         let wrong: Vec<Sample> = inc
-            .samples
-            .iter()
+            .samples(0, 0)
             .map(|s| Sample {
                 gyro: s.gyro / dt,
-                ..*s
+                ..s
             })
             .collect();
         let half_sample = c.rate * dt / 2.0; // degrees
@@ -560,10 +561,9 @@ fn increments_taken_for_rates_shift_the_heading_by_half_a_sample() {
             predicted(&truth, sinc(h / 2.0), 0.0, (h / 2.0).cos()).0,
         );
         for method in Method::DYNAMIC {
-            let right = method
-                .solve_output(&truth, inc.samples.clone(), GyroOutput::Increment)
-                .unwrap();
-            let wrong = method.solve(&truth, wrong.clone()).unwrap();
+            let right =
+                common::solve(method, &truth, inc.samples(0, 0), GyroOutput::Increment).unwrap();
+            let wrong = common::solve(method, &truth, wrong.clone(), GyroOutput::Rate).unwrap();
             let shift = az_diff_deg(wrong.attitude.azimuth, right.attitude.azimuth);
             assert!(
                 (shift - predicted).abs() < 0.002 * predicted.abs(),
@@ -600,9 +600,9 @@ fn increment_record_csv_round_trip() {
         &text[..80]
     );
     let back = Record::read(bytes.as_slice(), "increments.csv").unwrap();
-    assert_eq!(back.gyro, GyroOutput::Increment);
-    assert_eq!(back.samples.len(), inc.samples.len());
-    for (a, b) in back.samples.iter().zip(&inc.samples) {
+    assert_eq!(back.layout.gyro, GyroOutput::Increment);
+    assert_eq!(back.len(), inc.len());
+    for (a, b) in back.samples(0, 0).zip(inc.samples(0, 0)) {
         assert_eq!(
             [a.time, a.encoder, a.gyro, a.accel].map(f64::to_bits),
             [b.time, b.encoder, b.gyro, b.accel].map(f64::to_bits)
@@ -610,11 +610,13 @@ fn increment_record_csv_round_trip() {
     }
     let truth = *Simulator::new(&scenario(c)).truth();
     assert_eq!(
-        Method::Paper
-            .solve_output(&truth, back.samples, back.gyro)
-            .unwrap(),
-        Method::Paper
-            .solve_output(&truth, inc.samples, GyroOutput::Increment)
-            .unwrap()
+        common::solve(Method::Paper, &truth, back.samples(0, 0), back.layout.gyro).unwrap(),
+        common::solve(
+            Method::Paper,
+            &truth,
+            inc.samples(0, 0),
+            GyroOutput::Increment
+        )
+        .unwrap()
     );
 }

@@ -5,11 +5,12 @@ use northfinder_core::angle::wrap_pi;
 use northfinder_core::bound::azimuth_crlb;
 use northfinder_core::units::{DEG, DEG_PER_HOUR};
 use northfinder_core::Error;
-use northfinder_sim::method::Method;
 use northfinder_sim::montecarlo::run;
 use northfinder_sim::simulate::Simulator;
+use northfinder_solve::Method;
 
 mod common;
+use northfinder_solve::GyroOutput;
 
 use common::{noise_free_paper, paper};
 
@@ -28,9 +29,13 @@ fn noise_free_positions_solve_exactly() {
                 ]);
                 let sim = Simulator::new(&sc);
                 let truth = *sim.truth();
-                let s = Method::Indexed
-                    .solve(&truth, sim.record(1).samples)
-                    .unwrap_or_else(|e| panic!("{positions} positions: {e}"));
+                let s = common::solve(
+                    Method::Indexed,
+                    &truth,
+                    sim.record(1).samples(0, 0),
+                    GyroOutput::Rate,
+                )
+                .unwrap_or_else(|e| panic!("{positions} positions: {e}"));
                 let err = wrap_pi(s.attitude.azimuth - truth.attitude.azimuth) / DEG;
                 assert!(
                     err.abs() < 1e-6,
@@ -52,9 +57,13 @@ fn noise_free_positions_solve_exactly() {
 fn what_a_static_method_cannot_do_is_refused() {
     let two = noise_free_paper(&["platform.index={positions=2,dwell_s=10.0,move_s=2.0}"]);
     let sim = Simulator::new(&two);
-    let err = Method::Indexed
-        .solve(sim.truth(), sim.record(1).samples)
-        .unwrap_err();
+    let err = common::solve(
+        Method::Indexed,
+        sim.truth(),
+        sim.record(1).samples(0, 0),
+        GyroOutput::Rate,
+    )
+    .unwrap_err();
     assert!(
         matches!(err, Error::TooFewPositions { positions: 2 }),
         "{err}"
@@ -64,9 +73,13 @@ fn what_a_static_method_cannot_do_is_refused() {
         "gyro.lock_in_deg_s=0.05",
     ]);
     let sim = Simulator::new(&locked);
-    let err = Method::Indexed
-        .solve(sim.truth(), sim.record(1).samples)
-        .unwrap_err();
+    let err = common::solve(
+        Method::Indexed,
+        sim.truth(),
+        sim.record(1).samples(0, 0),
+        GyroOutput::Rate,
+    )
+    .unwrap_err();
     assert!(
         matches!(err, Error::NoEarthRate { ratio } if ratio < 0.05),
         "{err}"
@@ -99,7 +112,6 @@ fn white_noise_meets_its_bound() {
 #[test]
 fn triad_needs_only_two_positions() {
     use northfinder_sim::simulate::rng;
-    use northfinder_sim::triad;
     for azimuth in [30.0, 120.0, 210.0, 300.0] {
         let sc = noise_free_paper(&[
             "platform.index={positions=2,dwell_s=10.0,move_s=2.0}",
@@ -108,15 +120,7 @@ fn triad_needs_only_two_positions() {
         ]);
         let sim = Simulator::new(&sc);
         let truth = *sim.truth();
-        let readings: Vec<_> = sim.readings(rng(1, 0)).collect();
-        let s = triad::solve(
-            Method::Indexed,
-            truth.site,
-            sim.nominal_channels(),
-            &readings,
-            sim.output(),
-        )
-        .unwrap();
+        let s = sim.solve(Method::Indexed, rng(1, 0)).unwrap();
         let err = wrap_pi(s.attitude.azimuth - truth.attitude.azimuth) / DEG;
         assert!(err.abs() < 1e-6, "A {azimuth}: {err:e}°");
     }
@@ -132,9 +136,13 @@ fn ringing_after_the_moves_is_left_out() {
     ]);
     let sim = Simulator::new(&sc);
     let truth = *sim.truth();
-    let s = Method::Indexed
-        .solve(&truth, sim.record(1).samples)
-        .unwrap();
+    let s = common::solve(
+        Method::Indexed,
+        &truth,
+        sim.record(1).samples(0, 0),
+        GyroOutput::Rate,
+    )
+    .unwrap();
     let err = wrap_pi(s.attitude.azimuth - truth.attitude.azimuth) / DEG * 60.0;
     assert!(err.abs() < 0.01, "ringing: {err}′");
 }

@@ -12,11 +12,12 @@ use northfinder_core::steady::Steady;
 use northfinder_core::units::{ARCMIN, ARCSEC, DEG, DEG_PER_HOUR, MICRO_G};
 use northfinder_core::{Attitude, NorthFinder, Sample, Solution};
 use northfinder_sim::base::{Axis, Base, Sway};
-use northfinder_sim::method::{self, Method};
-use northfinder_sim::record::GyroOutput;
 use northfinder_sim::rlg::{beat, Counter, Rlg};
 use northfinder_sim::scenario::{Scenario, Truth};
 use northfinder_sim::simulate::{installed, Simulator};
+use northfinder_solve::Method;
+
+mod common;
 
 /// 45° N, level-ish, one revolution at 5 °/s, 100 Hz, no noise: the base every test perturbs.
 const BASE: &str = "[site]\nlatitude_deg = 45.0\nheight_m = 0.0\n\
@@ -34,14 +35,14 @@ fn scenario(set: &[&str]) -> Scenario {
 fn simulate(sc: &Scenario) -> (Simulator, Vec<Sample>) {
     let sim = Simulator::new(sc);
     let record = sim.record(7);
-    (sim, record.samples)
+    let samples = record.samples(0, 0).collect();
+    (sim, samples)
 }
 
 fn solve(sc: &Scenario) -> (Truth, Solution) {
     let (sim, samples) = simulate(sc);
     let truth = *sim.truth();
-    let s = Method::Sine
-        .solve_output(&truth, samples, sim.output())
+    let s = common::solve(Method::Sine, &truth, samples, sim.output())
         .unwrap_or_else(|e| panic!("{e}"));
     (truth, s)
 }
@@ -354,7 +355,7 @@ fn spin_up_is_detected_from_the_encoder() {
         )
         .unwrap();
         config.steady = Steady::OFF;
-        let bad = method::run(config, samples, GyroOutput::Rate).unwrap();
+        let bad = NorthFinder::run(config, samples).unwrap();
         assert!(
             azimuth_error(&truth, &bad).abs() > 10.0 * ARCMIN,
             "ramp {ramp} s kept: error only {}′",

@@ -3,11 +3,12 @@
 
 use northfinder_core::bound::{azimuth_crlb, SQUARE_WAVE_PENALTY};
 use northfinder_core::units::{ARCSEC, DEG_PER_HOUR, MICRO_G};
-use northfinder_sim::method::Method;
 use northfinder_sim::montecarlo::{run, Outcome};
 use northfinder_sim::simulate::Simulator;
+use northfinder_solve::Method;
 
 mod common;
+use northfinder_solve::GyroOutput;
 
 use common::paper;
 
@@ -48,7 +49,13 @@ fn simulated_record_is_trial_zero() {
     let sc = paper(&[]);
     let sim = Simulator::new(&sc);
     let record = sim.record(5);
-    let solution = Method::Paper.solve(sim.truth(), record.samples).unwrap();
+    let solution = common::solve(
+        Method::Paper,
+        sim.truth(),
+        record.samples(0, 0),
+        GyroOutput::Rate,
+    )
+    .unwrap();
     let outcome = run(&sc, Method::Paper, 3, 5).unwrap();
     let fused = outcome.trials[0].solution;
     assert!((fused.attitude.azimuth - solution.attitude.azimuth).abs() < 1e-12);

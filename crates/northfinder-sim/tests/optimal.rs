@@ -4,11 +4,12 @@
 use northfinder_core::angle::wrap_pi;
 use northfinder_core::bound::azimuth_crlb;
 use northfinder_core::units::{ARCMIN, DEG};
-use northfinder_sim::method::Method;
 use northfinder_sim::montecarlo::run;
 use northfinder_sim::simulate::Simulator;
+use northfinder_solve::Method;
 
 mod common;
+use northfinder_solve::GyroOutput;
 
 use common::{noise_free_paper, paper};
 
@@ -33,13 +34,23 @@ fn noise_free_ripple_is_removed() {
             let sim = Simulator::new(&sc);
             let truth = *sim.truth();
             let record = sim.record(1);
-            let s = Method::Optimal
-                .solve(&truth, record.samples.clone())
-                .unwrap();
+            let s = common::solve(
+                Method::Optimal,
+                &truth,
+                record.samples(0, 0),
+                GyroOutput::Rate,
+            )
+            .unwrap();
             let err = wrap_pi(s.attitude.azimuth - truth.attitude.azimuth) / DEG;
             assert!(err.abs() < 1e-5, "A {azimuth}, ω {rate}: error {err:e}°");
             assert!(s.sigma.azimuth < 1e-6 * DEG, "σ {}", s.sigma.azimuth);
-            let paper = Method::Paper.solve(&truth, record.samples).unwrap();
+            let paper = common::solve(
+                Method::Paper,
+                &truth,
+                record.samples(0, 0),
+                GyroOutput::Rate,
+            )
+            .unwrap();
             let perr = wrap_pi(paper.attitude.azimuth - truth.attitude.azimuth) / DEG;
             assert!(perr.abs() > 1.0, "the paper method should suffer: {perr}°");
         }
@@ -134,17 +145,16 @@ fn linear_drift_is_fitted_jointly() {
         let k = 0.05 * DEG_PER_HOUR / 60.0;
         let samples: Vec<_> = sim
             .record(1)
-            .samples
-            .into_iter()
+            .samples(0, 0)
             .map(|s| northfinder_core::Sample {
                 gyro: s.gyro + k * s.time,
                 ..s
             })
             .collect();
         let config = |linear| {
-            let mut c = Method::Optimal.config(truth.site, truth.geometry).unwrap();
-            c.linear_drift = linear;
-            c
+            let mut setup = sim.setup().unwrap();
+            setup.linear_drift = linear;
+            setup.config(Method::Optimal).unwrap()
         };
         let plain = northfinder_core::NorthFinder::run(config(false), samples.clone()).unwrap();
         let fitted = northfinder_core::NorthFinder::run(config(true), samples.clone()).unwrap();

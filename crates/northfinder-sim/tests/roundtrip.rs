@@ -6,10 +6,13 @@
 //! do not go through the forward model live in the core's tests.
 
 use northfinder_core::units::{DEG, DEG_PER_HOUR, MICRO_G};
-use northfinder_sim::method::Method;
 use northfinder_sim::scenario::Scenario;
 use northfinder_sim::simulate::Simulator;
-use northfinder_sim::Record;
+use northfinder_solve::Method;
+use northfinder_solve::Record;
+
+mod common;
+use northfinder_solve::GyroOutput;
 
 /// Angles must come back within 1e-6°, drifts within 1e-9 relative. With an
 /// *unwrapped* encoder far from zero, f64 records themselves set a floor that can be larger: the
@@ -70,8 +73,7 @@ fn check(c: &Case, method: Method, through_csv: bool) {
         record = Record::read(bytes.as_slice(), "roundtrip.csv").unwrap();
     }
     let truth = *sim.truth();
-    let s = method
-        .solve(&truth, record.samples)
+    let s = common::solve(method, &truth, record.samples(0, 0), GyroOutput::Rate)
         .unwrap_or_else(|e| panic!("{c:?}: {e}"));
     let a = &s.attitude;
     let az_err = northfinder_core::angle::wrap_pi(a.azimuth - truth.attitude.azimuth) / DEG;

@@ -3,11 +3,10 @@
 
 use northfinder_core::angle::wrap_pi;
 use northfinder_core::units::DEG;
-use northfinder_sim::method::Method;
 use northfinder_sim::montecarlo::run;
 use northfinder_sim::simulate::{rng, Simulator};
-use northfinder_sim::triad;
 use northfinder_sim::Scenario;
+use northfinder_solve::{solve_rows, Channels, Method, Pairing};
 
 mod common;
 
@@ -38,10 +37,13 @@ fn noise_free_channels_and_pairings_agree() {
             for (r, s) in readings.iter().zip(&single) {
                 assert_eq!((r.gyro[0], r.accel[0]), (s.gyro, s.accel));
             }
-            let channels = sim.nominal_channels();
+            let (setup, layout) = (sim.setup().unwrap(), sim.layout());
+            assert_eq!(layout.channels, Channels::Triad);
+            let solve = |method, pairing| {
+                solve_rows(&setup, method, layout, pairing, readings.iter().copied()).unwrap()
+            };
             for method in Method::DYNAMIC {
-                let combined =
-                    triad::solve(method, truth.site, channels, &readings, sim.output()).unwrap();
+                let combined = solve(method, Pairing::All);
                 let err = wrap_pi(combined.attitude.azimuth - truth.attitude.azimuth) / DEG;
                 assert!(
                     err.abs() < 1e-6,
@@ -49,15 +51,7 @@ fn noise_free_channels_and_pairings_agree() {
                 );
                 for g in 0..3 {
                     for a in 0..3 {
-                        let s = triad::solve_pair(
-                            method,
-                            truth.site,
-                            channels,
-                            &readings,
-                            sim.output(),
-                            (g, a),
-                        )
-                        .unwrap();
+                        let s = solve(method, Pairing::Pair { gyro: g, accel: a });
                         let e = wrap_pi(s.attitude.azimuth - truth.attitude.azimuth) / DEG;
                         assert!(e.abs() < 1e-6, "{method:?} pair ({g}, {a}): {e:e}°");
                     }
@@ -88,12 +82,12 @@ fn triad_record_round_trip() {
     let sc = triad_paper(&[]);
     let sim = Simulator::new(&sc);
     let record = sim.record(3);
-    assert_eq!(record.more.len(), record.samples.len());
+    assert_eq!(record.layout.channels, Channels::Triad);
     let mut bytes = Vec::new();
     record.write(&mut bytes).unwrap();
-    let back = northfinder_sim::Record::read(bytes.as_slice(), "triad.csv").unwrap();
-    assert_eq!(back.samples, record.samples);
-    assert_eq!(back.more, record.more);
+    let back = northfinder_solve::Record::read(bytes.as_slice(), "triad.csv").unwrap();
+    assert_eq!(back.layout, record.layout);
+    assert_eq!(back.rows, record.rows);
     let readings: Vec<_> = sim.readings(rng(3, 0)).collect();
-    assert_eq!(triad::readings(&back), readings);
+    assert_eq!(back.rows, readings);
 }

@@ -434,8 +434,8 @@ pub fn simulate_to(scenario: &Path, csv: &Path) {
 pub fn rate_and_increment_records(dir: &Path, name: &str, scenario: &str) -> (PathBuf, PathBuf) {
     use northfinder_core::model::Inputs;
     use northfinder_core::units::DEG;
-    use northfinder_sim::record::GyroOutput;
-    use northfinder_sim::{Record, Scenario};
+    use northfinder_sim::Scenario;
+    use northfinder_solve::{GyroOutput, Record};
 
     let toml = write_scenario(dir, &format!("{name}.toml"), scenario);
     let rate_csv = dir.join(format!("{name}-rate.csv"));
@@ -455,16 +455,16 @@ pub fn rate_and_increment_records(dir: &Path, name: &str, scenario: &str) -> (Pa
     };
 
     let rate = Record::read_path(&rate_csv).unwrap();
-    assert_eq!(rate.gyro, GyroOutput::Rate);
-    let samples = rate
-        .samples
+    assert_eq!(rate.layout.gyro, GyroOutput::Rate);
+    let samples: Vec<_> = rate.samples(0, 0).collect();
+    let increments: Vec<_> = samples
         .iter()
         .enumerate()
         .map(|(k, s)| {
             let before = if k == 0 {
                 s.time - dt
             } else {
-                rate.samples[k - 1].time
+                samples[k - 1].time
             };
             northfinder_core::Sample {
                 gyro: increment(before, s.time),
@@ -473,7 +473,7 @@ pub fn rate_and_increment_records(dir: &Path, name: &str, scenario: &str) -> (Pa
         })
         .collect();
     let dtheta_csv = dir.join(format!("{name}-dtheta.csv"));
-    Record::with_output(samples, GyroOutput::Increment)
+    Record::pair(increments, GyroOutput::Increment)
         .write_path(&dtheta_csv)
         .unwrap();
     (rate_csv, dtheta_csv)

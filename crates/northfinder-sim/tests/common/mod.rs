@@ -40,3 +40,27 @@ pub fn noise_free_paper(set: &[&str]) -> Scenario {
     all.extend_from_slice(set);
     paper(&all)
 }
+
+/// Solves one pair's samples (rates or increments, as `gyro` says) with the site and nominal
+/// geometry of `truth` and the default options, as a user solves a record: through the one way
+/// in ([`northfinder_solve::solve_rows`]). A refusal of the core is returned as it is.
+pub fn solve(
+    method: northfinder_solve::Method,
+    truth: &northfinder_sim::scenario::Truth,
+    samples: impl IntoIterator<Item = northfinder_core::Sample>,
+    gyro: northfinder_solve::GyroOutput,
+) -> Result<northfinder_core::Solution, northfinder_core::Error> {
+    let setup = northfinder_solve::Setup::new(truth.site, truth.geometry)?;
+    let rows = samples.into_iter().map(northfinder_solve::Row::from);
+    northfinder_solve::solve_rows(
+        &setup,
+        method,
+        northfinder_solve::Layout::pair(gyro),
+        northfinder_solve::Pairing::All,
+        rows,
+    )
+    .map_err(|e| match e {
+        northfinder_solve::SolveError::Core(e) => e,
+        e => panic!("not a core error: {e}"),
+    })
+}

@@ -29,7 +29,7 @@ use northfinder_core::lockin::Demodulated;
 use northfinder_core::solve::{solve as solve_lockins, Demodulation, Noise, Problem};
 use northfinder_core::{Error, Geometry, Sample, Solution};
 
-use crate::record::GyroOutput;
+use crate::record::{GyroOutput, Row};
 
 /// The encoder rate below which a row counts as at rest, rad/s (0.06 °/s: far above the jitter
 /// of an encoder at rest, far below any move).
@@ -53,9 +53,6 @@ struct Dwell {
     accel2: [f64; 3],
 }
 
-/// One row of every channel: time, encoder, gyros, accelerometers.
-type Row = (f64, f64, [f64; 3], [f64; 3]);
-
 /// Solves a record of an index-and-dwell platform with `config`'s site and geometry (its
 /// reference and spin options do not apply).
 pub fn solve(
@@ -63,9 +60,7 @@ pub fn solve(
     samples: impl IntoIterator<Item = Sample>,
     output: GyroOutput,
 ) -> Result<Solution, Error> {
-    let rows = samples
-        .into_iter()
-        .map(|s| (s.time, s.encoder, [s.gyro, 0.0, 0.0], [s.accel, 0.0, 0.0]));
+    let rows = samples.into_iter().map(Row::from);
     solve_channels(config, &[config.problem.geometry], rows, output)
 }
 
@@ -89,10 +84,13 @@ pub fn solve_channels(
             // At rest an increment's timing does not matter: its mean rate over its interval
             // (the first row's interval is unknown: skipped).
             let mut previous: Option<f64> = None;
-            dwells(rows.into_iter().filter_map(|(t, e, g, a)| {
-                let dt = previous.map(|p| t - p);
-                previous = Some(t);
-                dt.map(|dt| (t, e, g.map(|x| x / dt), a))
+            dwells(rows.into_iter().filter_map(|r| {
+                let dt = previous.map(|p| r.time - p);
+                previous = Some(r.time);
+                dt.map(|dt| Row {
+                    gyro: r.gyro.map(|x| x / dt),
+                    ..r
+                })
             }))?
         }
     };
@@ -152,7 +150,13 @@ fn dwells(rows: impl IntoIterator<Item = Row>) -> Result<Vec<Dwell>, Error> {
     let mut current = Dwell::default();
     let mut last: Option<(f64, f64, f64)> = None; // previous time, encoder, unwrapped angle
     let mut moved_at: Option<f64> = None; // end of the last move
-    for (index, (time, encoder, gyro, accel)) in rows.into_iter().enumerate() {
+    for (index, row) in rows.into_iter().enumerate() {
+        let Row {
+            time,
+            encoder,
+            gyro,
+            accel,
+        } = row;
         let quantities = [(time, Quantity::Time), (encoder, Quantity::Encoder)]
             .into_iter()
             .chain(gyro.map(|g| (g, Quantity::Gyro)))

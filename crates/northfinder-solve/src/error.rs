@@ -1,0 +1,125 @@
+//! Why a record could not be solved.
+
+use core::fmt;
+
+use crate::method::Method;
+use crate::record::RecordError;
+
+/// Why a solve was refused, before or while its rows were solved.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum SolveError {
+    /// The core refused a row ([`northfinder_core::Error::index`] names it: 0-based, in the rows
+    /// given) or the answer.
+    Core(northfinder_core::Error),
+    /// The method cannot run one row at a time ([`Method::streams`]).
+    CannotStream {
+        /// The method.
+        method: Method,
+    },
+    /// A pairing of channels was asked of a record of one pair.
+    PairNeedsTriad,
+    /// A pairing of channels the triad does not have.
+    NoSuchPair {
+        /// The gyro's channel, 0-based.
+        gyro: usize,
+        /// The accelerometer's channel, 0-based.
+        accel: usize,
+    },
+}
+
+impl From<northfinder_core::Error> for SolveError {
+    fn from(e: northfinder_core::Error) -> Self {
+        SolveError::Core(e)
+    }
+}
+
+impl SolveError {
+    /// The 0-based index of the row the error concerns, if it concerns one.
+    pub fn index(&self) -> Option<usize> {
+        match self {
+            SolveError::Core(e) => e.index(),
+            _ => None,
+        }
+    }
+
+    /// The message without the row index, for callers that name the row their own way (a
+    /// file's line, say).
+    pub fn problem(&self) -> String {
+        match self {
+            SolveError::Core(e) => e.problem().to_string(),
+            other => other.to_string(),
+        }
+    }
+}
+
+impl fmt::Display for SolveError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SolveError::Core(e) => write!(f, "{e}"),
+            SolveError::CannotStream { method } => write!(
+                f,
+                "the {} method cannot follow a record as it grows ({}); solve the finished \
+                 record without --follow",
+                method.name(),
+                match method {
+                    Method::PaperBandPass =>
+                        "it band-passes the whole record after a first pass over it",
+                    Method::Indexed => "it fits the dwells of the whole record at once",
+                    _ => "it needs the whole record",
+                }
+            ),
+            SolveError::PairNeedsTriad => f.write_str(
+                "a pairing of channels needs a triad record (columns gyro1…3, accel1…3); this \
+                 record has one pair",
+            ),
+            SolveError::NoSuchPair { gyro, accel } => write!(
+                f,
+                "there is no pairing of gyro {} with accelerometer {}: a triad has channels 1, 2 \
+                 and 3",
+                gyro + 1,
+                accel + 1
+            ),
+        }
+    }
+}
+
+impl std::error::Error for SolveError {}
+
+/// Why a record file could not be solved: it could not be read, or its rows could not be
+/// solved. Either message names the file and, where it can, the line.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// The file could not be read as a record.
+    #[error(transparent)]
+    Record(#[from] RecordError),
+    /// The record was read but not solved.
+    #[error("{}", located(file, *line, error))]
+    Solve {
+        /// The record's name.
+        file: String,
+        /// The line of the row at fault, if a row is.
+        line: Option<u64>,
+        /// Why.
+        error: SolveError,
+    },
+}
+
+fn located(file: &str, line: Option<u64>, error: &SolveError) -> String {
+    match line {
+        Some(line) => format!("record `{file}`, line {line}: {}", error.problem()),
+        None => format!("record `{file}`: {error}"),
+    }
+}
+
+impl Error {
+    /// A solve error on record `file`, its row index turned into a line by `line`.
+    pub fn solve(file: &str, line: impl FnOnce(usize) -> u64, error: SolveError) -> Self {
+        Error::Solve {
+            file: file.to_owned(),
+            line: error.index().map(line),
+            error,
+        }
+    }
+}

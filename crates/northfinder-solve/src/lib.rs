@@ -1,0 +1,43 @@
+//! # northfinder-solve
+//!
+//! Solving the records of a dynamic gyro north finder, simulated or real: what a user with
+//! logger files, the Python package and any other front end depend on. No simulator inside.
+//!
+//! - [`record`]: the record CSV format, read a line at a time and written; one [`Row`] shape
+//!   for a pair or a triad, rates or increments.
+//! - [`Setup`]: the site, the sensors' geometry and the solver's options.
+//! - [`Method`]: the paper's square-wave lock-in, the sine and optimal lock-ins, the band-pass
+//!   ([`bandpass`]) and the static baseline ([`indexed`]).
+//! - [`Session`]: the streaming session, one row at a time, that the batch solve and `solve
+//!   --follow` both are.
+//! - [`solve`](solve()), [`solve_path`], [`solve_rows`]: the one way in for a whole record.
+//! - [`triad`]: the paper's three channels combined.
+//!
+//! ```no_run
+//! use northfinder_solve::{solve_path, Method, Pairing, Setup};
+//! use northfinder_core::{Geometry, Site};
+//!
+//! let site = Site { latitude: 30f64.to_radians(), height: 50.0 };
+//! let setup = Setup::new(site, Geometry::PAPER)?;
+//! let solved = solve_path("rec.csv".as_ref(), &setup, Method::Optimal, Pairing::All)?;
+//! println!("azimuth {:.4}°", solved.solution.attitude.azimuth.to_degrees());
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+#![warn(missing_docs)]
+
+pub mod bandpass;
+pub mod error;
+pub mod indexed;
+pub mod method;
+pub mod record;
+pub mod session;
+pub mod setup;
+pub mod solve;
+pub mod triad;
+
+pub use error::{Error, SolveError};
+pub use method::Method;
+pub use record::{Channels, GyroOutput, Layout, Record, Row};
+pub use session::{Pairing, Session};
+pub use setup::Setup;
+pub use solve::{solve, solve_path, solve_rows, Solved};

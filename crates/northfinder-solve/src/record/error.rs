@@ -1,0 +1,174 @@
+//! What goes wrong reading or writing a record.
+
+use std::io;
+
+/// What went wrong reading or writing a record.
+///
+/// Every message names the file (the `source_name` given to [`super::Record::read`], or the
+/// path) and, where it applies, the line of the file (header = line 1), the column and the
+/// offending text.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum RecordError {
+    /// The file could not be opened.
+    #[error("cannot open record `{file}`: {source}")]
+    Io {
+        /// The file.
+        file: String,
+        /// The underlying error.
+        source: io::Error,
+    },
+    /// Reading failed after the file was opened.
+    #[error("cannot read record `{file}`: {source}")]
+    Read {
+        /// The file.
+        file: String,
+        /// The underlying error.
+        source: io::Error,
+    },
+    /// The file has no header, or a header but no data rows.
+    #[error("record `{file}` is empty: it needs a header and at least one data row")]
+    Empty {
+        /// The file.
+        file: String,
+    },
+    /// A required column is not in the header.
+    #[error(
+        "record `{file}` has no column `{column}`{}",
+        missing_text(alternative, found)
+    )]
+    MissingColumn {
+        /// The file.
+        file: String,
+        /// The required column that is missing.
+        column: String,
+        /// The column that is accepted in its place, if there is one (`gyro_dtheta_rad` for
+        /// `gyro_rad_s`), which is missing too.
+        alternative: Option<String>,
+        /// The (trimmed) column names the header does have, in order.
+        found: Vec<String>,
+    },
+    /// The header names both gyro columns, `gyro_rad_s` and `gyro_dtheta_rad`.
+    #[error(
+        "record `{file}`, line {line}: the header has both `gyro_rad_s` and `gyro_dtheta_rad`; \
+         a record holds exactly one of them (the gyro's rate or its angle increment)"
+    )]
+    BothGyroColumns {
+        /// The file.
+        file: String,
+        /// The header's line.
+        line: u64,
+    },
+    /// A required column is named more than once in the header.
+    #[error(
+        "record `{file}`, line {line}: column `{column}` appears more than once in the header"
+    )]
+    DuplicateColumn {
+        /// The file.
+        file: String,
+        /// The header's line.
+        line: u64,
+        /// The repeated column.
+        column: String,
+    },
+    /// A value does not parse as a number.
+    #[error("record `{file}`, line {line}, column `{column}`: `{value}` is not a number")]
+    NotANumber {
+        /// The file.
+        file: String,
+        /// The line of the file.
+        line: u64,
+        /// The column.
+        column: String,
+        /// The offending text, trimmed (cut short when long).
+        value: String,
+    },
+    /// A value is NaN or infinite (or overflows to infinity).
+    #[error("record `{file}`, line {line}, column `{column}`: `{value}` is not finite")]
+    NotFinite {
+        /// The file.
+        file: String,
+        /// The line of the file.
+        line: u64,
+        /// The column.
+        column: String,
+        /// The offending text, trimmed.
+        value: String,
+    },
+    /// `time_s` does not increase strictly from the previous data row.
+    #[error(
+        "record `{file}`, line {line}, column `time_s`: time {value} s does not increase \
+         (previous row: {previous} s)"
+    )]
+    TimeNotIncreasing {
+        /// The file.
+        file: String,
+        /// The line of the file.
+        line: u64,
+        /// The previous row's time, s.
+        previous: f64,
+        /// This row's time, s.
+        value: f64,
+    },
+    /// A malformed line: the wrong number of fields, invalid UTF-8, ….
+    #[error("record `{file}`, line {line}: {message}")]
+    Malformed {
+        /// The file.
+        file: String,
+        /// The line of the file.
+        line: u64,
+        /// What is wrong.
+        message: String,
+    },
+    /// A line longer than [`super::MAX_LINE`] bytes (a binary file, a device that never ends a
+    /// line): refused without reading it whole.
+    #[error(
+        "record `{file}`, line {line}: the line is longer than {limit} bytes; a record's line \
+         holds a few numbers (is this a CSV record?)"
+    )]
+    LineTooLong {
+        /// The file.
+        file: String,
+        /// The line of the file.
+        line: u64,
+        /// The limit, bytes.
+        limit: usize,
+    },
+    /// Writing (or creating the file) failed.
+    #[error("cannot write record{}: {source}", write_target(file))]
+    Write {
+        /// The file, when writing to a path.
+        file: Option<String>,
+        /// The underlying error.
+        source: io::Error,
+    },
+}
+
+fn list_columns(found: &[String]) -> String {
+    if found.is_empty() {
+        "none".to_owned()
+    } else {
+        found
+            .iter()
+            .map(|c| format!("`{c}`"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+}
+
+fn missing_text(alternative: &Option<String>, found: &[String]) -> String {
+    match alternative {
+        Some(a) => format!(
+            " or `{a}` (either is accepted; columns found: {})",
+            list_columns(found)
+        ),
+        None => format!(" (columns found: {})", list_columns(found)),
+    }
+}
+
+fn write_target(file: &Option<String>) -> String {
+    match file {
+        Some(f) => format!(" `{f}`"),
+        None => String::new(),
+    }
+}

@@ -1,0 +1,202 @@
+//! Reading a record a line at a time, from a file that is complete or still growing.
+
+use std::fs::File;
+use std::io::{BufRead, BufReader, Read};
+use std::path::Path;
+
+use super::{Columns, Layout, RecordError, Row};
+
+/// The longest line a record may have, bytes: far above a row of numbers (a triad's eight
+/// values in full precision take under 200), far below what a binary file or a device that
+/// never ends a line would make a reader hold.
+pub const MAX_LINE: usize = 64 * 1024;
+
+/// A record's reader: the header, then one checked [`Row`] at a time, each with its line.
+///
+/// It holds one line, never the file: a record of any length is read in bounded memory. At
+/// the source's current end [`Reader::next_row`] returns `None` and keeps a line that has no
+/// line feed yet, so that a file still being written can be read on as it grows (`solve
+/// --follow`); [`Reader::finish`] takes that last line as complete when the source has ended
+/// for good.
+#[derive(Debug)]
+pub struct Reader<R> {
+    source: R,
+    name: String,
+    columns: Option<Columns>,
+    /// Lines read so far (the next line's number is `line + 1`).
+    line: u64,
+    /// A line read up to the source's end, without its line feed yet.
+    pending: Vec<u8>,
+    previous_time: Option<f64>,
+    rows: usize,
+}
+
+impl Reader<BufReader<File>> {
+    /// A reader of the file at `path`, named as `path` displays; a file that cannot be opened
+    /// is [`RecordError::Io`].
+    pub fn open(path: &Path) -> Result<Self, RecordError> {
+        let name = path.display().to_string();
+        let file = File::open(path).map_err(|source| RecordError::Io {
+            file: name.clone(),
+            source,
+        })?;
+        Ok(Reader::new(BufReader::new(file), &name))
+    }
+}
+
+impl<R: BufRead> Reader<R> {
+    /// A reader of `source`, which `name` names in errors.
+    pub fn new(source: R, name: &str) -> Self {
+        Self {
+            source,
+            name: name.to_owned(),
+            columns: None,
+            line: 0,
+            pending: Vec::new(),
+            previous_time: None,
+            rows: 0,
+        }
+    }
+
+    /// The record's name in messages.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// What the rows hold, once the header has been read.
+    pub fn layout(&self) -> Option<Layout> {
+        self.columns.as_ref().map(Columns::layout)
+    }
+
+    /// Data rows read so far.
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+
+    /// The next data row and its line, reading the header first; `None` at the source's current
+    /// end (a line without its line feed is kept for the next call, or for
+    /// [`Reader::finish`]).
+    pub fn next_row(&mut self) -> Result<Option<(u64, Row)>, RecordError> {
+        loop {
+            let room = (MAX_LINE + 1).saturating_sub(self.pending.len()) as u64;
+            (&mut self.source)
+                .take(room)
+                .read_until(b'\n', &mut self.pending)
+                .map_err(|source| RecordError::Read {
+                    file: self.name.clone(),
+                    source,
+                })?;
+            if self.pending.last() != Some(&b'\n') {
+                if self.pending.len() > MAX_LINE {
+                    return Err(RecordError::LineTooLong {
+                        file: self.name.clone(),
+                        line: self.line + 1,
+                        limit: MAX_LINE,
+                    });
+                }
+                // The source's end for now: read_until stops only at a line feed, the limit
+                // or the end.
+                return Ok(None);
+            }
+            // The line's buffer is kept for the next one.
+            let mut line = std::mem::take(&mut self.pending);
+            let row = self.line(&line);
+            line.clear();
+            self.pending = line;
+            if let Some(row) = row? {
+                return Ok(Some(row));
+            }
+        }
+    }
+
+    /// At the source's end for good: the last line, if it had no line feed, taken as it is;
+    /// then an empty record (no header, or no data row) is an error.
+    pub fn finish(&mut self) -> Result<Option<(u64, Row)>, RecordError> {
+        let last = std::mem::take(&mut self.pending);
+        let row = if last.is_empty() {
+            None
+        } else {
+            self.line(&last)?
+        };
+        if self.rows == 0 {
+            return Err(self.empty());
+        }
+        Ok(row)
+    }
+
+    /// The error of a record with no data rows.
+    pub fn empty(&self) -> RecordError {
+        RecordError::Empty {
+            file: self.name.clone(),
+        }
+    }
+
+    /// One line (its bytes, line feed included or not): the header, a data row, or nothing (a
+    /// blank line).
+    fn line(&mut self, bytes: &[u8]) -> Result<Option<(u64, Row)>, RecordError> {
+        self.line += 1;
+        let line = self.line;
+        let bytes = bytes.strip_suffix(b"\n").unwrap_or(bytes);
+        let bytes = bytes.strip_suffix(b"\r").unwrap_or(bytes);
+        if bytes.iter().all(u8::is_ascii_whitespace) {
+            return Ok(None);
+        }
+        let mut fields = Vec::new();
+        for (k, field) in bytes.split(|&b| b == b',').enumerate() {
+            fields.push(
+                std::str::from_utf8(field).map_err(|_| RecordError::Malformed {
+                    file: self.name.clone(),
+                    line,
+                    message: format!("invalid UTF-8 in field {}", k + 1),
+                })?,
+            );
+        }
+        let Some(columns) = &self.columns else {
+            self.columns = Some(Columns::from_header(
+                fields.iter().copied(),
+                &self.name,
+                line,
+            )?);
+            return Ok(None);
+        };
+        let row = columns.parse_row(&fields, &self.name, line)?;
+        if let Some(previous) = self.previous_time {
+            if row.time <= previous {
+                return Err(RecordError::TimeNotIncreasing {
+                    file: self.name.clone(),
+                    line,
+                    previous,
+                    value: row.time,
+                });
+            }
+        }
+        self.previous_time = Some(row.time);
+        self.rows += 1;
+        Ok(Some((line, row)))
+    }
+}
+
+/// The file lines of the last few rows pushed: a row error names the row just pushed (the
+/// finder checks each row as it arrives), so a streaming solve keeps these, not every line.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RecentLines {
+    lines: [u64; 4],
+    rows: usize,
+}
+
+impl RecentLines {
+    /// Notes the line of the next row.
+    pub fn push(&mut self, line: u64) {
+        self.lines[self.rows % 4] = line;
+        self.rows += 1;
+    }
+
+    /// Row `index`'s line, if it is one of the last four (else 0, which no file line is).
+    pub fn line(&self, index: usize) -> u64 {
+        if index < self.rows && self.rows - index <= 4 {
+            self.lines[index % 4]
+        } else {
+            0
+        }
+    }
+}

@@ -1,0 +1,69 @@
+//! What a solve is told besides the record: the site, the sensors' geometry and the solver's
+//! options.
+
+use northfinder_core::finder::Config;
+use northfinder_core::solve::{check_setup, DEFAULT_MAX_TILT};
+use northfinder_core::{Error, Geometry, Site};
+
+use crate::method::Method;
+use crate::record::Channels;
+
+/// The site, the sensors' nominal geometry and the solver's options: everything a record is
+/// solved with besides its rows and the method.
+///
+/// For a triad record `geometry` is channel 1's; channel k's sensors are turned by 120°·(k − 1)
+/// round the spin axis ([`crate::triad::channels`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Setup {
+    /// Where the instrument stands.
+    pub site: Site,
+    /// The sensors' axes (channel 1's of a triad).
+    pub geometry: Geometry,
+    /// Largest accepted |pitch| and |roll|, rad ([`DEFAULT_MAX_TILT`] by default); beyond it a
+    /// solution is refused.
+    pub max_tilt: f64,
+    /// Estimate a linear drift of each sensor jointly with its mean and the once-per-revolution
+    /// signal ([`northfinder_core::lockin::Lockin::demodulate_linear`]; the sine and optimal
+    /// methods only).
+    pub linear_drift: bool,
+}
+
+impl Setup {
+    /// A setup with the default options, checked: a latitude beyond ±89°, a height outside the
+    /// normal-gravity formula's range or a skew outside (0°, 90°] is refused.
+    pub fn new(site: Site, geometry: Geometry) -> Result<Self, Error> {
+        check_setup(&site, &geometry)?;
+        Ok(Self {
+            site,
+            geometry,
+            max_tilt: DEFAULT_MAX_TILT,
+            linear_drift: false,
+        })
+    }
+
+    /// The north finder's configuration for `method` with the sensors of `geometry` (one
+    /// channel's).
+    pub fn config_for(&self, method: Method, geometry: Geometry) -> Result<Config, Error> {
+        let mut config = Config::new(self.site, geometry, method.reference())?;
+        config.spin_removal = method.removes_spin();
+        config.problem.max_tilt = self.max_tilt;
+        config.linear_drift = self.linear_drift;
+        if self.linear_drift && !method.fits_linear_drift() {
+            return Err(Error::DriftModelNeedsSine);
+        }
+        Ok(config)
+    }
+
+    /// The north finder's configuration for `method` (channel 1's sensors).
+    pub fn config(&self, method: Method) -> Result<Config, Error> {
+        self.config_for(method, self.geometry)
+    }
+
+    /// Each channel's geometry: one, or the triad's three.
+    pub fn channels(&self, channels: Channels) -> Vec<Geometry> {
+        match channels {
+            Channels::Pair => vec![self.geometry],
+            Channels::Triad => crate::triad::channels(self.geometry),
+        }
+    }
+}
