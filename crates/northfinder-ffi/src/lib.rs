@@ -322,7 +322,7 @@ fn config(setup: &nf_setup) -> Result<Config, nf_error> {
             azimuth_offset: setup.accel_azimuth_offset_rad,
         },
     };
-    // As northfinder-sim's `Method::config` builds it for each method.
+    // As the toolkit's own solver builds it for each method (northfinder-solve's `Setup::config`).
     let mut config = Config::new(site, geometry, reference).map_err(|e| nf_error::of(&e))?;
     config.problem.max_tilt = tilt;
     config.spin_removal = setup.method == nf_method::NF_METHOD_OPTIMAL as i32;
