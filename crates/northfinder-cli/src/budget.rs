@@ -2,7 +2,7 @@
 
 use anyhow::Result;
 use northfinder_core::units::ARCMIN;
-use northfinder_sim::budget::{budget, Budget};
+use northfinder_sim::study::budget::{budget, Budget};
 use northfinder_solve::Method;
 use serde_json::json;
 

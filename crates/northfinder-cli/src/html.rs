@@ -11,10 +11,10 @@ use std::time::Instant;
 
 use anyhow::{anyhow, Context, Result};
 use northfinder_core::units::{ARCMIN, ARCSEC, DEG_PER_HOUR, MICRO_G};
-use northfinder_sim::budget::{budget, Budget};
-use northfinder_sim::montecarlo::{self, Outcome};
-use northfinder_sim::stats::quantile;
-use northfinder_sim::sweep::{Source, Sweep, SweepOutcome};
+use northfinder_sim::study::budget::{budget, Budget};
+use northfinder_sim::study::montecarlo::{self, Outcome};
+use northfinder_sim::study::stats::quantile;
+use northfinder_sim::study::sweep::{Source, Sweep, SweepOutcome};
 use northfinder_sim::Scenario;
 use northfinder_solve::Method;
 

@@ -2,9 +2,9 @@
 
 use anyhow::{anyhow, Result};
 use northfinder_core::units::{ARCMIN, ARCSEC, DEG, DEG_PER_HOUR, MICRO_G};
-use northfinder_sim::budget::Budget;
-use northfinder_sim::montecarlo::{self, Outcome};
-use northfinder_sim::stats::Stats;
+use northfinder_sim::study::budget::Budget;
+use northfinder_sim::study::montecarlo::{self, Outcome};
+use northfinder_sim::study::stats::Stats;
 use northfinder_sim::Scenario;
 use northfinder_solve::Method;
 use serde_json::json;
@@ -59,7 +59,7 @@ pub fn run(args: Args) -> Result<()> {
     bar.finish();
     let outcome = outcome?;
     // The prediction is a courtesy: a scenario it cannot treat still gets its Monte Carlo.
-    let predicted = northfinder_sim::budget::budget(&scenario, method).ok();
+    let predicted = northfinder_sim::study::budget::budget(&scenario, method).ok();
     if let Some(path) = &args.per_trial {
         write_trials(path, &outcome, &scenario)?;
     }

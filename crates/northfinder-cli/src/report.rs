@@ -4,8 +4,8 @@
 use std::io::IsTerminal;
 
 use indicatif::{ProgressBar, ProgressStyle};
-use northfinder_sim::montecarlo::Trial;
-use northfinder_sim::stats::Stats;
+use northfinder_sim::study::montecarlo::Trial;
+use northfinder_sim::study::stats::Stats;
 use northfinder_sim::Scenario;
 
 /// `writeln!` into a String, which cannot fail.

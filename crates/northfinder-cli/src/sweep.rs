@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{anyhow, Context, Result};
 use northfinder_core::units::{ARCMIN, ARCSEC};
-use northfinder_sim::sweep::{self, Point, Source, Spread, Sweep, SweepOutcome};
+use northfinder_sim::study::sweep::{self, Point, Source, Spread, Sweep, SweepOutcome};
 use northfinder_solve::Method;
 use serde_json::json;
 

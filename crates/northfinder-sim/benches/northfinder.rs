@@ -7,8 +7,8 @@
 use divan::{black_box, Bencher};
 use northfinder_core::finder::Config;
 use northfinder_core::{NorthFinder, Sample};
-use northfinder_sim::montecarlo;
 use northfinder_sim::simulate::Simulator;
+use northfinder_sim::study::montecarlo;
 use northfinder_sim::Scenario;
 use northfinder_solve::{Method, Pairing};
 
@@ -65,12 +65,12 @@ fn streaming_push(bencher: Bencher, method: Method) {
         });
 }
 
-/// One fused Monte Carlo trial of the paper scenario ([`northfinder_sim::fused`]): 7200 samples,
+/// One fused Monte Carlo trial of the paper scenario ([`northfinder_sim::study::fused`]): 7200 samples,
 /// two Gaussian draws each, dotted with the traced weights, then solved. Per sample, against
 /// twice `gaussian_draw`: how close a trial comes to the random-number floor.
 #[divan::bench(args = Method::DYNAMIC)]
 fn fused_trial(bencher: Bencher, method: Method) {
-    use northfinder_sim::fused::{Plan, Scratch};
+    use northfinder_sim::study::fused::{Plan, Scratch};
     let sim = Simulator::new(&paper());
     let plan = Plan::new(&sim, method).unwrap();
     let mut scratch = Scratch::default();
@@ -88,7 +88,7 @@ fn fused_trial(bencher: Bencher, method: Method) {
 #[divan::bench(args = Method::DYNAMIC)]
 fn fused_plan(bencher: Bencher, method: Method) {
     let sim = Simulator::new(&paper());
-    bencher.bench(|| northfinder_sim::fused::Plan::new(&sim, black_box(method)).unwrap());
+    bencher.bench(|| northfinder_sim::study::fused::Plan::new(&sim, black_box(method)).unwrap());
 }
 
 /// Generating one paper-scenario record (7200 samples, two Gaussian draws each).

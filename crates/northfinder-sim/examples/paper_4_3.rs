@@ -14,12 +14,12 @@ use northfinder_core::bound::{
 };
 use northfinder_core::units::{ARCMIN, ARCSEC, DEG, DEG_PER_HOUR};
 use northfinder_core::Reference;
-use northfinder_sim::budget::noise_free;
-use northfinder_sim::montecarlo::{self, Outcome};
-use northfinder_sim::process::BiasInstability;
+use northfinder_sim::instrument::process::BiasInstability;
 use northfinder_sim::scenario::Scenario;
 use northfinder_sim::simulate::installed;
-use northfinder_sim::spectrum;
+use northfinder_sim::study::budget::noise_free;
+use northfinder_sim::study::montecarlo::{self, Outcome};
+use northfinder_sim::study::spectrum;
 use northfinder_solve::Method;
 
 fn main() {

@@ -1,25 +1,14 @@
 //! # northfinder-sim
 //!
-//! The simulator and the data files of the northfinder toolkit: scenario files in data-sheet
-//! units ([`scenario`]), simulated records ([`simulate`]), record CSV files ([`record`]) and the
-//! Monte Carlo ([`montecarlo`]) and its parameter sweeps ([`sweep`]).
+//! The simulator of the northfinder toolkit: scenario files in data-sheet units
+//! ([`scenario`]), the instrument's parts ([`instrument`]), simulated records ([`simulate`]),
+//! and the studies made of many of them ([`study`]: the Monte Carlo, the error budget, sweeps,
+//! the Allan deviation). Records are solved by `northfinder-solve`, as a user's are.
 #![warn(missing_docs)]
 
-pub mod allan;
-pub mod base;
-pub mod budget;
-pub mod drift;
-pub mod encoder;
-pub mod fused;
-pub mod montecarlo;
-pub mod pendulous;
-pub mod platform;
-pub mod process;
-pub mod rlg;
+pub mod instrument;
 pub mod scenario;
 pub mod simulate;
-pub mod spectrum;
-pub mod stats;
-pub mod sweep;
+pub mod study;
 
 pub use scenario::Scenario;

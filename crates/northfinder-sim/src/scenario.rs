@@ -167,7 +167,7 @@ pub struct BaseSpec {
 #[serde(deny_unknown_fields)]
 pub struct MotionSpec {
     /// `yaw` (the azimuth), `pitch` or `roll`.
-    pub axis: crate::base::Axis,
+    pub axis: crate::instrument::base::Axis,
     /// Amplitude, arcsec (0…36 000).
     pub amplitude_arcsec: f64,
     /// Frequency, Hz (0…10 000].

@@ -2,17 +2,17 @@
 //!
 //! Sample k is nominally taken at `t_k = k / f_s` (the row's time); every channel is really
 //! sampled at `τ_k = t_k + j_k`, with j_k the sampling jitter. At any instant the platform stands
-//! at `α(t)` ([`crate::platform`]: spin-up, ripple), on a base with attitude `C_n^b(t)` and
-//! angular rate `ω_nb^b(t)` ([`crate::base`]). Then:
+//! at `α(t)` ([`crate::instrument::platform`]: spin-up, ripple), on a base with attitude `C_n^b(t)` and
+//! angular rate `ω_nb^b(t)` ([`crate::instrument::base`]). Then:
 //!
-//! - the encoder reads `α(τ_k)` with its errors ([`crate::encoder`]);
+//! - the encoder reads `α(τ_k)` with its errors ([`crate::instrument::encoder`]);
 //! - the gyro's input is `ω(t) = u_g(α)·(C_n^b·ω_ie^n + ω_nb^b + α̇·e_z)` on its *true* axis
-//!   (installation errors included), and it reports through its output chain ([`crate::rlg`]) either
+//!   (installation errors included), and it reports through its output chain ([`crate::instrument::rlg`]) either
 //!   the rate at `τ_k − d` (d its delay) or the angle increment over `(τ_{k−1} − d, τ_k − d]`;
 //! - the accelerometer's input is `f(t) = u_a(α)·C_n^b·[0, 0, g] − α̇²·r·sin β_a` (the centripetal
 //!   acceleration of a proof mass at radius r along the axis' own horizontal direction), and it
-//!   reads `(1 + k_a)·f + b_a(t) + noise`, quantized to its LSB ([`crate::pendulous`]);
-//! - both drifts are the constant plus the slowly varying processes of [`crate::drift`], stepped once
+//!   reads `(1 + k_a)·f + b_a(t) + noise`, quantized to its LSB ([`crate::instrument::pendulous`]);
+//! - both drifts are the constant plus the slowly varying processes of [`crate::instrument::drift`], stepped once
 //!   a sample.
 //!
 //! The solver is given the *nominal* geometry (the scenario's skew and azimuth offset); the
@@ -37,12 +37,12 @@ use rand::{Rng, RngCore, SeedableRng};
 use rand_distr::StandardNormal;
 use rand_xoshiro::{SplitMix64, Xoshiro256PlusPlus};
 
-use crate::base::{Base, Sway};
-use crate::drift::{Drift, DriftState};
-use crate::encoder::Encoder;
-use crate::pendulous::Pendulous;
-use crate::platform::{Platform, Spin, Tone};
-use crate::rlg::{simpson, Counter, Rlg};
+use crate::instrument::base::{Base, Sway};
+use crate::instrument::drift::{Drift, DriftState};
+use crate::instrument::encoder::Encoder;
+use crate::instrument::pendulous::Pendulous;
+use crate::instrument::platform::{Platform, Spin, Tone};
+use crate::instrument::rlg::{simpson, Counter, Rlg};
 use crate::scenario::{GyroOutputSpec, Scenario, Truth};
 use northfinder_solve::{
     Channels, GyroOutput, Layout, Method, Pairing, Record, Row, Setup, SolveError,
@@ -171,14 +171,17 @@ impl Simulator {
                 ripple_2x: tone(p.ripple_2x, 2.0, p.ripple_2x_phase_deg),
                 random_sigma: p.ripple_random,
                 random_bandwidth: p.ripple_bandwidth_hz,
-                index: p.index.as_ref().map(|i| crate::platform::Index {
-                    step: rate.signum() * std::f64::consts::TAU / f64::from(i.positions),
-                    dwell: i.dwell_s,
-                    time: i.move_s,
-                    ringing: i.ringing_arcsec * ARCSEC,
-                    tau: i.ringing_tau_s,
-                    frequency: i.ringing_hz,
-                }),
+                index: p
+                    .index
+                    .as_ref()
+                    .map(|i| crate::instrument::platform::Index {
+                        step: rate.signum() * std::f64::consts::TAU / f64::from(i.positions),
+                        dwell: i.dwell_s,
+                        time: i.move_s,
+                        ringing: i.ringing_arcsec * ARCSEC,
+                        tau: i.ringing_tau_s,
+                        frequency: i.ringing_hz,
+                    }),
             },
             encoder: Encoder {
                 wrapped: e.wrapped,
@@ -315,7 +318,7 @@ impl Simulator {
     /// and the platform deterministic, a still base and constant drifts. Then every trial shares
     /// its clock, encoder and noise-free readings ([`Simulator::noise_free`]), and its sample k
     /// reads `gyro_k + σ_g·w_g,k`, `accel_k + σ_a·w_a,k`, the w drawn from the trial's stream in
-    /// the order gyro, accelerometer, sample by sample ([`crate::fused`]).
+    /// the order gyro, accelerometer, sample by sample ([`crate::study::fused`]).
     pub fn white_only(&self) -> bool {
         self.channels.len() == 1
             && self.output == GyroOutput::Rate

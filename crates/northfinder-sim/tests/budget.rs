@@ -2,8 +2,8 @@
 
 use northfinder_core::bound::{azimuth_crlb, SQUARE_WAVE_PENALTY};
 use northfinder_core::units::DEG_PER_HOUR;
-use northfinder_sim::budget::{budget, noise_free};
-use northfinder_sim::montecarlo::run;
+use northfinder_sim::study::budget::{budget, noise_free};
+use northfinder_sim::study::montecarlo::run;
 use northfinder_solve::Method;
 
 mod common;

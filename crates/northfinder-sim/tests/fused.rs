@@ -3,8 +3,8 @@
 //! gives, to floating-point round-off, whatever the record's shape.
 
 use northfinder_core::Solution;
-use northfinder_sim::fused::{Plan, Scratch};
 use northfinder_sim::simulate::{rng, Simulator};
+use northfinder_sim::study::fused::{Plan, Scratch};
 use northfinder_sim::Scenario;
 use northfinder_solve::Method;
 

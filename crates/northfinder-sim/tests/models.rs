@@ -11,8 +11,8 @@ use northfinder_core::model::Inputs;
 use northfinder_core::steady::Steady;
 use northfinder_core::units::{ARCMIN, ARCSEC, DEG, DEG_PER_HOUR, MICRO_G};
 use northfinder_core::{Attitude, NorthFinder, Sample, Solution};
-use northfinder_sim::base::{Axis, Base, Sway};
-use northfinder_sim::rlg::{beat, Counter, Rlg};
+use northfinder_sim::instrument::base::{Axis, Base, Sway};
+use northfinder_sim::instrument::rlg::{beat, Counter, Rlg};
 use northfinder_sim::scenario::{Scenario, Truth};
 use northfinder_sim::simulate::{installed, Simulator};
 use northfinder_solve::Method;
@@ -471,16 +471,16 @@ fn platform_angle_integrates_its_rate() {
         "platform.ripple_2x=2e-3",
         "platform.ripple_random=1e-3",
     ]);
-    let sim_platform = northfinder_sim::platform::Platform {
+    let sim_platform = northfinder_sim::instrument::platform::Platform {
         start: 0.2,
         rate: 5.0 * DEG,
         spin_up: sc.platform.spin_up_s,
-        ripple_1x: northfinder_sim::platform::Tone {
+        ripple_1x: northfinder_sim::instrument::platform::Tone {
             relative: 1e-3,
             frequency: 5.0 * DEG,
             phase: 0.3,
         },
-        ripple_2x: northfinder_sim::platform::Tone {
+        ripple_2x: northfinder_sim::instrument::platform::Tone {
             relative: 2e-3,
             frequency: 10.0 * DEG,
             phase: 1.0,
@@ -540,7 +540,7 @@ fn azimuth_offset_error_turns_the_heading_one_for_one() {
 fn coloured_noise_response_is_parseval_for_white_noise() {
     use northfinder_core::bound::{azimuth_crlb, SQUARE_WAVE_PENALTY};
     use northfinder_core::Reference;
-    use northfinder_sim::spectrum::{azimuth_sigma, white};
+    use northfinder_sim::study::spectrum::{azimuth_sigma, white};
     let sc = scenario(&[]);
     let truth = sc.truth();
     let n = 0.002 * DEG / 60.0;

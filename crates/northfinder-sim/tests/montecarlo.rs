@@ -3,8 +3,8 @@
 
 use northfinder_core::bound::{azimuth_crlb, SQUARE_WAVE_PENALTY};
 use northfinder_core::units::{ARCSEC, DEG_PER_HOUR, MICRO_G};
-use northfinder_sim::montecarlo::{run, Outcome};
 use northfinder_sim::simulate::Simulator;
+use northfinder_sim::study::montecarlo::{run, Outcome};
 use northfinder_solve::Method;
 
 mod common;
@@ -42,7 +42,7 @@ fn identical_for_one_and_two_threads() {
 }
 
 /// `simulate --seed S` writes the record of trial 0 of seed S. The Monte Carlo fuses the paper
-/// scenario's trials (`northfinder_sim::fused`), which sums the same readings in another order:
+/// scenario's trials (`northfinder_sim::study::fused`), which sums the same readings in another order:
 /// equal to round-off (1e-12 rad is 2e-7″; the azimuth's noise is 1e-4 rad).
 #[test]
 fn simulated_record_is_trial_zero() {

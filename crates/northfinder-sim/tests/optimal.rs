@@ -4,8 +4,8 @@
 use northfinder_core::angle::wrap_pi;
 use northfinder_core::bound::azimuth_crlb;
 use northfinder_core::units::{ARCMIN, DEG};
-use northfinder_sim::montecarlo::run;
 use northfinder_sim::simulate::Simulator;
+use northfinder_sim::study::montecarlo::run;
 use northfinder_solve::Method;
 
 mod common;

@@ -12,9 +12,9 @@
 //! error being ≈ 1/√(2ν) with ν the equivalent degrees of freedom of NIST SP 1065 (`allan::edf`).
 
 use northfinder_core::units::{DEG, DEG_PER_HOUR, MICRO_G};
-use northfinder_sim::allan::{self, edf, Noise};
 use northfinder_sim::scenario::Scenario;
 use northfinder_sim::simulate::{rng, Simulator};
+use northfinder_sim::study::allan::{self, edf, Noise};
 
 const Z: f64 = 5.0;
 

@@ -14,11 +14,11 @@
 //! Z = 5 leaves a margin of 4.5 true standard errors at worst.
 
 use northfinder_core::units::{DEG, DEG_PER_HOUR};
-use northfinder_sim::allan::{self, edf, Noise, Point};
-use northfinder_sim::process::{
+use northfinder_sim::instrument::process::{
     sum_allan, BiasInstability, BiasInstabilityState, GaussMarkov, GaussMarkovState, RandomWalk,
     RandomWalkState, WhiteNoise,
 };
+use northfinder_sim::study::allan::{self, edf, Noise, Point};
 use rand::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 

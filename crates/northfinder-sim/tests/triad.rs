@@ -3,8 +3,8 @@
 
 use northfinder_core::angle::wrap_pi;
 use northfinder_core::units::DEG;
-use northfinder_sim::montecarlo::run;
 use northfinder_sim::simulate::{rng, Simulator};
+use northfinder_sim::study::montecarlo::run;
 use northfinder_sim::Scenario;
 use northfinder_solve::{solve_rows, Channels, Method, Pairing};
 

@@ -3,7 +3,7 @@
 //!
 //! ```no_run
 //! use northfinder_solve::Method;
-//! use northfinder_sim::sweep::{self, Source, Sweep};
+//! use northfinder_sim::study::sweep::{self, Source, Sweep};
 //!
 //! let source = Source::read_path("scenarios/paper.toml".as_ref(), Vec::new())?;
 //! let sweep = Sweep {
@@ -42,10 +42,10 @@
 use std::path::Path;
 use std::time::Instant;
 
-use crate::budget::budget;
-use crate::montecarlo::{self, TrialError};
 use crate::scenario::{Scenario, ScenarioError};
-use crate::stats::{quantile, Stats};
+use crate::study::budget::budget;
+use crate::study::montecarlo::{self, TrialError};
+use crate::study::stats::{quantile, Stats};
 use northfinder_solve::Method;
 
 /// Where a sweep's scenario comes from: its TOML text, the name used for it in messages, and
@@ -305,7 +305,7 @@ impl Spread {
 /// Where a predicted azimuth σ comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PredictionSource {
-    /// The error budget's random terms ([`crate::budget::Budget::sigma`]).
+    /// The error budget's random terms ([`crate::study::budget::Budget::sigma`]).
     Budget,
     /// The Cramér–Rao bound from the gyro's white noise
     /// ([`northfinder_core::bound::azimuth_crlb`]), where the budget cannot treat the scenario.
@@ -720,7 +720,7 @@ mod tests {
     use super::*;
     use std::sync::atomic::{AtomicU64, Ordering};
 
-    const PAPER: &str = include_str!("../../../scenarios/paper.toml");
+    const PAPER: &str = include_str!("../../../../scenarios/paper.toml");
 
     fn paper() -> Source {
         Source::new(PAPER, "paper.toml", Vec::new())

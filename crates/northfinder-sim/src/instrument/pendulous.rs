@@ -4,7 +4,7 @@
 //!
 //! `a = lsb · round( ((1 + k)·f + b(t) + n) / lsb )`,
 //!
-//! with k the scale-factor error, b the bias (constant plus bias instability: [`crate::drift`]),
+//! with k the scale-factor error, b the bias (constant plus bias instability: [`crate::instrument::drift`]),
 //! n the white noise (the per-sample white noise and the velocity random walk combined), and no
 //! quantization when the LSB is 0. Rounding to the nearest LSB keeps the quantization unbiased.
 //! The centripetal term of a proof mass off the rotation axis is part of f

@@ -23,7 +23,7 @@ use std::f64::consts::{PI, TAU};
 
 use northfinder_core::{Reference, Site};
 
-use crate::process::{BiasInstability, GaussMarkov};
+use crate::instrument::process::{BiasInstability, GaussMarkov};
 
 /// White rate noise of angle random walk N (rad/√s): `S = N²`.
 pub fn white(arw: f64) -> impl Fn(f64) -> f64 {
@@ -39,7 +39,7 @@ pub fn gauss_markov(process: GaussMarkov) -> impl Fn(f64) -> f64 {
 }
 
 /// The bias-instability process as the simulator realises it (its sum of Gauss–Markov
-/// components fitted for sample step `dt`; see [`crate::process::BiasInstability`]).
+/// components fitted for sample step `dt`; see [`crate::instrument::process::BiasInstability`]).
 pub fn bias_instability(process: BiasInstability, dt: f64) -> impl Fn(f64) -> f64 {
     let parts: Vec<_> = process
         .sampled_components(dt)

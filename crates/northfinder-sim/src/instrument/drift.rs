@@ -9,7 +9,9 @@
 
 use rand::Rng;
 
-use crate::process::{BiasInstability, GaussMarkov, GaussMarkovState, RandomWalk, RandomWalkState};
+use crate::instrument::process::{
+    BiasInstability, GaussMarkov, GaussMarkovState, RandomWalk, RandomWalkState,
+};
 use crate::scenario::{AccelSpec, GyroSpec};
 use northfinder_core::units::{DEG_PER_HOUR, MICRO_G};
 

@@ -18,7 +18,7 @@
 //! length τ, `σ²(τ) = ½·E[(ȳ_{j+1}(τ) − ȳ_j(τ))²]`. The closed forms `analytic_allan` are those
 //! of the continuous-time process (the limit dt → 0); the `sampled_allan` forms are exact for the
 //! discrete sequence this module generates, at τ = m·dt, as estimated by
-//! [`crate::allan::overlapping`]. They coincide for white noise, and agree once dt is small
+//! [`crate::study::allan::overlapping`]. They coincide for white noise, and agree once dt is small
 //! against τ and against the correlation times (the sampled random walk's Allan variance exceeds
 //! K²τ/3 by the factor 1 + 1/(2m²)); [`BiasInstabilityState`] is fitted to its sampled form.
 //!

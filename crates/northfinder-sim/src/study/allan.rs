@@ -3,7 +3,7 @@
 //! Input is a record of M rate samples `y_k` (a gyro's rad/s, an accelerometer's m/s², any unit:
 //! the deviation comes out in the same unit), uniformly spaced by `dt` seconds, each the rate
 //! over its interval (or at its instant — for white rate noise, the mean over the interval is
-//! what gives `σ(τ) = N/√τ` at τ = dt; see [`crate::process`]). A record of angle increments
+//! what gives `σ(τ) = N/√τ` at τ = dt; see [`crate::instrument::process`]). A record of angle increments
 //! `Δθ_k` becomes rates as `Δθ_k/dt`.
 //!
 //! The statistic is the **overlapping Allan deviation** from frequency data (IEEE Std 1554-2005,

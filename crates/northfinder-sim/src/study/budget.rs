@@ -4,7 +4,7 @@
 //! Two kinds of terms:
 //!
 //! - **Random** ones, from their power spectral density through the lock-in's exact window
-//!   ([`crate::spectrum`]): white gyro noise (the per-sample white drift and the angle random walk),
+//!   ([`crate::study::spectrum`]): white gyro noise (the per-sample white drift and the angle random walk),
 //!   bias instability, Gauss–Markov drift, rate random walk, the random rate ripple (which the
 //!   optimal method removes), and the accelerometer's white noise through the tilt coupling
 //!   `δA = tan φ·(sin ψ·δθ + cos ψ·δγ)`.
@@ -24,10 +24,10 @@
 use northfinder_core::units::{DEG, DEG_PER_HOUR, MICRO_G};
 use northfinder_core::Solution;
 
-use crate::process::{BiasInstability, GaussMarkov};
+use crate::instrument::process::{BiasInstability, GaussMarkov};
 use crate::scenario::{AccelSpec, BaseSpec, EncoderSpec, GyroSpec, Scenario};
 use crate::simulate::Simulator;
-use crate::spectrum;
+use crate::study::spectrum;
 use northfinder_solve::{Method, SolveError};
 
 /// One term of a budget.

@@ -2,7 +2,7 @@
 //!
 //! Trial i draws its noise from [`crate::simulate::rng`]`(seed, i)` and solves its samples as they
 //! are generated (no record is stored); when the scenario's only randomness is white noise, the
-//! trials are fused ([`crate::fused`]): the noise is dotted with the finder's weights, traced once. Trials run in parallel on rayon's pool and are collected
+//! trials are fused ([`crate::study::fused`]): the noise is dotted with the finder's weights, traced once. Trials run in parallel on rayon's pool and are collected
 //! in index order, and the statistics are summed in that order, so a run's results are
 //! bit-identical for any number of threads.
 
@@ -13,10 +13,10 @@ use northfinder_core::bound::azimuth_crlb;
 use northfinder_core::Solution;
 use rayon::prelude::*;
 
-use crate::fused::{Plan, Scratch};
 use crate::scenario::{Scenario, Truth};
 use crate::simulate::{rng, Simulator};
-use crate::stats::Stats;
+use crate::study::fused::{Plan, Scratch};
+use crate::study::stats::Stats;
 use northfinder_solve::{Method, SolveError};
 
 /// One trial: its solution and its errors (estimate − truth, SI; azimuth wrapped to (−π, π]).

@@ -2,7 +2,7 @@
 //!
 //! From the input rate ω (the projection of the body's inertial rate and the platform's spin on
 //! the sensitive axis) and the slowly varying drift b (constant, Gauss–Markov, bias instability,
-//! rate random walk: [`crate::drift`]) the laser beats at
+//! rate random walk: [`crate::instrument::drift`]) the laser beats at
 //!
 //! `ω_s = (1 + k ± κ/2)·ω + b`   (k the scale-factor error, κ its asymmetry, + for ω > 0),
 //!
