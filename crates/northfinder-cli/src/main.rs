@@ -51,7 +51,8 @@ pub struct ScenarioArgs {
     #[arg(long, value_name = "FILE")]
     pub scenario: std::path::PathBuf,
     /// Override a scenario key, `table.key=value` (value in TOML syntax, strings quoted:
-    /// `--set gyro.angle_random_walk_deg_rt_h=0.004 --set 'gyro.output="rate"'`); repeatable.
+    /// `--set gyro.angle_random_walk_deg_rt_h=0.004 --set 'gyro.output="rate"'`; a
+    /// `[[base.motion]]` term's key by its index, `base.motion.0.frequency_hz=0.7`); repeatable.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
 }
@@ -117,12 +118,14 @@ fn main() -> ExitCode {
     }
 }
 
-/// An error with its causes, each cause left out where the message before it already says it.
+/// An error with its causes, each cause left out where the message before it already says it
+/// (compared without trailing whitespace: a parser's message may end in a newline).
 fn chain(e: &anyhow::Error) -> String {
     let mut text = e.to_string();
     for cause in e.chain().skip(1) {
         let cause = cause.to_string();
-        if !text.contains(&cause) {
+        let cause = cause.trim_end();
+        if !text.contains(cause) {
             text = format!("{text}: {cause}");
         }
     }

@@ -43,7 +43,7 @@ use crate::instrument::encoder::Encoder;
 use crate::instrument::pendulous::Pendulous;
 use crate::instrument::platform::{Platform, Spin, Tone};
 use crate::instrument::rlg::{simpson, Counter, Rlg};
-use crate::scenario::{GyroOutputSpec, Scenario, Truth};
+use crate::scenario::{Scenario, Truth};
 use northfinder_solve::{
     Channels, GyroOutput, Layout, Method, Pairing, Record, Row, Setup, SolveError,
 };
@@ -206,10 +206,7 @@ impl Simulator {
                 lock_in: g.lock_in_deg_s * DEG,
                 pulse: g.pulse_arcsec * ARCSEC,
             },
-            output: match g.output {
-                GyroOutputSpec::Rate => GyroOutput::Rate,
-                GyroOutputSpec::Increments => GyroOutput::Increment,
-            },
+            output: g.output,
             gyro_noise: white(g.white_noise_deg_h * DEG_PER_HOUR, arw),
             gyro_delay: g.delay_s,
             gyro_drift: Drift::gyro(g, fs),

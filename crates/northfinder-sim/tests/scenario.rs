@@ -192,7 +192,7 @@ fn error_model_ranges_are_named() {
         ("accelerometer.radius_mm=2000.0", "accelerometer.radius_mm"),
         (
             "base.motion=[{axis=\"pitch\",amplitude_arcsec=1.0,frequency_hz=0.0}]",
-            "base.motion.frequency_hz",
+            "base.motion.0.frequency_hz",
         ),
     ] {
         let e = Scenario::from_toml_with(MINIMAL, "r.toml", &[set.to_owned()]).unwrap_err();
@@ -245,6 +245,65 @@ fn overrides_set_keys_and_name_their_faults() {
             "{set}: {msg}"
         );
     }
+}
+
+/// An override names a `[[base.motion]]` term's key by the term's index; an index past the end,
+/// or none, is refused naming the list.
+#[test]
+fn overrides_reach_into_list_entries() {
+    let nav = scenario_path("navigation-grade");
+    let set = |o: &[&str]| {
+        Scenario::read_path_with(&nav, &o.iter().map(|o| o.to_string()).collect::<Vec<_>>())
+    };
+    let s = set(&[
+        "base.motion.0.frequency_hz=0.7",
+        "base.motion.4.axis=\"yaw\"",
+    ])
+    .unwrap();
+    assert_eq!(s.base.motion[0].frequency_hz, 0.7);
+    assert_eq!(
+        s.base.motion[4].axis,
+        northfinder_sim::instrument::base::Axis::Yaw
+    );
+    let whole =
+        set(&["base.motion.1={axis=\"yaw\",amplitude_arcsec=1.0,frequency_hz=0.1}"]).unwrap();
+    assert_eq!(whole.base.motion[1].frequency_hz, 0.1);
+    assert_eq!(whole.base.motion.len(), 5);
+    for (o, needles) in [
+        (
+            "base.motion.5.frequency_hz=0.7",
+            &["5 entries (0…4)", "`[[base.motion]]`", "no entry 5"][..],
+        ),
+        (
+            "base.motion.frequency_hz=0.7",
+            &["`base.motion` is a list", "`base.motion.0.frequency_hz`"][..],
+        ),
+    ] {
+        let e = set(&[o]).unwrap_err();
+        let msg = e.to_string();
+        assert!(matches!(e, ScenarioError::Override { .. }), "{o}: {e:?}");
+        assert!(needles.iter().all(|n| msg.contains(n)), "{o}: {msg}");
+    }
+    // A file without terms has no entry 0.
+    let msg = Scenario::from_toml_with(
+        MINIMAL,
+        "m.toml",
+        &["base.motion.0.frequency_hz=1.0".into()],
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        msg.contains("no entries") && msg.contains("m.toml"),
+        "{msg}"
+    );
+    // A value out of range names the entry.
+    let msg = set(&["base.motion.3.amplitude_arcsec=-1.0"])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        msg.contains("`base.motion.3.amplitude_arcsec` = -1"),
+        "{msg}"
+    );
 }
 
 /// The shipped navigation-grade scenario is valid and has the specified instrument: 5 °/s,

@@ -1,9 +1,12 @@
 //! Scenario files: an instrument, its site and its errors, in data-sheet units (TOML).
 //!
-//! Every table and key, with its unit and default, is listed here and in `scenarios/README.md`.
-//! Unknown keys are rejected, and so is every value out of its range, with a message that names
-//! the key. Angles are degrees, rates °/s or °/h, accelerometer errors µg (1 µg = 10⁻⁶ × 9.80665
-//! m/s²).
+//! A scenario is one file of tables — `[site]`, `[vehicle]`, `[platform]` (with an optional
+//! `[platform.index]`), `[sampling]`, `[encoder]`, `[gyro]`, `[accelerometer]`, `[[base.motion]]`
+//! terms and `[triad]` — read into [`Scenario`]. Every key, with its unit, default, range and
+//! meaning, is a row of the one table in [`keys`] (and of `scenarios/README.md`, generated from
+//! it). Unknown keys are rejected, and so is every value out of its range, with a message that
+//! names the key ([`Scenario::check`]). Angles are degrees, rates °/s or °/h, accelerometer errors
+//! µg (1 µg = 10⁻⁶ × 9.80665 m/s²).
 //!
 //! ```toml
 //! [site]
@@ -17,88 +20,41 @@
 //!
 //! [platform]
 //! rate_deg_s = 5.0         # spin rate, counter-clockwise seen from above positive, non-zero
-//! start_deg = 0.0          # platform angle at the first sample (default 0)
 //!
 //! [sampling]
 //! rate_hz = 100.0          # samples per second
 //! duration_s = 72.0        # record length: rate_hz × duration_s samples
 //!
-//! [encoder]
-//! wrapped = true           # report the angle wrapped to [0°, 360°) (default) or unwrapped
-//!
 //! [gyro]
-//! skew_deg = 54.7356       # angle of the sensitive axis from the spin axis (default arccos(1/√3))
-//! azimuth_offset_deg = 0.0 # azimuth of the axis on the platform, ccw from platform zero (default 0)
 //! constant_drift_deg_h = 0.01  # constant drift (default 0)
 //! white_noise_deg_h = 0.05     # white random drift, 1σ per sample (default 0)
 //!
 //! [accelerometer]
-//! skew_deg = 54.7356
-//! azimuth_offset_deg = 0.0
 //! constant_bias_ug = 100.0     # constant bias (default 0)
 //! white_noise_ug = 20.0        # white noise, 1σ per sample (default 0)
-//! ```
 //!
-//! The error models (each off by default; ranges in `scenarios/README.md`, meanings on each field
-//! below and on the module that simulates it):
-//!
-//! ```toml
-//! [platform]
-//! spin_up_s = 0.0                   # linear ramp from rest, s (platform)
-//! ripple_1x = 0.0                   # rate ripple at the rotation frequency, relative (platform)
-//! ripple_1x_phase_deg = 0.0
-//! ripple_2x = 0.0                   # at twice the rotation frequency
-//! ripple_2x_phase_deg = 0.0
-//! ripple_random = 0.0               # random rate ripple, relative 1σ
-//! ripple_bandwidth_hz = 1.0         # its bandwidth
-//!
-//! [sampling]
-//! jitter_s = 0.0                    # sampling-instant jitter, 1σ (simulate)
-//!
-//! [encoder]
-//! bits = 0                          # resolution (0: ideal) (encoder)
-//! eccentricity_arcsec = 0.0         # once-per-revolution error
-//! eccentricity_phase_deg = 0.0
-//! noise_arcsec = 0.0                # random error, 1σ per reading
-//!
-//! [gyro]
-//! angle_random_walk_deg_rt_h = 0.0  # ARW (process, drift)
-//! bias_instability_deg_h = 0.0      # flicker floor of the Allan deviation
-//! rate_random_walk_deg_h_rt_h = 0.0 # RRW
-//! markov_sigma_deg_h = 0.0          # Gauss–Markov drift, 1σ
-//! markov_tau_s = 100.0              # its correlation time
-//! scale_factor_ppm = 0.0            # (rlg)
-//! scale_factor_asymmetry_ppm = 0.0
-//! skew_error_arcsec = 0.0           # installation errors (simulate::installed)
-//! tilt_error_arcsec = 0.0
-//! azimuth_offset_error_arcsec = 0.0
-//! lock_in_deg_s = 0.0               # lock-in threshold, beat law outside (rlg)
-//! output = "rate"                   # or "increments" (record column gyro_dtheta_rad)
-//! pulse_arcsec = 0.0                # pulse weight of the increments
-//! delay_s = 0.0                     # gyro channel delay behind the encoder
-//!
-//! [accelerometer]
-//! velocity_random_walk_ug_rt_hz = 0.0  # VRW
-//! bias_instability_ug = 0.0         # flicker floor
-//! scale_factor_ppm = 0.0            # (pendulous)
-//! lsb_ug = 0.0                      # quantization
-//! skew_error_arcsec = 0.0           # installation errors
-//! tilt_error_arcsec = 0.0
-//! azimuth_offset_error_arcsec = 0.0
-//! radius_mm = 0.0                   # proof mass off the spin axis: centripetal term
-//!
-//! [[base.motion]]                   # sway and vibration, one table a term (base)
-//! axis = "pitch"                    # "yaw", "pitch" or "roll"
+//! [[base.motion]]              # sway and vibration, one table a term
+//! axis = "pitch"
 //! amplitude_arcsec = 2.0
 //! frequency_hz = 0.5
 //! ```
+//!
+//! Every error model is off by default. A file's keys can be overridden before it is checked
+//! ([`Scenario::read_path_with`]: `gyro.angle_random_walk_deg_rt_h=0.004`,
+//! `base.motion.0.frequency_hz=0.7`).
+
+mod check;
+pub mod keys;
+mod overrides;
 
 use std::path::Path;
 
-use northfinder_core::solve::{MAX_HEIGHT, MIN_HEIGHT};
 use northfinder_core::units::{DEG, DEG_PER_HOUR, MICRO_G};
 use northfinder_core::{sensor::MAGIC_SKEW, Attitude, Geometry, SensorAxis, Site};
+use northfinder_solve::GyroOutput;
 use serde::{Deserialize, Serialize};
+
+pub use overrides::OverrideError;
 
 /// A whole scenario, as read from its TOML file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -321,16 +277,35 @@ fn one() -> f64 {
     1.0
 }
 
-/// How the gyro reports: a rate at each sample's instant, or the angle increment over the
-/// interval that ends there.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum GyroOutputSpec {
-    /// `gyro_rad_s`: the rate at the sample's instant.
-    #[default]
-    Rate,
-    /// `gyro_dtheta_rad`: the angle increment, quantized to pulses.
-    Increments,
+/// `gyro.output` in a file: [`GyroOutput`] as the words `"rate"` and `"increments"` (serde
+/// through this module, so that the solving crate needs no serde).
+mod output_word {
+    use northfinder_solve::GyroOutput;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    /// The words, as serde derives them (and so its messages: ``unknown variant `x`, expected
+    /// `rate` or `increments` ``).
+    #[derive(Serialize, Deserialize)]
+    #[serde(rename_all = "lowercase")]
+    enum Word {
+        Rate,
+        Increments,
+    }
+
+    pub fn serialize<S: Serializer>(output: &GyroOutput, s: S) -> Result<S::Ok, S::Error> {
+        match output {
+            GyroOutput::Rate => Word::Rate,
+            GyroOutput::Increment => Word::Increments,
+        }
+        .serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<GyroOutput, D::Error> {
+        Ok(match Word::deserialize(d)? {
+            Word::Rate => GyroOutput::Rate,
+            Word::Increments => GyroOutput::Increment,
+        })
+    }
 }
 
 fn magic_skew_deg() -> f64 {
@@ -388,9 +363,10 @@ pub struct GyroSpec {
     /// Lock-in threshold Ω_L, °/s (default 0): output 0 for |ω| < Ω_L, else sign(ω)·√(ω² − Ω_L²).
     #[serde(default)]
     pub lock_in_deg_s: f64,
-    /// `rate` (default) or `increments`.
-    #[serde(default)]
-    pub output: GyroOutputSpec,
+    /// How the gyro reports: a rate at each sample's instant (`"rate"`, the default) or the angle
+    /// increment over the interval that ends there (`"increments"`, quantized to pulses).
+    #[serde(default, with = "output_word")]
+    pub output: GyroOutput,
     /// Pulse weight of the increments, arcsec per pulse (default 0: no quantization).
     #[serde(default)]
     pub pulse_arcsec: f64,
@@ -421,7 +397,7 @@ impl Default for GyroSpec {
             tilt_error_arcsec: 0.0,
             azimuth_offset_error_arcsec: 0.0,
             lock_in_deg_s: 0.0,
-            output: GyroOutputSpec::Rate,
+            output: GyroOutput::Rate,
             pulse_arcsec: 0.0,
             delay_s: 0.0,
         }
@@ -503,20 +479,30 @@ pub enum ScenarioError {
         source: std::io::Error,
     },
     /// The file is not valid TOML for a scenario (syntax, unknown key, missing key, wrong type).
-    #[error("scenario `{file}`: {message}")]
+    #[error("scenario `{file}`: {}", .source.to_string().trim_end())]
     Parse {
         /// The file.
         file: String,
-        /// The parser's message, which names the key and the line.
-        message: String,
+        /// The parser's refusal, which names the key (and, read straight from a file, the line).
+        source: Box<toml::de::Error>,
+    },
+    /// An override (`--set`) cannot be applied.
+    #[error("scenario `{file}`: override `{assignment}`: {source}")]
+    Override {
+        /// The file.
+        file: String,
+        /// The override, as given (`table.key=value`).
+        assignment: String,
+        /// Why.
+        source: Box<OverrideError>,
     },
     /// A value is out of its range.
     #[error("scenario `{file}`: `{key}` = {value} is out of range: {rule}")]
     OutOfRange {
         /// The file.
         file: String,
-        /// The key, as `table.key`.
-        key: &'static str,
+        /// The key, as `table.key` (a list entry's as `base.motion.0.frequency_hz`).
+        key: String,
         /// Its value.
         value: f64,
         /// The rule it breaks.
@@ -576,23 +562,25 @@ impl Scenario {
         file: &str,
         overrides: &[String],
     ) -> Result<Self, ScenarioError> {
-        let parse = |message: String| ScenarioError::Parse {
+        let parse = |source: toml::de::Error| ScenarioError::Parse {
             file: file.to_owned(),
-            message: message.trim_end().to_owned(),
+            source: Box::new(source),
         };
         if overrides.is_empty() {
             // Straight from the text, so that messages carry the file's line and column.
-            let scenario: Scenario = toml::from_str(text).map_err(|e| parse(e.to_string()))?;
+            let scenario: Scenario = toml::from_str(text).map_err(parse)?;
             scenario.check(file)?;
             return Ok(scenario);
         }
-        let mut table: toml::Table = toml::from_str(text).map_err(|e| parse(e.to_string()))?;
+        let mut table: toml::Table = toml::from_str(text).map_err(parse)?;
         for o in overrides {
-            set(&mut table, o).map_err(|m| parse(format!("override `{o}`: {m}")))?;
+            overrides::set(&mut table, o).map_err(|source| ScenarioError::Override {
+                file: file.to_owned(),
+                assignment: o.clone(),
+                source: Box::new(source),
+            })?;
         }
-        let scenario: Scenario = toml::Value::Table(table)
-            .try_into()
-            .map_err(|e: toml::de::Error| parse(e.to_string()))?;
+        let scenario: Scenario = toml::Value::Table(table).try_into().map_err(parse)?;
         scenario.check(file)?;
         Ok(scenario)
     }
@@ -600,363 +588,6 @@ impl Scenario {
     /// The scenario as TOML text.
     pub fn to_toml(&self) -> String {
         toml::to_string(self).expect("a scenario always serialises")
-    }
-
-    /// Checks every value's range; `file` names the scenario in messages.
-    pub fn check(&self, file: &str) -> Result<(), ScenarioError> {
-        let rules = Rules { file };
-        let fail = |key, value, rule| rules.fail(key, value, rule);
-        let within = |key, value, lo, hi, rule| rules.within(key, value, lo, hi, rule);
-        within(
-            "site.latitude_deg",
-            self.site.latitude_deg,
-            -89.0,
-            89.0,
-            "north finding needs |latitude| ≤ 89°",
-        )?;
-        within(
-            "site.height_m",
-            self.site.height_m,
-            MIN_HEIGHT,
-            MAX_HEIGHT,
-            "height must be within −1000…20000 m",
-        )?;
-        let az = self.vehicle.azimuth_deg;
-        if !(az.is_finite() && (0.0..360.0).contains(&az)) {
-            return Err(fail(
-                "vehicle.azimuth_deg",
-                az,
-                "azimuth must be in [0, 360)",
-            ));
-        }
-        within(
-            "vehicle.pitch_deg",
-            self.vehicle.pitch_deg,
-            -30.0,
-            30.0,
-            "pitch must be within ±30°",
-        )?;
-        within(
-            "vehicle.roll_deg",
-            self.vehicle.roll_deg,
-            -30.0,
-            30.0,
-            "roll must be within ±30°",
-        )?;
-        let rate = self.platform.rate_deg_s;
-        if !(rate.is_finite() && rate != 0.0 && rate.abs() <= 360.0) {
-            return Err(fail(
-                "platform.rate_deg_s",
-                rate,
-                "the platform must spin: 0 < |rate| ≤ 360 °/s",
-            ));
-        }
-        within(
-            "platform.start_deg",
-            self.platform.start_deg,
-            -1e6,
-            1e6,
-            "start angle must be a finite angle",
-        )?;
-        within(
-            "sampling.rate_hz",
-            self.sampling.rate_hz,
-            f64::MIN_POSITIVE,
-            1e5,
-            "sample rate must be in (0, 100000] Hz",
-        )?;
-        if rate.abs() / self.sampling.rate_hz > 45.0 {
-            return Err(fail(
-                "sampling.rate_hz",
-                self.sampling.rate_hz,
-                "the platform may turn at most 45° between samples",
-            ));
-        }
-        within(
-            "sampling.duration_s",
-            self.sampling.duration_s,
-            f64::MIN_POSITIVE,
-            MAX_SAMPLES / self.sampling.rate_hz,
-            "duration must be positive and the record at most 10⁸ samples",
-        )?;
-        for (key, skew) in [
-            ("gyro.skew_deg", self.gyro.skew_deg),
-            ("accelerometer.skew_deg", self.accelerometer.skew_deg),
-        ] {
-            if !(skew.is_finite() && skew > 0.0 && skew <= 90.0) {
-                return Err(fail(key, skew, "skew must be in (0°, 90°]"));
-            }
-        }
-        for (key, value) in [
-            ("gyro.azimuth_offset_deg", self.gyro.azimuth_offset_deg),
-            (
-                "accelerometer.azimuth_offset_deg",
-                self.accelerometer.azimuth_offset_deg,
-            ),
-            ("gyro.constant_drift_deg_h", self.gyro.constant_drift_deg_h),
-            (
-                "accelerometer.constant_bias_ug",
-                self.accelerometer.constant_bias_ug,
-            ),
-        ] {
-            within(key, value, -1e6, 1e6, "must be a finite number")?;
-        }
-        for (key, value) in [
-            ("gyro.white_noise_deg_h", self.gyro.white_noise_deg_h),
-            (
-                "accelerometer.white_noise_ug",
-                self.accelerometer.white_noise_ug,
-            ),
-        ] {
-            within(key, value, 0.0, 1e6, "noise must be zero or positive")?;
-        }
-        self.check_errors(file)
-    }
-
-    /// Checks the error models' keys (issue 3's): see `scenarios/README.md` for each range.
-    fn check_errors(&self, file: &str) -> Result<(), ScenarioError> {
-        let rules = Rules { file };
-        let fail = |key, value, rule| rules.fail(key, value, rule);
-        let within = |key, value, lo, hi, rule| rules.within(key, value, lo, hi, rule);
-        let (p, g, a, e) = (
-            &self.platform,
-            &self.gyro,
-            &self.accelerometer,
-            &self.encoder,
-        );
-        let interval = 1.0 / self.sampling.rate_hz;
-        if !(p.spin_up_s.is_finite()
-            && p.spin_up_s >= 0.0
-            && p.spin_up_s < self.sampling.duration_s)
-        {
-            return Err(fail(
-                "platform.spin_up_s",
-                p.spin_up_s,
-                "the spin-up must be zero or positive and shorter than the record",
-            ));
-        }
-        for (key, value) in [
-            ("platform.ripple_1x", p.ripple_1x),
-            ("platform.ripple_2x", p.ripple_2x),
-            ("platform.ripple_random", p.ripple_random),
-        ] {
-            within(key, value, 0.0, 0.1, "relative ripple must be within 0…0.1")?;
-        }
-        for (key, value) in [
-            ("platform.ripple_1x_phase_deg", p.ripple_1x_phase_deg),
-            ("platform.ripple_2x_phase_deg", p.ripple_2x_phase_deg),
-            ("encoder.eccentricity_phase_deg", e.eccentricity_phase_deg),
-        ] {
-            within(key, value, -1e6, 1e6, "a phase must be a finite angle")?;
-        }
-        if let Some(index) = &p.index {
-            if !(2..=360).contains(&index.positions) {
-                return Err(fail(
-                    "platform.index.positions",
-                    f64::from(index.positions),
-                    "an index table needs 2…360 positions",
-                ));
-            }
-            within(
-                "platform.index.dwell_s",
-                index.dwell_s,
-                f64::MIN_POSITIVE,
-                1e6,
-                "dwell must be positive",
-            )?;
-            within(
-                "platform.index.move_s",
-                index.move_s,
-                f64::MIN_POSITIVE,
-                1e6,
-                "move time must be positive",
-            )?;
-            within(
-                "platform.index.ringing_arcsec",
-                index.ringing_arcsec,
-                0.0,
-                3600.0,
-                "ringing must be within 0…3600″",
-            )?;
-            within(
-                "platform.index.ringing_tau_s",
-                index.ringing_tau_s,
-                f64::MIN_POSITIVE,
-                1e3,
-                "ringing time constant must be positive",
-            )?;
-            within(
-                "platform.index.ringing_hz",
-                index.ringing_hz,
-                f64::MIN_POSITIVE,
-                1e3,
-                "ringing frequency must be positive",
-            )?;
-        }
-        within(
-            "platform.ripple_bandwidth_hz",
-            p.ripple_bandwidth_hz,
-            f64::MIN_POSITIVE,
-            1e4,
-            "bandwidth must be in (0, 10000] Hz",
-        )?;
-        within(
-            "sampling.jitter_s",
-            self.sampling.jitter_s,
-            0.0,
-            0.1 * interval,
-            "jitter must be within 0…0.1 of the sample interval",
-        )?;
-        if e.bits != 0 && !(8..=32).contains(&e.bits) {
-            return Err(fail(
-                "encoder.bits",
-                f64::from(e.bits),
-                "resolution must be 0 (ideal) or 8…32 bits",
-            ));
-        }
-        for (key, value) in [
-            ("encoder.eccentricity_arcsec", e.eccentricity_arcsec),
-            ("encoder.noise_arcsec", e.noise_arcsec),
-        ] {
-            within(key, value, 0.0, 3600.0, "must be within 0…3600″")?;
-        }
-        for (key, value) in [
-            (
-                "gyro.angle_random_walk_deg_rt_h",
-                g.angle_random_walk_deg_rt_h,
-            ),
-            ("gyro.bias_instability_deg_h", g.bias_instability_deg_h),
-            (
-                "gyro.rate_random_walk_deg_h_rt_h",
-                g.rate_random_walk_deg_h_rt_h,
-            ),
-            ("gyro.markov_sigma_deg_h", g.markov_sigma_deg_h),
-            (
-                "accelerometer.velocity_random_walk_ug_rt_hz",
-                a.velocity_random_walk_ug_rt_hz,
-            ),
-            ("accelerometer.bias_instability_ug", a.bias_instability_ug),
-        ] {
-            within(key, value, 0.0, 1e6, "noise must be zero or positive")?;
-        }
-        within(
-            "gyro.markov_tau_s",
-            g.markov_tau_s,
-            f64::MIN_POSITIVE,
-            1e7,
-            "correlation time must be in (0, 10⁷] s",
-        )?;
-        for (key, value) in [
-            ("gyro.scale_factor_ppm", g.scale_factor_ppm),
-            (
-                "gyro.scale_factor_asymmetry_ppm",
-                g.scale_factor_asymmetry_ppm,
-            ),
-            ("accelerometer.scale_factor_ppm", a.scale_factor_ppm),
-        ] {
-            within(
-                key,
-                value,
-                -1e5,
-                1e5,
-                "scale-factor error must be within ±10⁵ ppm",
-            )?;
-        }
-        for (key, value) in [
-            ("gyro.skew_error_arcsec", g.skew_error_arcsec),
-            ("gyro.tilt_error_arcsec", g.tilt_error_arcsec),
-            ("accelerometer.skew_error_arcsec", a.skew_error_arcsec),
-            ("accelerometer.tilt_error_arcsec", a.tilt_error_arcsec),
-            (
-                "gyro.azimuth_offset_error_arcsec",
-                g.azimuth_offset_error_arcsec,
-            ),
-            (
-                "accelerometer.azimuth_offset_error_arcsec",
-                a.azimuth_offset_error_arcsec,
-            ),
-        ] {
-            within(
-                key,
-                value,
-                -36_000.0,
-                36_000.0,
-                "installation errors must be within ±10°",
-            )?;
-        }
-        for (key, skew) in [
-            (
-                "gyro.skew_error_arcsec",
-                g.skew_deg + g.skew_error_arcsec / 3600.0,
-            ),
-            (
-                "accelerometer.skew_error_arcsec",
-                self.accelerometer.skew_deg + a.skew_error_arcsec / 3600.0,
-            ),
-        ] {
-            if !(skew > 0.0 && skew <= 90.0) {
-                return Err(fail(key, skew, "the true skew must stay in (0°, 90°]"));
-            }
-        }
-        within(
-            "gyro.lock_in_deg_s",
-            g.lock_in_deg_s,
-            0.0,
-            10.0,
-            "lock-in must be within 0…10 °/s",
-        )?;
-        within(
-            "gyro.pulse_arcsec",
-            g.pulse_arcsec,
-            0.0,
-            3600.0,
-            "pulse weight must be within 0…3600″",
-        )?;
-        if g.pulse_arcsec > 0.0 && g.output != GyroOutputSpec::Increments {
-            return Err(fail(
-                "gyro.pulse_arcsec",
-                g.pulse_arcsec,
-                "pulses need `output = \"increments\"`",
-            ));
-        }
-        within(
-            "gyro.delay_s",
-            g.delay_s,
-            0.0,
-            interval,
-            "delay must be within 0…one sample interval",
-        )?;
-        within(
-            "accelerometer.lsb_ug",
-            a.lsb_ug,
-            0.0,
-            1e4,
-            "LSB must be within 0…10⁴ µg",
-        )?;
-        within(
-            "accelerometer.radius_mm",
-            a.radius_mm,
-            0.0,
-            1000.0,
-            "radius must be within 0…1000 mm",
-        )?;
-        for m in &self.base.motion {
-            within(
-                "base.motion.amplitude_arcsec",
-                m.amplitude_arcsec,
-                0.0,
-                36_000.0,
-                "amplitude must be within 0…36000″",
-            )?;
-            within(
-                "base.motion.frequency_hz",
-                m.frequency_hz,
-                f64::MIN_POSITIVE,
-                1e4,
-                "frequency must be in (0, 10000] Hz",
-            )?;
-        }
-        Ok(())
     }
 
     /// The number of samples: round(rate × duration).
@@ -1006,62 +637,5 @@ impl Scenario {
     pub fn whole_revolutions(&self) -> u64 {
         let turned = self.samples() as f64 * self.platform.rate_deg_s.abs() / self.sampling.rate_hz;
         (turned / 360.0 + 1e-9).floor() as u64
-    }
-}
-
-/// Applies one `table.key=value` override to a parsed scenario.
-fn set(table: &mut toml::Table, assignment: &str) -> Result<(), String> {
-    let (path, value) = assignment
-        .split_once('=')
-        .ok_or("expected `table.key=value`")?;
-    let value: toml::Value = toml::from_str::<toml::Table>(&format!("v = {}", value.trim()))
-        .map_err(|_| format!("`{}` is not a TOML value (quote strings)", value.trim()))?
-        .remove("v")
-        .ok_or("no value")?;
-    let keys: Vec<&str> = path.trim().split('.').collect();
-    let (last, tables) = keys.split_last().ok_or("empty key")?;
-    let mut at = table;
-    for key in tables {
-        let entry = at
-            .entry((*key).to_owned())
-            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
-        at = entry
-            .as_table_mut()
-            .ok_or_else(|| format!("`{key}` is not a table"))?;
-    }
-    at.insert((*last).to_owned(), value);
-    Ok(())
-}
-
-/// The range rules' messages, for one file.
-struct Rules<'a> {
-    file: &'a str,
-}
-
-impl Rules<'_> {
-    /// `key` = `value` breaks `rule`.
-    fn fail(&self, key: &'static str, value: f64, rule: &'static str) -> ScenarioError {
-        ScenarioError::OutOfRange {
-            file: self.file.to_owned(),
-            key,
-            value,
-            rule,
-        }
-    }
-
-    /// `value` must be finite and within `lo..=hi`.
-    fn within(
-        &self,
-        key: &'static str,
-        value: f64,
-        lo: f64,
-        hi: f64,
-        rule: &'static str,
-    ) -> Result<(), ScenarioError> {
-        if value.is_finite() && (lo..=hi).contains(&value) {
-            Ok(())
-        } else {
-            Err(self.fail(key, value, rule))
-        }
     }
 }
