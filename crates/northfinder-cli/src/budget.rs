@@ -24,15 +24,25 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<()> {
     let scenario = args.input.read()?;
+    let mut refusal = None;
     let budgets: Vec<Budget> = methods_for(&scenario)
         .into_iter()
-        .filter_map(|m| budget(&scenario, m).ok())
+        .filter_map(|m| {
+            budget(&scenario, m)
+                .map_err(|e| refusal.get_or_insert(e))
+                .ok()
+        })
         .collect();
     if budgets.is_empty() {
-        return Err(anyhow::anyhow!(
+        // The first method's refusal is the cause.
+        let context = format!(
             "no method can solve the noise-free record of `{}`",
             args.input.scenario.display()
-        ));
+        );
+        return Err(match refusal {
+            Some(e) => anyhow::Error::new(e).context(context),
+            None => anyhow::anyhow!(context),
+        });
     }
     if args.json {
         let methods: serde_json::Map<String, serde_json::Value> = budgets

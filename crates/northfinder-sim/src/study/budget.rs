@@ -25,7 +25,8 @@ use northfinder_core::units::{DEG, DEG_PER_HOUR, MICRO_G};
 use northfinder_core::Solution;
 
 use crate::instrument::process::{BiasInstability, GaussMarkov};
-use crate::scenario::{AccelSpec, BaseSpec, EncoderSpec, GyroSpec, Scenario};
+use crate::scenario::keys::{self, BudgetGroup};
+use crate::scenario::Scenario;
 use crate::simulate::Simulator;
 use crate::study::spectrum;
 use northfinder_solve::{Method, SolveError};
@@ -83,6 +84,7 @@ pub struct BudgetError {
     /// The term.
     pub term: &'static str,
     /// The solver's refusal.
+    #[source]
     pub error: SolveError,
 }
 
@@ -257,57 +259,16 @@ fn deterministic_terms(sc: &Scenario, method: Method) -> Result<Vec<Term>, Budge
         term: "nothing (the error-free instrument)",
         error,
     })?;
-    // Each case copies one group of errors from the scenario into the error-free one; a case
-    // whose copy changes nothing is off.
-    type Copy = fn(&mut Scenario, &Scenario);
-    let cases: [(&'static str, Copy); 8] = [
-        ("gyro installation (skew, tilt, offset)", |s, o| {
-            s.gyro.skew_error_arcsec = o.gyro.skew_error_arcsec;
-            s.gyro.tilt_error_arcsec = o.gyro.tilt_error_arcsec;
-            s.gyro.azimuth_offset_error_arcsec = o.gyro.azimuth_offset_error_arcsec;
-        }),
-        ("accelerometer installation (skew, tilt, offset)", |s, o| {
-            let (t, f) = (&mut s.accelerometer, &o.accelerometer);
-            t.skew_error_arcsec = f.skew_error_arcsec;
-            t.tilt_error_arcsec = f.tilt_error_arcsec;
-            t.azimuth_offset_error_arcsec = f.azimuth_offset_error_arcsec;
-        }),
-        ("harmonic rate ripple (1×, 2×)", |s, o| {
-            let (t, f) = (&mut s.platform, &o.platform);
-            t.ripple_1x = f.ripple_1x;
-            t.ripple_1x_phase_deg = f.ripple_1x_phase_deg;
-            t.ripple_2x = f.ripple_2x;
-            t.ripple_2x_phase_deg = f.ripple_2x_phase_deg;
-        }),
-        ("encoder eccentricity and resolution", |s, o| {
-            s.encoder.eccentricity_arcsec = o.encoder.eccentricity_arcsec;
-            s.encoder.eccentricity_phase_deg = o.encoder.eccentricity_phase_deg;
-            s.encoder.bits = o.encoder.bits;
-        }),
-        ("gyro scale factor and lock-in", |s, o| {
-            s.gyro.scale_factor_ppm = o.gyro.scale_factor_ppm;
-            s.gyro.scale_factor_asymmetry_ppm = o.gyro.scale_factor_asymmetry_ppm;
-            s.gyro.lock_in_deg_s = o.gyro.lock_in_deg_s;
-        }),
-        ("gyro delay", |s, o| s.gyro.delay_s = o.gyro.delay_s),
-        ("gyro pulse quantization (undithered)", |s, o| {
-            s.gyro.output = o.gyro.output;
-            s.gyro.pulse_arcsec = o.gyro.pulse_arcsec;
-        }),
-        ("accelerometer scale, LSB, radius", |s, o| {
-            let (t, f) = (&mut s.accelerometer, &o.accelerometer);
-            t.scale_factor_ppm = f.scale_factor_ppm;
-            t.lsb_ug = f.lsb_ug;
-            t.radius_mm = f.radius_mm;
-        }),
-    ];
+    // Each group's keys are copied from the scenario into the error-free one; a group whose copy
+    // changes nothing is off.
     let mut terms = Vec::new();
-    for (name, copy) in cases {
+    for group in BudgetGroup::ALL {
         let mut s = clean.clone();
-        copy(&mut s, sc);
+        group.copy(&mut s, sc);
         if s == clean {
             continue;
         }
+        let name = group.name();
         let solution = solve(&s, method).map_err(|error| BudgetError { term: name, error })?;
         let azimuth = northfinder_core::angle::wrap_pi(
             solution.attitude.azimuth - reference.attitude.azimuth,
@@ -321,32 +282,12 @@ fn deterministic_terms(sc: &Scenario, method: Method) -> Result<Vec<Term>, Budge
     Ok(terms)
 }
 
-/// The scenario with every error off: same site, attitude, spin, sampling and axes, the
-/// constant drift and bias kept (they do not move the heading).
+/// The scenario with every error off ([`keys::errors_off`]: each error term of the key table at
+/// its default): same site, attitude, spin, sampling and axes, the constant drift and bias kept
+/// (they do not move the heading).
 pub fn noise_free(sc: &Scenario) -> Scenario {
     let mut s = sc.clone();
-    s.platform.spin_up_s = 0.0;
-    s.platform.ripple_1x = 0.0;
-    s.platform.ripple_2x = 0.0;
-    s.platform.ripple_random = 0.0;
-    s.sampling.jitter_s = 0.0;
-    s.encoder = EncoderSpec {
-        wrapped: sc.encoder.wrapped,
-        ..EncoderSpec::default()
-    };
-    s.gyro = GyroSpec {
-        skew_deg: sc.gyro.skew_deg,
-        azimuth_offset_deg: sc.gyro.azimuth_offset_deg,
-        constant_drift_deg_h: sc.gyro.constant_drift_deg_h,
-        ..GyroSpec::default()
-    };
-    s.accelerometer = AccelSpec {
-        skew_deg: sc.accelerometer.skew_deg,
-        azimuth_offset_deg: sc.accelerometer.azimuth_offset_deg,
-        constant_bias_ug: sc.accelerometer.constant_bias_ug,
-        ..AccelSpec::default()
-    };
-    s.base = BaseSpec::default();
+    keys::errors_off(&mut s);
     s
 }
 
