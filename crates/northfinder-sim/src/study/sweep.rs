@@ -33,16 +33,18 @@
 //! draw's luck — its uncertainty is that of a single point (a sample σ of n trials is known to
 //! about 1/√(2(n − 1)) relative), however smooth the curve looks.
 //!
-//! The key is any numeric key of the scenario file (see `scenarios/README.md`), dotted as
-//! `table.key` (`sampling.duration_s`, `platform.rate_deg_s`, `site.latitude_deg`,
-//! `gyro.angle_random_walk_deg_rt_h`, `platform.ripple_1x`, …). Each value is applied as one more
-//! override after the base ones (it wins over them), and every resulting scenario is checked
+//! The key is any numeric key of the scenario file (a row of [`keys::KEYS`], listed in
+//! `scenarios/README.md`), dotted as `table.key` (`sampling.duration_s`, `platform.rate_deg_s`,
+//! `site.latitude_deg`, `gyro.angle_random_walk_deg_rt_h`, `platform.ripple_1x`, …), a list
+//! entry's key by the entry's index (`base.motion.0.frequency_hz`). Each value is set in the base
+//! scenario (after its overrides: it wins over them), and every resulting scenario is checked
 //! before the first trial runs, so a value out of range fails at once, naming the key.
 
 use std::path::Path;
 use std::time::Instant;
 
-use crate::scenario::{Scenario, ScenarioError};
+use crate::scenario::keys::{self, Key, Kind, Value};
+use crate::scenario::{OverrideError, Scenario, ScenarioError};
 use crate::study::budget::budget;
 use crate::study::montecarlo::{self, TrialError};
 use crate::study::stats::{quantile, Stats};
@@ -90,13 +92,6 @@ impl Source {
     /// The scenario with its base overrides, checked.
     pub fn base(&self) -> Result<Scenario, ScenarioError> {
         Scenario::from_toml_with(&self.text, &self.file, &self.overrides)
-    }
-
-    /// The scenario with its base overrides and then `assignment` (`table.key=value`), checked.
-    fn with(&self, assignment: String) -> Result<Scenario, ScenarioError> {
-        let mut overrides = self.overrides.clone();
-        overrides.push(assignment);
-        Scenario::from_toml_with(&self.text, &self.file, &overrides)
     }
 }
 
@@ -455,13 +450,6 @@ impl SweepOutcome {
     }
 }
 
-/// How the key's value is written into the scenario.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Kind {
-    Float,
-    Integer,
-}
-
 impl Sweep {
     /// The number of trials the whole sweep runs: values × methods × trials (a progress bar's
     /// length).
@@ -475,19 +463,10 @@ impl Sweep {
             return Err(SweepError::Empty("no values to sweep"));
         }
         let base = source.base()?;
-        let kind = kind(source, &base, &self.key)?;
+        let (key, entry) = target(&base, &self.key)?;
         self.values
             .iter()
-            .map(|&value| {
-                let assignment = assignment(&self.key, kind, value)?;
-                source
-                    .with(assignment)
-                    .map_err(|source| SweepError::Scenario {
-                        key: self.key.clone(),
-                        value,
-                        source,
-                    })
-            })
+            .map(|&value| self.at(&base, source.file(), key, entry, value))
             .collect()
     }
 
@@ -587,132 +566,194 @@ impl Sweep {
             wall_s: start.elapsed().as_secs_f64(),
         })
     }
+
+    /// The base scenario with the key (`key` at `entry`) set to `value`, checked.
+    fn at(
+        &self,
+        base: &Scenario,
+        file: &str,
+        key: &Key,
+        entry: usize,
+        value: f64,
+    ) -> Result<Scenario, SweepError> {
+        if !value.is_finite() {
+            return Err(SweepError::Values(format!(
+                "`{}` cannot be set to {value}",
+                self.key
+            )));
+        }
+        let refused = |source| SweepError::Scenario {
+            key: self.key.clone(),
+            value,
+            source,
+        };
+        let value_of_kind = match key.kind() {
+            Kind::Whole if value.fract() != 0.0 => {
+                return Err(SweepError::Key {
+                    key: self.key.clone(),
+                    message: format!("takes whole numbers, not {value}"),
+                })
+            }
+            Kind::Whole if (0.0..=f64::from(u32::MAX)).contains(&value) => {
+                Value::Whole(value as u32)
+            }
+            Kind::Whole => {
+                return Err(refused(ScenarioError::OutOfRange {
+                    file: file.to_owned(),
+                    key: key.spelled(entry),
+                    value,
+                    rule: key.range.map_or("must be a whole number", |r| r.rule),
+                }))
+            }
+            _ => Value::Number(value),
+        };
+        let mut scenario = base.clone();
+        let set = key.set(&mut scenario, entry, value_of_kind);
+        debug_assert!(set, "the target was found in the base scenario");
+        scenario.check(file).map_err(refused)?;
+        Ok(scenario)
+    }
 }
 
-/// Whether `key` names a numeric key of the scenario, and of which kind: looked up in the base
-/// scenario as written back to TOML (which holds every key, defaults included); a key it lacks
-/// (an optional table the base leaves out, or a typo) is tried as an override.
-fn kind(source: &Source, base: &Scenario, key: &str) -> Result<Kind, SweepError> {
+/// The numeric key `path` names ([`keys::find`]) and its list entry, present in the base
+/// scenario; else why it cannot be swept.
+fn target(base: &Scenario, path: &str) -> Result<(&'static Key, usize), SweepError> {
     let fail = |message: String| SweepError::Key {
-        key: key.to_owned(),
+        key: path.to_owned(),
         message,
     };
-    let parts: Vec<&str> = key.split('.').collect();
-    if key.contains('=') || parts.iter().any(|p| p.trim().is_empty() || *p != p.trim()) {
+    let parts: Vec<&str> = path.split('.').collect();
+    if path.contains('=') || parts.iter().any(|p| p.trim().is_empty() || *p != p.trim()) {
         return Err(fail(
             "expected a dotted scenario key such as `sampling.duration_s`".into(),
         ));
     }
-    let table: toml::Table = toml::from_str(&base.to_toml()).expect("a scenario's own TOML reads");
-    let mut at = &table;
-    for (i, part) in parts.iter().enumerate() {
-        let last = i + 1 == parts.len();
-        let prefix = parts[..=i].join(".");
-        match at.get(*part) {
-            Some(toml::Value::Table(t)) if !last => at = t,
-            Some(toml::Value::Float(_)) if last => return Ok(Kind::Float),
-            Some(toml::Value::Integer(_)) if last => return Ok(Kind::Integer),
-            Some(v) if last => {
-                return Err(fail(format!(
-                    "holds a {} ({v}), not a number: only numeric keys can be swept",
-                    v.type_str()
-                )))
-            }
-            Some(v) => {
-                return Err(fail(format!(
-                    "`{prefix}` is a {}, not a table",
-                    v.type_str()
-                )))
-            }
-            None => return absent(source, key, &parts[..i], at, !last),
-        }
-    }
-    unreachable!("a key has at least one part")
-}
-
-/// A key the base scenario does not hold (`table` is where the walk stopped, `known` what it holds
-/// there; `whole_table` whether a table on the way is missing, not just the key): known if the
-/// scenario accepts it as an override, as a float or else as a whole number (or refuses only the
-/// value), unknown if it names an unknown field.
-fn absent(
-    source: &Source,
-    key: &str,
-    table: &[&str],
-    known: &toml::Table,
-    whole_table: bool,
-) -> Result<Kind, SweepError> {
-    let fail = |message: String| SweepError::Key {
-        key: key.to_owned(),
-        message,
+    let Some((key, entry)) = keys::find(path) else {
+        return Err(fail(unknown(&parts)));
     };
-    let accepted = |r: &Result<Scenario, ScenarioError>| {
-        matches!(r, Ok(_) | Err(ScenarioError::OutOfRange { .. }))
-    };
-    let float = source.with(format!("{key}=0.0"));
-    if accepted(&float) {
-        return Ok(Kind::Float);
-    }
-    let integer = source.with(format!("{key}=0"));
-    if accepted(&integer) {
-        return Ok(Kind::Integer);
-    }
-    let error = match float {
-        Err(e) => e,
-        Ok(_) => unreachable!("an accepted override returned above"),
-    };
-    let message = error.to_string();
-    if message.contains("unknown field") {
-        let keys: Vec<String> = known
-            .iter()
-            .map(|(k, v)| match v {
-                toml::Value::Table(_) => format!("{k}.…"),
-                _ => k.clone(),
-            })
-            .collect();
-        let within = if table.is_empty() {
-            "a scenario has the tables".to_owned()
-        } else {
-            format!("`[{}]` has", table.join("."))
-        };
+    if !key.kind().is_numeric() {
+        let value = key
+            .get(base, entry)
+            .map_or(String::new(), |v| format!(" ({})", v.toml()));
         return Err(fail(format!(
-            "no such scenario key ({within} {}; see scenarios/README.md)",
-            keys.join(", ")
+            "holds a {}{value}, not a number: only numeric keys can be swept",
+            key.kind().toml_type()
         )));
     }
-    if message.contains("expected struct") {
-        return Err(fail(
-            "is a table, not a number: only numeric keys can be swept".into(),
-        ));
+    if key.get(base, entry).is_some() {
+        return Ok((key, entry));
     }
-    if whole_table {
-        let parts: Vec<&str> = key.split('.').collect();
-        return Err(fail(format!(
+    Err(fail(match key.list() {
+        Some(list) if list.is_empty(base) => format!(
+            "the scenario has no `[[{}]]` entries; write them in the file (or with --set) to \
+             sweep their keys",
+            list.path
+        ),
+        Some(list) if entry >= list.len(base) => OverrideError::NoEntry {
+            list: list.path.to_owned(),
+            index: entry,
+            len: list.len(base),
+        }
+        .to_string(),
+        Some(list) => format!("`[[{}]]` entry {entry} has no `{}`", list.path, key.name()),
+        None => format!(
             "the scenario has no `[{}]` table; write it in the file (or with --set) to sweep \
              its keys",
-            parts[..parts.len() - 1].join(".")
-        )));
-    }
-    Err(fail(format!("cannot be swept: {message}")))
+            key.table()
+        ),
+    }))
 }
 
-/// The override that sets `key` to `value`.
-fn assignment(key: &str, kind: Kind, value: f64) -> Result<String, SweepError> {
-    if !value.is_finite() {
-        return Err(SweepError::Values(format!(
-            "`{key}` cannot be set to {value}"
-        )));
+/// Why `parts` (a dotted path that is no key) cannot be swept: a table, a list, a key taken for
+/// a table, or no such key (with what the deepest table it names holds).
+fn unknown(parts: &[&str]) -> String {
+    // The path as the table spells it: a list entry's index as `N`.
+    let spelled: Vec<&str> = parts
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let after_list = keys::LISTS.iter().any(|l| parts[..i].join(".") == l.path);
+            if after_list && p.bytes().all(|b| b.is_ascii_digit()) {
+                "N"
+            } else {
+                p
+            }
+        })
+        .collect();
+    let is_table = |t: &str| {
+        keys::KEYS
+            .iter()
+            .any(|k| k.table() == t || k.table().starts_with(&format!("{t}.")))
+    };
+    let path = spelled.join(".");
+    if let Some(list) = keys::LISTS.iter().find(|l| l.path == path) {
+        let example = list
+            .keys()
+            .find(|k| k.kind().is_numeric())
+            .map_or("", |k| k.name());
+        return format!(
+            "is a list of tables, not a number: only numeric keys can be swept (a key of one \
+             entry can, as in `{}.0.{example}`)",
+            list.path
+        );
     }
-    match kind {
-        // `{:?}` always writes a float TOML reads as one: 72.0, 1e-7, -3.5.
-        Kind::Float => Ok(format!("{key}={value:?}")),
-        Kind::Integer if value.fract() == 0.0 && value.abs() < 9.0e15 => {
-            Ok(format!("{key}={}", value as i64))
+    if is_table(&path) {
+        return "is a table, not a number: only numeric keys can be swept".into();
+    }
+    for i in 1..spelled.len() {
+        let prefix = spelled[..i].join(".");
+        if let Some((key, _)) = keys::find(&parts[..i].join(".")) {
+            return format!(
+                "`{}` is a {}, not a table",
+                parts[..i].join("."),
+                key.kind().toml_type()
+            );
         }
-        Kind::Integer => Err(SweepError::Key {
-            key: key.to_owned(),
-            message: format!("takes whole numbers, not {value}"),
-        }),
+        if keys::LISTS.iter().any(|l| l.path == prefix) && spelled[i] != "N" {
+            return OverrideError::NoIndex {
+                list: prefix,
+                key: parts[i..].join("."),
+            }
+            .to_string();
+        }
     }
+    // The deepest table the path names, and what it holds.
+    let table = (1..spelled.len())
+        .rev()
+        .map(|i| spelled[..i].join("."))
+        .find(|t| is_table(t));
+    let holds = |t: &str| -> Vec<String> {
+        let mut names: Vec<String> = Vec::new();
+        for k in keys::KEYS {
+            let member = match k.path.strip_prefix(t) {
+                _ if t.is_empty() => Some(format!("{}.…", k.group().name())),
+                Some(rest) => rest
+                    .strip_prefix('.')
+                    .map(|rest| match rest.split_once('.') {
+                        None => rest.to_owned(),
+                        Some((sub, _))
+                            if keys::LISTS.iter().any(|l| l.path == format!("{t}.{sub}")) =>
+                        {
+                            format!("{sub}.N.…")
+                        }
+                        Some((sub, _)) => format!("{sub}.…"),
+                    }),
+                None => None,
+            };
+            if let Some(m) = member.filter(|m| !names.contains(m)) {
+                names.push(m);
+            }
+        }
+        names
+    };
+    let within = match &table {
+        None => format!("a scenario has the tables {}", holds("").join(", ")),
+        Some(t) => match t.strip_suffix(".N") {
+            Some(list) => format!("`[[{list}]]` entries have {}", holds(t).join(", ")),
+            None => format!("`[{t}]` has {}", holds(t).join(", ")),
+        },
+    };
+    format!("no such scenario key ({within}; see scenarios/README.md)")
 }
 
 #[cfg(test)]
@@ -906,8 +947,61 @@ mod tests {
             .run(&paper())
             .unwrap_err();
         assert!(e.to_string().contains("is a table"), "{e}");
-        // A whole-number key refuses fractions.
+        // A whole-number key refuses fractions, and negative numbers as out of range.
         let e = sweep("encoder.bits", vec![12.5]).run(&paper()).unwrap_err();
         assert!(e.to_string().contains("whole numbers"), "{e}");
+        let e = sweep("encoder.bits", vec![-8.0]).run(&paper()).unwrap_err();
+        assert!(e.to_string().contains("out of range"), "{e}");
+        // A list of tables, a list entry the scenario does not have, a list named without an
+        // entry's index.
+        for (key, needle) in [
+            ("base.motion", "list of tables"),
+            ("base.motion.0.frequency_hz", "no `[[base.motion]]` entries"),
+            ("base.motion.frequency_hz", "name an entry by its index"),
+            ("base.motion.0.nope", "`[[base.motion]]` entries have"),
+        ] {
+            let e = sweep(key, vec![1.0]).run(&paper()).unwrap_err();
+            assert!(matches!(e, SweepError::Key { .. }), "{key}: {e:?}");
+            assert!(e.to_string().contains(needle), "{key}: {e}");
+        }
+    }
+
+    /// A `[[base.motion]]` term's key is swept by its index, each value set in that term only.
+    #[test]
+    fn a_list_entry_key_is_swept() {
+        const NAV: &str = include_str!("../../../../scenarios/navigation-grade.toml");
+        let nav = Source::new(NAV, "navigation-grade.toml", Vec::new());
+        let sweep = Sweep {
+            key: "base.motion.1.frequency_hz".into(),
+            values: vec![0.3, 0.6],
+            methods: vec![Method::Paper],
+            trials: 1,
+            seed: 1,
+        };
+        let base = nav.base().unwrap();
+        let scenarios = sweep.scenarios(&nav).unwrap();
+        for (s, v) in scenarios.iter().zip(&sweep.values) {
+            let mut expected = base.clone();
+            expected.base.motion[1].frequency_hz = *v;
+            assert_eq!(*s, expected);
+        }
+        let past = Sweep {
+            key: "base.motion.5.frequency_hz".into(),
+            ..sweep.clone()
+        };
+        let e = past.scenarios(&nav).unwrap_err().to_string();
+        assert!(
+            e.contains("5 entries (0…4)") && e.contains("no entry 5"),
+            "{e}"
+        );
+        let refused = Sweep {
+            values: vec![0.3, 0.0],
+            ..sweep
+        };
+        let e = refused.scenarios(&nav).unwrap_err().to_string();
+        assert!(
+            e.contains("`base.motion.1.frequency_hz` = 0 is out of range"),
+            "{e}"
+        );
     }
 }
