@@ -11,7 +11,8 @@ use std::time::Instant;
 
 use anyhow::{anyhow, Context, Result};
 use northfinder_core::units::{ARCMIN, ARCSEC, DEG_PER_HOUR, MICRO_G};
-use northfinder_sim::study::budget::{budget, Budget};
+use northfinder_sim::scenario::keys::{Group, Key, Value, KEYS, LISTS};
+use northfinder_sim::study::budget::{budget, Budget, BudgetError};
 use northfinder_sim::study::montecarlo::{self, Outcome};
 use northfinder_sim::study::stats::quantile;
 use northfinder_sim::study::sweep::{Source, Sweep, SweepOutcome};
@@ -99,10 +100,8 @@ pub fn run(args: Args) -> Result<()> {
     })();
     bar.finish();
     let (outcomes, mc_s, swept, sweep_s) = result?;
-    let budgets: Vec<(Method, Result<Budget, String>)> = methods
-        .iter()
-        .map(|&m| (m, budget(&scenario, m).map_err(|e| e.to_string())))
-        .collect();
+    let budgets: Vec<(Method, Result<Budget, BudgetError>)> =
+        methods.iter().map(|&m| (m, budget(&scenario, m))).collect();
     let page = Page {
         args: &args,
         scenario: &scenario,
@@ -313,172 +312,65 @@ struct Param {
     default: bool,
 }
 
-/// Friendlier names where a key's stem says too little.
-const NAMES: [(&str, &str); 16] = [
-    ("platform.rate_deg_s", "spin rate"),
-    ("platform.start_deg", "start angle"),
-    ("platform.ripple_1x", "rate ripple 1×"),
-    ("platform.ripple_1x_phase_deg", "rate ripple 1× phase"),
-    ("platform.ripple_2x", "rate ripple 2×"),
-    ("platform.ripple_2x_phase_deg", "rate ripple 2× phase"),
-    ("platform.ripple_random", "random rate ripple, 1σ"),
-    ("platform.ripple_bandwidth_hz", "random ripple bandwidth"),
-    ("sampling.rate_hz", "sample rate"),
-    ("encoder.bits", "resolution"),
-    ("gyro.white_noise_deg_h", "white noise, 1σ per sample"),
-    ("gyro.markov_sigma_deg_h", "Gauss–Markov drift, 1σ"),
-    ("gyro.markov_tau_s", "Gauss–Markov correlation time"),
-    ("gyro.lock_in_deg_s", "lock-in threshold"),
-    ("accelerometer.white_noise_ug", "white noise, 1σ per sample"),
-    ("accelerometer.lsb_ug", "LSB"),
-];
-
-/// The part a scenario table stands for, in the page's words.
-fn part_name(table: &str) -> &str {
-    match table {
-        "site" => "Site",
-        "vehicle" => "Vehicle (the truth)",
-        "platform" => "Platform",
-        "sampling" => "Sampling",
-        "encoder" => "Encoder",
-        "gyro" => "Gyro",
-        "accelerometer" => "Accelerometer",
-        "base" => "Base motion",
-        "triad" => "Triad",
-        other => other,
-    }
-}
-
-/// The keys every scenario must give (never shown as defaults).
-const REQUIRED: [&str; 7] = [
-    "site.latitude_deg",
-    "vehicle.azimuth_deg",
-    "vehicle.pitch_deg",
-    "vehicle.roll_deg",
-    "platform.rate_deg_s",
-    "sampling.rate_hz",
-    "sampling.duration_s",
-];
-
-/// A scenario with the required keys of `scenario` and every other key at its default.
-fn defaults(scenario: &Scenario) -> Option<toml::Table> {
-    let text = format!(
-        "[site]\nlatitude_deg = {:?}\n[vehicle]\nazimuth_deg = {:?}\npitch_deg = {:?}\n\
-         roll_deg = {:?}\n[platform]\nrate_deg_s = {:?}\n[sampling]\nrate_hz = {:?}\n\
-         duration_s = {:?}\n",
-        scenario.site.latitude_deg,
-        scenario.vehicle.azimuth_deg,
-        scenario.vehicle.pitch_deg,
-        scenario.vehicle.roll_deg,
-        scenario.platform.rate_deg_s,
-        scenario.sampling.rate_hz,
-        scenario.sampling.duration_s,
-    );
-    let minimal = Scenario::from_toml(&text, "defaults").ok()?;
-    toml::from_str(&minimal.to_toml()).ok()
-}
-
-fn lookup<'a>(table: &'a toml::Table, path: &[&str]) -> Option<&'a toml::Value> {
-    let (first, rest) = path.split_first()?;
-    let mut value = table.get(*first)?;
-    for key in rest {
-        value = value.as_table()?.get(*key)?;
-    }
-    Some(value)
-}
-
-fn value_text(v: &toml::Value) -> String {
+/// A value as the page shows it: numbers as a data sheet prints them, words unquoted.
+fn value_text(v: Value) -> String {
     match v {
-        toml::Value::Float(f) => fmt_value(*f),
-        toml::Value::Integer(i) => i.to_string(),
-        toml::Value::String(s) => s.clone(),
-        toml::Value::Boolean(b) => b.to_string(),
-        other => other.to_string(),
+        Value::Number(x) => fmt_value(x),
+        Value::Whole(n) => n.to_string(),
+        Value::Flag(b) => b.to_string(),
+        Value::Word(w) => w.to_owned(),
     }
 }
 
-/// The scenario's parameters, grouped by part in the file's order, with their data-sheet units
-/// (from [`sweep::key_unit`], the one home of the key → unit mapping).
-fn parameters(scenario: &Scenario) -> Vec<(String, Vec<Param>)> {
-    let text = scenario.to_toml();
-    let table: toml::Table = toml::from_str(&text).unwrap_or_default();
-    let defaults = defaults(scenario);
-    let mut groups: Vec<(String, Vec<Param>)> = Vec::new();
-    // The serialised text gives the struct's order; the parsed table the values.
-    let mut header: Vec<String> = Vec::new();
-    let mut motion: Option<usize> = None;
-    for line in text.lines().map(str::trim) {
-        if let Some(h) = line.strip_prefix("[[").and_then(|l| l.strip_suffix("]]")) {
-            header = h.split('.').map(str::to_owned).collect();
-            motion = Some(motion.map_or(0, |m| m + 1));
-            continue;
-        }
-        if let Some(h) = line.strip_prefix('[').and_then(|l| l.strip_suffix(']')) {
-            header = h.split('.').map(str::to_owned).collect();
-            continue;
-        }
-        let Some((key, _)) = line.split_once('=') else {
-            continue;
-        };
-        let key = key.trim();
-        let Some(part) = header.first().cloned() else {
-            continue;
-        };
-        let mut path: Vec<&str> = header.iter().map(String::as_str).collect();
-        let value = match motion.filter(|_| header == ["base", "motion"]) {
-            Some(i) => lookup(&table, &path)
-                .and_then(|v| v.as_array())
-                .and_then(|a| a.get(i))
-                .and_then(|t| t.as_table())
-                .and_then(|t| t.get(key)),
-            None => {
-                path.push(key);
-                lookup(&table, &path)
-            }
-        };
-        let Some(value) = value else { continue };
-        let dotted = match motion.filter(|_| header == ["base", "motion"]) {
-            Some(i) => format!("base.motion[{}].{key}", i + 1),
-            None => path.join("."),
-        };
-        let numeric = matches!(value, toml::Value::Float(_) | toml::Value::Integer(_));
-        let (name, value_shown, unit) = match value.as_array() {
-            Some(a) if a.is_empty() => (
-                "sway and vibration".to_owned(),
-                "none (a still vehicle)".to_owned(),
-                "",
-            ),
-            _ => {
-                let stem = sweep::key_stem(key).replace('_', " ");
-                let name = NAMES
-                    .iter()
-                    .find(|(k, _)| *k == dotted)
-                    .map_or(stem, |(_, n)| (*n).to_owned());
-                let name = match motion.filter(|_| header == ["base", "motion"]) {
-                    Some(i) => format!("term {}: {name}", i + 1),
-                    None if header.len() > 1 => format!("{}: {name}", header[1..].join(" ")),
-                    None => name,
-                };
-                let unit = if numeric { sweep::key_unit(key) } else { "" };
-                (name, value_text(value), unit)
-            }
-        };
-        let default = !REQUIRED.contains(&dotted.as_str())
-            && motion.filter(|_| header == ["base", "motion"]).is_none()
-            && defaults
-                .as_ref()
-                .and_then(|d| lookup(d, &path))
-                .is_some_and(|d| d == value);
-        let param = Param {
-            key: dotted,
+/// The scenario's parameters, part by part, each key of the key table the scenario has (a
+/// `[[base.motion]]` term's keys term by term) with its label, data-sheet unit and whether it is
+/// at its default.
+fn parameters(scenario: &Scenario) -> Vec<(Group, Vec<Param>)> {
+    let param = |key: &Key, entry: usize, name: String| {
+        key.get(scenario, entry).map(|value| Param {
+            key: key.spelled(entry),
             name,
-            value: value_shown,
-            unit,
-            default,
-        };
-        match groups.iter_mut().find(|(p, _)| *p == part) {
-            Some((_, params)) => params.push(param),
-            None => groups.push((part, vec![param])),
+            value: value_text(value),
+            unit: key.unit,
+            default: key.default == Some(value),
+        })
+    };
+    let mut groups = Vec::new();
+    for group in Group::ALL {
+        let mut params: Vec<Param> = Vec::new();
+        for key in KEYS
+            .iter()
+            .filter(|k| k.group() == group && k.list().is_none())
+        {
+            // A key of a table inside the part's (`platform.index`) is named after it.
+            let name = match key.table().split_once('.') {
+                Some((_, inner)) => format!("{}: {}", inner.replace('.', " "), key.label),
+                None => key.label.to_owned(),
+            };
+            params.extend(param(key, 0, name));
+        }
+        for list in LISTS
+            .iter()
+            .filter(|l| l.path.split('.').next() == Some(group.name()))
+        {
+            if list.is_empty(scenario) {
+                params.push(Param {
+                    key: list.path.to_owned(),
+                    name: list.label.to_owned(),
+                    value: list.empty.to_owned(),
+                    unit: "",
+                    default: true,
+                });
+            }
+            for entry in 0..list.len(scenario) {
+                for key in list.keys() {
+                    let name = format!("{} {entry}: {}", list.entry, key.label);
+                    params.extend(param(key, entry, name));
+                }
+            }
+        }
+        if !params.is_empty() {
+            groups.push((group, params));
         }
     }
     groups
@@ -489,7 +381,7 @@ struct Page<'a> {
     args: &'a Args,
     scenario: &'a Scenario,
     methods: &'a [Method],
-    budgets: &'a [(Method, Result<Budget, String>)],
+    budgets: &'a [(Method, Result<Budget, BudgetError>)],
     outcomes: &'a [Outcome],
     sweeps: &'a [PageSweep],
     swept: &'a [SweepOutcome],
@@ -630,12 +522,12 @@ impl Page<'_> {
             "<p class=\"how\">How to read this: every key of the scenario, after the overrides, \
              in the units of the parts' data sheets; grey rows are at their defaults (the error \
              is off). The last column is the key as <code>--set</code> and \
-             <code>sweep --param</code> spell it (a <code>[[base.motion]]</code> term numbered by \
-             its place in the file).</p>"
+             <code>sweep --param</code> spell it (a <code>[[base.motion]]</code> term by its index, \
+             from 0 in the file's order).</p>"
         );
         outln!(out, "<div class=\"parts\">");
-        for (part, params) in parameters(self.scenario) {
-            outln!(out, "<div>\n<h3>{}</h3>", esc(part_name(&part)));
+        for (group, params) in parameters(self.scenario) {
+            outln!(out, "<div>\n<h3>{}</h3>", esc(group.title()));
             outln!(
                 out,
                 "<table>\n<tr><th>parameter</th><th class=\"n\">value</th><th>unit</th>\
@@ -700,7 +592,7 @@ impl Page<'_> {
                     out,
                     "<p>No budget for the {} method: {}.</p>",
                     m.name(),
-                    esc(e)
+                    esc(&e.to_string())
                 );
             }
         }

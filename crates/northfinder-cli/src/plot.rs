@@ -3,7 +3,7 @@
 use std::f64::consts::TAU;
 use std::path::PathBuf;
 
-use anyhow::{anyhow, Result};
+use anyhow::{anyhow, Context, Result};
 use northfinder_core::lockin::Demodulated;
 use northfinder_core::units::{DEG, DEG_PER_HOUR, MICRO_G};
 use northfinder_core::{Sample, Solution};
@@ -53,7 +53,7 @@ pub fn run(args: Args) -> Result<()> {
         ));
     }
     let solution = northfinder_solve::solve(&record, &file, &setup, method, Pairing::All)?;
-    let samples = rate_samples(&record).map_err(|e| anyhow!("record `{file}`: {e}"))?;
+    let samples = rate_samples(&record).with_context(|| format!("record `{file}`"))?;
     let d = &solution.demodulation;
     let used = if method == Method::Indexed {
         &samples[..]

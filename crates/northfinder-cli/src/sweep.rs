@@ -4,6 +4,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{anyhow, Context, Result};
 use northfinder_core::units::{ARCMIN, ARCSEC};
+use northfinder_sim::scenario::keys;
 use northfinder_sim::study::sweep::{self, Point, Source, Spread, Sweep, SweepOutcome};
 use northfinder_solve::Method;
 use serde_json::json;
@@ -23,7 +24,8 @@ pub struct Args {
     #[command(flatten)]
     input: crate::ScenarioArgs,
     /// The numeric scenario key to sweep, `table.key` in the file's units
-    /// (`sampling.duration_s`, `platform.rate_deg_s`, `site.latitude_deg`, …).
+    /// (`sampling.duration_s`, `platform.rate_deg_s`, `site.latitude_deg`, …; a `[[base.motion]]`
+    /// term's by its index, `base.motion.0.frequency_hz`).
     #[arg(long, value_name = "KEY")]
     param: String,
     /// The values, comma-separated.
@@ -190,52 +192,21 @@ pub fn chart(outcome: &SweepOutcome) -> northfinder_plot::Chart {
     chart
 }
 
-/// An axis label for a scenario key, its unit read off the key's suffix
-/// (`sampling.duration_s` → "sampling.duration_s (s)").
-pub fn key_label(key: &str) -> String {
-    format!("{key} ({})", key_unit(key))
-}
-
-/// The unit suffixes of scenario keys (the first that ends a key wins) and the data-sheet units
-/// they stand for: the one home of the key → unit mapping (`sweep` axes, the `report` page).
-const UNITS: [(&str, &str); 16] = [
-    ("_deg_h_rt_h", "°/h/√h"),
-    ("_deg_rt_h", "°/√h"),
-    ("_ug_rt_hz", "µg/√Hz"),
-    ("_deg_s", "°/s"),
-    ("_deg_h", "°/h"),
-    ("_arcsec", "″"),
-    ("_deg", "°"),
-    ("_ppm", "ppm"),
-    ("_ug", "µg"),
-    ("_hz", "Hz"),
-    ("_mm", "mm"),
-    ("_s", "s"),
-    ("_m", "m"),
-    ("_bits", "bits"),
-    ("bits", "bits"),
-    ("positions", "positions"),
-];
-
-/// The data-sheet unit of a numeric scenario key, read off its suffix (`_deg_rt_h` → "°/√h");
-/// "relative" for a key without one (`platform.ripple_1x`).
-pub fn key_unit(key: &str) -> &'static str {
-    UNITS
-        .iter()
-        .find(|(suffix, _)| key.ends_with(suffix))
-        .map_or("relative", |(_, u)| u)
-}
-
-/// A key's last part without its unit suffix (`gyro.angle_random_walk_deg_rt_h` →
-/// `angle_random_walk`); the whole last part where the suffix is all of it (`bits`).
-pub fn key_stem(key: &str) -> &str {
-    let last = key.rsplit('.').next().unwrap_or(key);
-    UNITS
-        .iter()
-        .find(|(suffix, _)| last.ends_with(suffix))
-        .map(|(suffix, _)| &last[..last.len() - suffix.len()])
-        .filter(|stem| !stem.is_empty())
-        .unwrap_or(last)
+/// An axis label for a scenario key, from the key table: its label, the key as `--param` spells
+/// it and its unit (`duration: sampling.duration_s (s)`, `term 0 frequency:
+/// base.motion.0.frequency_hz (Hz)`); the key itself if the table has no such key.
+pub fn key_label(path: &str) -> String {
+    let Some((key, entry)) = keys::find(path) else {
+        return path.to_owned();
+    };
+    let label = match key.list() {
+        Some(list) => format!("{} {entry} {}", list.entry, key.label),
+        None => key.label.to_owned(),
+    };
+    match key.unit {
+        "" => format!("{label}: {path}"),
+        unit => format!("{label}: {path} ({unit})"),
+    }
 }
 
 fn spread_json(s: &Spread) -> serde_json::Value {

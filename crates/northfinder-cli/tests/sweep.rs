@@ -233,6 +233,14 @@ fn sweep_refuses_bad_keys_values_and_ranges() {
         with(&["--param", "sampling.duration_s", "--values", "36"]),
         &["`sampling.duration_s` = 36", "paper method", "revolution"],
     );
+    // A `[[base.motion]]` term the scenario does not have (the paper's vehicle is still).
+    fails(
+        with(&["--param", "base.motion.0.frequency_hz", "--values", "0.3"]),
+        &[
+            "`base.motion.0.frequency_hz`",
+            "no `[[base.motion]]` entries",
+        ],
+    );
     // Neither --values nor --range; both.
     fails(with(&["--param", "site.latitude_deg"]), &["--range"]);
     fails(
@@ -245,6 +253,35 @@ fn sweep_refuses_bad_keys_values_and_ranges() {
             "1:2:2",
         ]),
         &["cannot be used with"],
+    );
+}
+
+/// A `[[base.motion]]` term's key is swept by its index, and the plot's axis names it so.
+#[test]
+fn sweep_steps_a_base_motion_term() {
+    let dir = tmp();
+    let svg = dir.path().join("sway.svg");
+    let nav = root().join("scenarios/navigation-grade.toml");
+    let r = ok([
+        "sweep",
+        "--scenario",
+        p(&nav),
+        "--param",
+        "base.motion.0.frequency_hz",
+        "--values",
+        "0.3,0.6",
+        "--trials",
+        "2",
+        "--set",
+        "base.motion.1.amplitude_arcsec=0.0",
+        "--plot",
+        p(&svg),
+    ]);
+    assert_eq!(sweep_rows(&r.stdout).len(), 2, "{}", r.describe());
+    let text = fs::read_to_string(&svg).expect("the plot is written");
+    assert!(
+        text.contains("term 0 frequency: base.motion.0.frequency_hz (Hz)"),
+        "no axis label with the term and its unit"
     );
 }
 
