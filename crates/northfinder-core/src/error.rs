@@ -85,6 +85,9 @@ pub enum Error {
     },
     /// A linear drift model was asked of a lock-in whose references are not sine and cosine.
     DriftModelNeedsSine,
+    /// The samples do not determine the lock-in's outputs (their normal equations are
+    /// singular: too few distinct encoder angles, or values out of any physical range).
+    Undetermined,
     /// A static (index-and-dwell) record dwells at too few distinct positions.
     TooFewPositions {
         /// The distinct positions found.
@@ -179,6 +182,10 @@ impl fmt::Display for Problem<'_> {
             Error::DriftModelNeedsSine => f.write_str(
                 "a linear drift can only be fitted with sine and cosine references (the sine or \
                  optimal method), not the paper's square waves",
+            ),
+            Error::Undetermined => f.write_str(
+                "the samples do not determine the lock-in's outputs: their encoder angles or \
+                 values cannot carry a once-per-revolution signal",
             ),
             Error::TooFewPositions { positions } => write!(
                 f,

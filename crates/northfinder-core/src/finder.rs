@@ -1,42 +1,50 @@
 //! The streaming north finder: fed one sample at a time, fixed memory, no heap.
 //!
-//! It unwraps the encoder, gives each sample its own arc (half-way to each neighbour), cuts the
-//! arcs at whole-revolution boundaries counted from the encoder (not from the clock), and feeds
-//! the pieces to one lock-in per channel ([`crate::lockin`]). After each whole revolution it can
-//! offer an estimate from the revolutions so far ([`NorthFinder::estimate`]); [`NorthFinder::finish`]
-//! closes the last sample's arc and returns the answer over all whole revolutions, ignoring a
-//! trailing part-revolution. A batch solve is the same machine run over a whole record.
+//! It checks and unwraps the encoder, and feeds each sample, a point measurement at its own
+//! encoder angle, to one lock-in per channel ([`crate::lockin`]): the gyro, the accelerometer,
+//! and the encoder's own rate (whose mean is the spin the gyro's mean contains, and whose
+//! once-per-revolution part the optimal method removes from the gyro's). Revolutions are counted
+//! from the encoder, not from the clock: a sample stands for the arc of half a step to either
+//! side, so 7200 samples at 5 °/s and 100 Hz are exactly one revolution, and sample k belongs to
+//! revolution ⌊(α_k − α_o)/2π⌋ from the run's origin α_o (its first sample's angle less half a
+//! step). After each whole revolution the finder can offer an estimate from the revolutions so
+//! far ([`NorthFinder::estimate`]); [`NorthFinder::finish`] returns the answer over all whole
+//! revolutions, ignoring a trailing part-revolution. A batch solve is the same machine run over a
+//! whole record.
 //!
+//! A gap (rows missing), a row dropped or an encoder's noise costs only the information of the
+//! samples concerned: the lock-in weighs samples as a least-squares fit does, never by the width
+//! of the arc to their neighbours, and the mean spin comes from the same fit of the encoder's
+//! rate.
 
 use core::f64::consts::TAU;
 
 use crate::earth::Site;
 use crate::error::Error;
-use crate::lockin::{Local, Lockin, LockinSums, Piece, PieceMoments, Quadrant, Reference, Within};
+use crate::lockin::{Basis, Demodulated, Fitted, Lockin, Normal, Reference, Values};
 use crate::sample::{Checks, Sample};
 use crate::solve::{
     check_setup, solve, Demodulation, Geometry, Noise, Problem, Solution, DEFAULT_MAX_TILT,
 };
 use crate::steady::{Gate, Steady, Verdict};
-use crate::trace::{NoTrace, Revolution, Stencil, Trace, Traced};
+use crate::trace::{NoTrace, Revolution, Trace, Traced};
 use crate::units::DEG;
 
 /// The largest encoder step accepted between two samples: 45°. A coarser sampling cannot resolve
 /// the once-per-revolution signal that the lock-in measures.
 pub const MAX_STEP: f64 = 45.0 * DEG;
 
-/// An arc that ends this close to a revolution boundary completes it (rad; 2 × 10⁻⁴ arcsec), so
-/// that the round-off of an exact record (7200 samples of 0.05°) does not lose its revolution.
+/// A sample this close before a revolution boundary belongs to the next revolution, and an arc
+/// that ends this close before one completes it (rad; 2 × 10⁻⁴ arcsec), so that the round-off of
+/// an exact record (7200 samples of 0.05°) does not lose its revolution.
 const CLOSURE: f64 = 1e-9;
 
-/// The record's last arc (already an extrapolation: its predecessor's step mirrored) completes a
-/// revolution that it misses by at most this fraction of its own width, the arc being stretched
-/// to the boundary. A record of exactly N revolutions then keeps all N when its end wobbles by a
-/// little: the rate ripple's displacement, the encoder's noise and resolution, or jitter (the
-/// navigation-grade instrument's end moves by ≈ 10⁻⁶ rad, 0.2% of a step), where it would
-/// otherwise lose a whole revolution by chance. The stretched part carries the last sample's local
-/// model, as the mirrored half-step does: the lock-in still integrates its references over whole
-/// revolutions exactly, so the stretch costs nothing but that extrapolation.
+/// The record's last sample completes a revolution that the end of its arc (half a step past
+/// it) misses by at most this fraction of a step. A record of exactly N revolutions then keeps
+/// all N when its end wobbles by a little: the rate ripple's displacement, the encoder's noise
+/// and resolution, or jitter (the navigation-grade instrument's end moves by ≈ 10⁻⁶ rad, 0.2% of
+/// a step), where it would otherwise lose a whole revolution by chance. Nothing is extrapolated:
+/// the revolution's samples are what they are.
 const END_SLACK: f64 = 0.25;
 
 /// What a north finder is set up with.
@@ -50,13 +58,13 @@ pub struct Config {
     pub steady: Steady,
     /// Remove the spin's own rate from the gyro before demodulation: the gyro reads
     /// `cos β·α̇` on top of the Earth rate, and a ripple of α̇ at the rotation frequency enters the
-    /// heading one for one (DESIGN.md §4). With this on, the encoder's rate over each sample's arc
-    /// is demodulated like a third channel and `cos β` times its I and Q is subtracted from the
-    /// gyro's (the optimal method; the paper's does not).
+    /// heading one for one (DESIGN.md §4). With this on, `cos β` times the I and Q of the
+    /// encoder's rate (demodulated like a third channel) is subtracted from the gyro's (the
+    /// optimal method; the paper's does not).
     pub spin_removal: bool,
     /// Estimate a linear drift of each channel jointly with its mean and once-per-revolution
-    /// signal ([`Lockin::demodulate_linear`]; sine reference only, else the estimate is refused
-    /// with [`Error::DriftModelNeedsSine`]).
+    /// signal (the trend term of [`crate::lockin`]; sine reference only, else the estimate is
+    /// refused with [`Error::DriftModelNeedsSine`]).
     pub linear_drift: bool,
 }
 
@@ -99,78 +107,53 @@ struct Point {
     accel: f64,
 }
 
-/// Sums over a stretch of angle: both channels' lock-ins, the rate and the sample count.
+/// Sums over a set of samples (a revolution, or the run's whole revolutions): the lock-ins'
+/// normal matrices, each channel's values, the second differences and the sample count.
 #[derive(Clone, Copy, Debug, Default)]
 struct Sums {
-    gyro: LockinSums,
-    accel: LockinSums,
-    /// The encoder's rate over each arc, demodulated with the gyro's reference.
-    rate: LockinSums,
-    /// Σ of the squared second differences `s_{k+1} − 2s_k + s_{k−1}` of the gyro and the
-    /// accelerometer readings, and how many: white noise of variance σ² gives 6σ² each, the
-    /// once-per-revolution signal next to nothing.
+    /// The gyro lock-in's normal matrices (the encoder rate's too).
+    gyro_normal: Normal,
+    /// The accelerometer lock-in's (unused when both lock-ins are the same).
+    accel_normal: Normal,
+    gyro: Values,
+    accel: Values,
+    /// The encoder's rate, with the gyro's lock-in.
+    rate: Values,
+    /// Σ of the squared second differences `y_{k+1} − 2y_k + y_{k−1}` of the gyro and the
+    /// accelerometer readings, and how many: white noise of variance σ² gives 6σ² each (on
+    /// uniform samples), the once-per-revolution signal next to nothing.
     gyro_d2: f64,
     accel_d2: f64,
     d2_count: f64,
-    /// ∫ dα.
-    weight: f64,
-    /// ∫ (α̇ − α̇₀)² dt, with α̇₀ the first arc's rate: the spread of the rate about a reference.
-    rate_spread: f64,
     samples: usize,
 }
 
-/// A sample's local models: the gyro's, the accelerometer's, and the encoder rate's when the
-/// spin is removed.
-#[derive(Clone, Copy, Debug)]
-struct Locals {
-    gyro: Local,
-    accel: Local,
-    rate: Option<Local>,
-}
-
 impl Sums {
-    /// Adds a piece with the gyro's and the accelerometer's reference moments `(mg, ma)` to
-    /// every channel's lock-in (the rate's with the gyro's reference).
-    #[inline(always)]
-    fn moments(
-        &mut self,
-        (gyro, accel): (&Lockin, &Lockin),
-        (mg, ma): (&PieceMoments, &PieceMoments),
-        locals: &Locals,
-        trend: Option<f64>,
-    ) {
-        gyro.accumulate_moments(&mut self.gyro, mg, &locals.gyro, trend);
-        accel.accumulate_moments(&mut self.accel, ma, &locals.accel, trend);
-        if let Some(rate) = &locals.rate {
-            gyro.accumulate_moments(&mut self.rate, mg, rate, trend);
-        }
-    }
-
-    /// Counts a sample's second differences (gyro, accelerometer).
-    fn second_difference(&mut self, (gyro, accel): (f64, f64)) {
-        self.gyro_d2 += gyro * gyro;
-        self.accel_d2 += accel * accel;
-        self.d2_count += 1.0;
-    }
-
-    /// Counts a piece of `angle` (rad) of an arc whose rate differs by `excess` from the first
-    /// arc's and whose inverse rate is `per_rate`; `first` if it is the arc's first piece.
-    fn arc(&mut self, angle: f64, excess: f64, per_rate: f64, first: bool) {
-        self.weight += angle;
-        self.rate_spread += excess * excess * angle * per_rate;
-        self.samples += usize::from(first);
-    }
-
     fn add(&mut self, other: &Self) {
+        self.gyro_normal.add(&other.gyro_normal);
+        self.accel_normal.add(&other.accel_normal);
         self.gyro.add(&other.gyro);
         self.accel.add(&other.accel);
         self.rate.add(&other.rate);
         self.gyro_d2 += other.gyro_d2;
         self.accel_d2 += other.accel_d2;
         self.d2_count += other.d2_count;
-        self.weight += other.weight;
-        self.rate_spread += other.rate_spread;
         self.samples += other.samples;
+    }
+
+    /// The revolution's value sums, for a trace.
+    fn revolution(&self, shared: bool) -> Revolution {
+        Revolution {
+            gyro: self.gyro,
+            accel: self.accel,
+            rate: self.rate,
+            gyro_normal: self.gyro_normal,
+            accel_normal: if shared {
+                self.gyro_normal
+            } else {
+                self.accel_normal
+            },
+        }
     }
 }
 
@@ -316,12 +299,13 @@ impl Closed {
         self.finder.estimate()
     }
 
-    /// The estimate the run would give had its readings been others: `revolutions` the lock-in
-    /// sums of each whole revolution in order (their geometry the run's own, their value sums the
-    /// other readings'), `first` the run's first gyro and accelerometer readings, and
-    /// `second_differences` the sums of the squared second differences of the gyro's and the
-    /// accelerometer's readings over the samples that [`Traced::second_difference`] marks in
-    /// whole revolutions. Revolutions beyond the run's own are ignored.
+    /// The estimate the run would give had its readings been others: `revolutions` the sums of
+    /// each whole revolution in order (their normal matrices the run's own, as a trace was told
+    /// them, their value sums the other readings' `r·(y − y_o)`), `first` the run's first gyro
+    /// and accelerometer readings y_o, and `second_differences` the sums of the squared second
+    /// differences of the gyro's and the accelerometer's readings over the samples that
+    /// [`Traced::second_difference`] marks in whole revolutions. Revolutions beyond the run's own
+    /// are ignored; the encoder rate's sums are the run's own.
     pub fn solve_with(
         &self,
         revolutions: &[Revolution],
@@ -330,16 +314,16 @@ impl Closed {
     ) -> Result<Solution, Error> {
         let f = &self.finder;
         let mut run = f.run.clone();
-        run.offset = first;
+        run.offset.0 = first.0;
+        run.offset.1 = first.1;
         run.scatter = [Scatter::default(); 2];
         let done = &mut run.done;
-        (done.gyro, done.accel, done.rate) = Default::default();
+        (done.gyro, done.accel) = Default::default();
         (done.gyro_d2, done.accel_d2) = second_differences;
         for r in revolutions.iter().take(run.revolutions as usize) {
             run.scatter_revolution(r);
             run.done.gyro.add(&r.gyro);
             run.done.accel.add(&r.accel);
-            run.done.rate.add(&r.rate);
         }
         run.estimate(&f.config, f.direction, &f.gate)
     }
@@ -350,6 +334,10 @@ impl Closed {
 struct Run {
     gyro: Lockin,
     accel: Lockin,
+    /// Whether both lock-ins are the same (same reference, same phase): they share a basis.
+    shared: bool,
+    /// Whether the trend's terms are summed ([`Config::linear_drift`]).
+    trend: bool,
     /// The three latest samples, k − 2, k − 1, k, of the `count` so far in the run (the first
     /// `3 − count` unset).
     window: [Point; 3],
@@ -357,18 +345,15 @@ struct Run {
     /// The index of the run's first sample in the record, and its time.
     first_index: usize,
     first_time: f64,
-    /// The start of the first sample's arc: where revolutions are counted from.
+    /// The unwrapped angle revolutions are counted from: the first sample's, less its half-step.
     origin: f64,
-    /// The time at `origin` and at the last revolution boundary crossed, s (interpolated within
-    /// the arcs): the mean rate is the whole revolutions' angle over the time between them.
-    origin_time: f64,
-    boundary_time: f64,
-    /// The first arc's rate |dα/dt|, rad/s: the reference of `Sums::rate_spread`.
-    first_rate: f64,
+    /// The angle covered so far from the origin (to the end of the last sample's arc), rad.
+    covered: f64,
     revolutions: u32,
-    /// The first sample's readings, subtracted from every sample before it is summed (and added
-    /// back to the means), so that the gyro's large constant part costs no precision.
-    offset: (f64, f64),
+    /// The first sample's gyro, accelerometer and encoder-rate values, subtracted from every
+    /// sample before it is summed (and added back to the means), so that the gyro's large
+    /// constant part costs no precision.
+    offset: (f64, f64, f64),
     /// +1 or −1: the spin direction.
     direction: f64,
     partial: Sums,
@@ -377,13 +362,6 @@ struct Run {
     scatter: [Scatter; 2],
     /// `cos β` of the gyro when the spin's rate is removed ([`Config::spin_removal`]).
     spin_cos: Option<f64>,
-    /// Whether both lock-ins are the same (same reference, same phase): they share moments.
-    shared: bool,
-    /// The square wave's quadrant of each lock-in's latest piece (None for the sine): the next
-    /// piece is usually in it.
-    quadrants: [Option<Quadrant>; 2],
-    /// Whether the trend's sums are kept ([`Config::linear_drift`]).
-    trend: bool,
 }
 
 /// Running first and second moments of per-revolution I and Q, taken from the first
@@ -397,7 +375,7 @@ struct Scatter {
 }
 
 impl Scatter {
-    fn add(&mut self, d: &crate::lockin::Demodulated) {
+    fn add(&mut self, d: &Demodulated) {
         let (i0, q0) = *self.origin.get_or_insert((d.in_phase, d.quadrature));
         let (di, dq) = (d.in_phase - i0, d.quadrature - q0);
         self.in_phase.0 += di;
@@ -431,18 +409,15 @@ impl Run {
             gyro,
             accel,
             shared: gyro == accel,
-            quadrants: [gyro.quadrant(0.0), accel.quadrant(0.0)],
             trend: config.linear_drift,
             window: [Point::default(); 3],
             count: 0,
             first_index: 0,
             first_time: 0.0,
             origin: 0.0,
-            origin_time: 0.0,
-            boundary_time: 0.0,
-            first_rate: 0.0,
+            covered: 0.0,
             revolutions: 0,
-            offset: (0.0, 0.0),
+            offset: (0.0, 0.0, 0.0),
             direction: 0.0,
             partial: Sums::default(),
             done: Sums::default(),
@@ -472,12 +447,18 @@ impl Run {
         }
     }
 
-    /// Closes the last sample's arc.
+    /// Takes the last sample, then counts the last revolution if the last sample's arc
+    /// completes it (within [`END_SLACK`] of a step).
     fn finish(&mut self, trace: &mut impl Trace) {
-        if self.count >= 3 {
-            let fit = self.window;
-            self.process(Some(&fit[1]), &fit[2], None, &fit, trace);
-            self.count = 0;
+        if self.count < 3 {
+            return;
+        }
+        let fit = self.window;
+        let half = self.process(Some(&fit[1]), &fit[2], None, &fit, trace);
+        self.count = 0;
+        let boundary = f64::from(self.revolutions + 1) * TAU;
+        if self.covered >= boundary - CLOSURE.max(END_SLACK * 2.0 * half) {
+            self.close_revolution(trace);
         }
     }
 
@@ -487,33 +468,34 @@ impl Run {
                 return Err(Error::RateNotSteady { time, change });
             }
             return Err(Error::TooFewRevolutions {
-                revolutions: self.partial.weight / TAU,
+                revolutions: self.covered / TAU,
             });
         }
         let d = &self.done;
-        let (mut gyro, mut accel, inflation) = if config.linear_drift {
-            let fit = |lockin: &Lockin, sums: &LockinSums| {
-                lockin
-                    .demodulate_linear(sums)
-                    .ok_or(Error::DriftModelNeedsSine)
-            };
-            let (mut g, gi) = fit(&self.gyro, &d.gyro)?;
-            let (a, ai) = fit(&self.accel, &d.accel)?;
-            if let Some(c) = self.spin_cos {
-                let (rate, _) = fit(&self.gyro, &d.rate)?;
-                g.in_phase -= c * rate.in_phase;
-                g.quadrature -= c * rate.quadrature;
-            }
-            (g, a, [gi, ai])
+        let trend = config.linear_drift;
+        if trend
+            && (self.gyro.reference != Reference::Sine || self.accel.reference != Reference::Sine)
+        {
+            return Err(Error::DriftModelNeedsSine);
+        }
+        let accel_normal = if self.shared {
+            &d.gyro_normal
         } else {
-            (
-                self.gyro_output(&d.gyro, &d.rate),
-                self.accel.demodulate(&d.accel),
-                [(1.0, 1.0); 2],
-            )
+            &d.accel_normal
         };
+        let fit = |lockin: &Lockin, normal: &Normal, values: &Values| {
+            lockin
+                .demodulate(normal, values, trend)
+                .ok_or(Error::Undetermined)
+        };
+        let g = fit(&self.gyro, &d.gyro_normal, &d.gyro)?;
+        let a = fit(&self.accel, accel_normal, &d.accel)?;
+        let r = fit(&self.gyro, &d.gyro_normal, &d.rate)?;
+        let mut gyro = self.without_spin(&g.demodulated, &r.demodulated);
+        let mut accel = a.demodulated;
         gyro.mean += self.offset.0;
         accel.mean += self.offset.1;
+        let mean_rate = r.demodulated.mean + self.offset.2;
         let white = |d2: f64| {
             if d.d2_count > 0.0 {
                 libm::sqrt(d2 / (6.0 * d.d2_count))
@@ -522,107 +504,78 @@ impl Run {
             }
         };
         let m = self.revolutions;
-        let noise = |lockin: &Lockin,
-                     sums: &LockinSums,
-                     d2: f64,
-                     scatter: &Scatter,
-                     (fi, fq): (f64, f64)| {
-            if m >= SCATTER_REVOLUTIONS && !config.linear_drift {
-                return scatter.noise(f64::from(m));
-            }
-            let (in_phase, quadrature) = lockin.noise(sums, white(d2));
-            Noise {
-                in_phase: in_phase * libm::sqrt(fi),
-                quadrature: quadrature * libm::sqrt(fq),
-            }
-        };
+        let noise =
+            |lockin: &Lockin, normal: &Normal, fitted: &Fitted, d2: f64, scatter: &Scatter| {
+                if m >= SCATTER_REVOLUTIONS && !trend {
+                    return scatter.noise(f64::from(m));
+                }
+                let (in_phase, quadrature) = lockin.noise(normal, fitted, white(d2));
+                Noise {
+                    in_phase,
+                    quadrature,
+                }
+            };
         let demodulation = Demodulation {
             gyro,
             accel,
-            mean_rate: direction * self.mean_rate(),
+            mean_rate: if mean_rate == 0.0 {
+                0.0
+            } else {
+                mean_rate.abs() * direction
+            },
             revolutions: self.revolutions,
             samples_used: d.samples,
             first_sample: self.first_index,
             start_time: self.first_time,
-            gyro_noise: noise(
-                &self.gyro,
-                &d.gyro,
-                d.gyro_d2,
-                &self.scatter[0],
-                inflation[0],
-            ),
-            accel_noise: noise(
-                &self.accel,
-                &d.accel,
-                d.accel_d2,
-                &self.scatter[1],
-                inflation[1],
-            ),
+            gyro_noise: noise(&self.gyro, &d.gyro_normal, &g, d.gyro_d2, &self.scatter[0]),
+            accel_noise: noise(&self.accel, accel_normal, &a, d.accel_d2, &self.scatter[1]),
         };
         solve(&config.problem, &demodulation)
     }
 
-    /// Moves the square wave's quadrants to those of encoder angle `angle` (the end of an arc
-    /// whose moments were searched).
-    fn follow_quadrants(&mut self, angle: f64) {
-        if self.quadrants[0].is_some() {
-            self.quadrants = [self.gyro.quadrant(angle), self.accel.quadrant(angle)];
-        }
-    }
-
-    /// Both lock-ins' moments over a piece that lies in the quadrants of the arc before (the
-    /// square wave's usual case); None if it does not, or for the sine.
-    #[inline]
-    fn within(&self, piece: &Piece) -> Option<(Within, Within)> {
-        let wg = self
-            .gyro
-            .moments_within(self.quadrants[0].as_ref()?, piece)?;
-        if self.shared {
-            return Some((wg, wg));
-        }
-        let wa = self
-            .accel
-            .moments_within(self.quadrants[1].as_ref()?, piece)?;
-        Some((wg, wa))
-    }
-
-    /// Adds a completed revolution's own lock-in outputs to the scatter.
-    fn scatter_revolution(&mut self, r: &Revolution) {
-        self.scatter[0].add(&self.gyro_output(&r.gyro, &r.rate));
-        self.scatter[1].add(&self.accel.demodulate(&r.accel));
-    }
-
-    /// The gyro channel's lock-in output over its sums, with `cos β` times the encoder rate's I
-    /// and Q removed when the configuration asks for it (the mean is left as demodulated).
-    fn gyro_output(&self, gyro: &LockinSums, rate: &LockinSums) -> crate::lockin::Demodulated {
-        let mut gyro = self.gyro.demodulate(gyro);
+    /// The gyro channel's lock-in output with `cos β` times the encoder rate's I and Q removed
+    /// when the configuration asks for it (the mean is left as demodulated).
+    fn without_spin(&self, gyro: &Demodulated, rate: &Demodulated) -> Demodulated {
+        let mut gyro = *gyro;
         if let Some(c) = self.spin_cos {
-            let rate = self.gyro.demodulate(rate);
             gyro.in_phase -= c * rate.in_phase;
             gyro.quadrature -= c * rate.quadrature;
         }
         gyro
     }
 
-    /// The angle-weighted mean rate |α̇| of the whole revolutions, rad/s: the spin rate that the
-    /// angle-weighted gyro mean D_g contains. With Θ their angle, T their time and m = Θ/T,
-    ///
-    /// `∫α̇ dα / Θ = ∫α̇² dt / Θ = m + ∫(α̇ − m)² dt / Θ`,  `∫(α̇ − m)² dt = ∫(α̇ − α̇₀)² dt − T·(m − α̇₀)²`,
-    ///
-    /// so the constant-rate part comes from the revolutions' end times alone (round-off of two
-    /// numbers) and only the spread, zero for a steady platform, is summed sample by sample.
-    fn mean_rate(&self) -> f64 {
-        let angle = f64::from(self.revolutions) * TAU;
-        let time = self.boundary_time - self.origin_time;
-        let m = angle / time;
-        let spread = self.done.rate_spread - time * (m - self.first_rate) * (m - self.first_rate);
-        m + spread / angle
+    /// Adds a completed revolution's own lock-in outputs to the scatter (a revolution the
+    /// samples do not determine, which a long gap could leave, is not counted).
+    fn scatter_revolution(&mut self, r: &Revolution) {
+        let fit = |lockin: &Lockin, normal: &Normal, values: &Values| {
+            lockin
+                .demodulate(normal, values, false)
+                .map(|f| f.demodulated)
+        };
+        let (Some(g), Some(a), Some(rate)) = (
+            fit(&self.gyro, &r.gyro_normal, &r.gyro),
+            fit(&self.accel, &r.accel_normal, &r.accel),
+            fit(&self.gyro, &r.gyro_normal, &r.rate),
+        ) else {
+            return;
+        };
+        self.scatter[0].add(&self.without_spin(&g, &rate));
+        self.scatter[1].add(&a);
+    }
+
+    /// Closes the current revolution: its outputs to the scatter, its sums to the done ones.
+    fn close_revolution(&mut self, trace: &mut impl Trace) {
+        let revolution = self.partial.revolution(self.shared);
+        self.scatter_revolution(&revolution);
+        trace.revolution(self.revolutions, &revolution);
+        self.done.add(&self.partial);
+        self.partial = Sums::default();
+        self.revolutions += 1;
     }
 
     /// Processes sample `cur`, between its neighbours `prev` and `next` (None at the ends of the
-    /// record), with its derivatives from the parabola through `fit`.
-    // Inlined into its three callers: in the usual sample's, both neighbours are known to exist
-    // and the ends' cases fold away (a fifth of the streaming core's time, measured).
+    /// record), the encoder's rate from the parabola through `fit`; returns the half-width of
+    /// its arc.
     #[inline(always)]
     fn process(
         &mut self,
@@ -631,208 +584,74 @@ impl Run {
         next: Option<&Point>,
         fit: &[Point; 3],
         trace: &mut impl Trace,
-    ) {
-        let before = prev.unwrap_or(cur);
-        let after = next.unwrap_or(cur);
-        // Arc edges half-way to each neighbour; at the ends, the neighbouring step mirrored. The
-        // arc's time extent follows the same rule.
-        let edges = |(b, c, a): (f64, f64, f64)| match (prev, next) {
-            (None, _) => (c - 0.5 * (a - c), 0.5 * (c + a)),
-            (_, None) => (0.5 * (b + c), c + 0.5 * (c - b)),
-            _ => (0.5 * (b + c), 0.5 * (c + a)),
-        };
-        let (lo, hi) = edges((before.angle, cur.angle, after.angle));
-        let (t_lo, t_hi) = edges((before.time, cur.time, after.time));
-        // The arc's rate |dα/dt| and its inverse (which turns each piece's angle into its time),
-        // from one division.
-        let (width, span) = ((hi - lo).abs(), t_hi - t_lo);
-        let inverse = 1.0 / (width * span);
-        let (rate, per_rate) = (width * width * inverse, span * span * inverse);
-        if prev.is_none() {
-            self.origin = lo;
-            self.origin_time = t_lo;
-            self.first_rate = rate;
-            self.offset = (cur.gyro, cur.accel);
-        }
-        let stencil = Stencil::new(fit.map(|p| p.angle), cur.angle);
-        let gyro_local = local(&stencil, fit, cur.gyro, self.offset.0, |p| p.gyro);
-        let accel_local = local(&stencil, fit, cur.accel, self.offset.1, |p| p.accel);
+    ) -> f64 {
+        // The sample's arc: half its step to either side, the smaller step where it has two (the
+        // sampling step: a gap on one side is not the sample's).
+        let step = |p: Option<&Point>| p.map(|p| libm::fabs(cur.angle - p.angle));
+        let half = 0.5
+            * match (step(prev), step(next)) {
+                (Some(a), Some(b)) => a.min(b),
+                (Some(a), None) | (None, Some(a)) => a,
+                (None, None) => 0.0,
+            };
         let dir = self.direction;
-        // The encoder's rate as a signal of its own (its I and Q are what cos β·α̇ puts into the
-        // gyro's): from the parabola α(t) through the three fit points (Newton's form),
-        // `α̇ = α[0,1] + α[0,1,2]·(2t − t₀ − t₁)`, and its slope in α, `dα̇/dα = 2·α[0,1,2]/α̇`.
-        // Only the optimal method uses it: the others skip its work.
-        let rate_local = self.spin_cos.map(|_| {
+        // The encoder's rate at the sample, from the parabola α(t) through the three fit points
+        // (Newton's form): `α̇ = α[0,1] + α[0,1,2]·(2t − t₀ − t₁)`.
+        let rate = {
             let [p0, p1, p2] = fit;
-            // The three steps' inverses from one division.
             let (h01, h12, h02) = (p1.time - p0.time, p2.time - p1.time, p2.time - p0.time);
             let inverse = 1.0 / (h01 * h12 * h02);
             let d01 = (p1.angle - p0.angle) * (h12 * h02 * inverse);
             let d12 = (p2.angle - p1.angle) * (h01 * h02 * inverse);
             let d012 = (d12 - d01) * (h01 * h12 * inverse);
-            let value = d01 + d012 * (2.0 * cur.time - p0.time - p1.time);
-            Local {
-                value,
-                slope: 2.0 * d012 / value,
-                curvature: 0.0,
-            }
-        });
-        // Second differences of interior samples, for the white-noise estimate.
-        let d2 = match (prev, next) {
-            (Some(p), Some(n)) => Some((
-                n.gyro - 2.0 * cur.gyro + p.gyro,
-                n.accel - 2.0 * cur.accel + p.accel,
-            )),
-            _ => None,
+            d01 + d012 * (2.0 * cur.time - p0.time - p1.time)
         };
-        let (start, b) = (dir * (lo - self.origin), dir * (hi - self.origin));
+        if prev.is_none() {
+            self.origin = cur.angle - dir * half;
+            self.offset = (cur.gyro, cur.accel, rate);
+        }
+        let u = dir * (cur.angle - self.origin);
+        while u >= f64::from(self.revolutions + 1) * TAU - CLOSURE {
+            self.close_revolution(trace);
+        }
+        self.covered = u + half;
         let tau = cur.time - self.first_time;
-        let locals = Locals {
-            gyro: gyro_local,
-            accel: accel_local,
-            rate: rate_local,
+        let (gyro, accel) = (self.gyro, self.accel);
+        let bg: Basis = gyro.basis(cur.angle, half, tau);
+        let ba = if self.shared {
+            bg
+        } else {
+            accel.basis(cur.angle, half, tau)
         };
-        // What a trace is told of a piece.
-        let traced = |revolution, gyro, accel, second_difference| Traced {
-            revolution,
+        let p = &mut self.partial;
+        p.gyro_normal.add_basis(&bg, self.trend);
+        if !self.shared {
+            p.accel_normal.add_basis(&ba, self.trend);
+        }
+        p.gyro.add_reading(&bg, cur.gyro - self.offset.0);
+        p.accel.add_reading(&ba, cur.accel - self.offset.1);
+        p.rate.add_reading(&bg, rate - self.offset.2);
+        p.samples += 1;
+        // Second differences of interior samples, for the white-noise estimate.
+        let second_difference = if let (Some(pr), Some(n)) = (prev, next) {
+            let (g, a) = (
+                n.gyro - 2.0 * cur.gyro + pr.gyro,
+                n.accel - 2.0 * cur.accel + pr.accel,
+            );
+            p.gyro_d2 += g * g;
+            p.accel_d2 += a * a;
+            p.d2_count += 1.0;
+            true
+        } else {
+            false
+        };
+        trace.sample(&Traced {
+            revolution: self.revolutions,
             sample: cur.index,
-            fit: fit.map(|p| p.index),
-            stencil,
-            gyro,
-            accel,
-            tau,
+            gyro: bg.r,
+            accel: ba.r,
             second_difference,
-        };
-        // The usual sample: inside the record, its arc inside one revolution and (the square
-        // wave) inside the quadrants of the arc before, so one piece whose references' moments
-        // are ± the constant's: the loop below would sum the same to the bit, at twice the work.
-        if next.is_some() && b < f64::from(self.revolutions + 1) * TAU - CLOSURE {
-            let piece = Piece {
-                from: self.origin + dir * start,
-                to: self.origin + dir * b,
-                centre: cur.angle,
-            };
-            let (gyro, accel) = (self.gyro, self.accel);
-            let trend = self.trend.then_some(tau);
-            let (mg, ma) = if let Some((wg, wa)) = self.within(&piece) {
-                let p = &mut self.partial;
-                gyro.accumulate_within(&mut p.gyro, &wg, &locals.gyro, trend);
-                accel.accumulate_within(&mut p.accel, &wa, &locals.accel, trend);
-                if let Some(rate) = &locals.rate {
-                    gyro.accumulate_within(&mut p.rate, &wg, rate, trend);
-                }
-                (wg.moments(), wa.moments())
-            } else {
-                // The sine, or a square wave's switch inside the arc.
-                let mg = gyro.moments(&piece);
-                let ma = if self.shared {
-                    mg
-                } else {
-                    accel.moments(&piece)
-                };
-                self.partial
-                    .moments((&gyro, &accel), (&mg, &ma), &locals, trend);
-                self.follow_quadrants(hi);
-                (mg, ma)
-            };
-            let p = &mut self.partial;
-            if let Some(d2) = d2 {
-                p.second_difference(d2);
-            }
-            p.arc(b - start, rate - self.first_rate, per_rate, true);
-            trace.piece(&traced(self.revolutions, mg, ma, d2.is_some()));
-            return;
-        }
-        // Any other: its arc cut at revolution boundaries, each piece's moments searched; the
-        // quadrants then follow the arc's end.
-        self.follow_quadrants(hi);
-        let mut a = start;
-        let mut first = true;
-        loop {
-            let boundary = f64::from(self.revolutions + 1) * TAU;
-            let slack = if next.is_none() {
-                CLOSURE.max(END_SLACK * (b - start))
-            } else {
-                CLOSURE
-            };
-            let closes = b >= boundary - slack;
-            let end = match (closes, next) {
-                // The record's end, stretched to the boundary.
-                (true, None) => boundary,
-                (true, Some(_)) => b.min(boundary),
-                (false, _) => b,
-            };
-            let piece = Piece {
-                from: self.origin + dir * a,
-                to: self.origin + dir * end,
-                centre: cur.angle,
-            };
-            let (gyro, accel) = (self.gyro, self.accel);
-            // The reference moments once per piece: the rate channel shares the gyro's, the
-            // accelerometer too when it sits at the same phase (the usual mounting).
-            let mg = searched(&gyro, &piece);
-            let own;
-            let ma = if self.shared {
-                &mg
-            } else {
-                own = searched(&accel, &piece);
-                &own
-            };
-            // The trend's sums only where a linear drift is fitted.
-            let trend = self.trend.then_some(tau);
-            let p = &mut self.partial;
-            p.moments((&gyro, &accel), (&mg, ma), &locals, trend);
-            let second_difference = first && d2.is_some();
-            if let (true, Some(d2)) = (first, d2) {
-                p.second_difference(d2);
-            }
-            trace.piece(&traced(self.revolutions, mg, *ma, second_difference));
-            p.arc(end - a, rate - self.first_rate, per_rate, first);
-            first = false;
-            if !closes {
-                break;
-            }
-            let p = &self.partial;
-            let revolution = Revolution {
-                gyro: p.gyro,
-                accel: p.accel,
-                rate: p.rate,
-            };
-            self.scatter_revolution(&revolution);
-            trace.revolution(self.revolutions, &revolution);
-            self.done.add(&self.partial);
-            self.partial = Sums::default();
-            self.revolutions += 1;
-            self.boundary_time = t_lo + (t_hi - t_lo) * (end - start) / (b - start);
-            if b <= boundary {
-                break;
-            }
-            a = boundary;
-        }
-    }
-}
-
-/// [`Lockin::moments`] kept out of line, for the pieces of arcs that a revolution boundary cuts
-/// (two a revolution): the usual sample's path stays small.
-#[inline(never)]
-fn searched(lockin: &Lockin, piece: &Piece) -> PieceMoments {
-    lockin.moments(piece)
-}
-
-/// A sample's value, taken from `offset` (the run's first reading, so that a large constant part
-/// costs no precision), with its derivatives in α by the parabola's [`Stencil`] (whose
-/// differences cancel the constant part by themselves).
-fn local(
-    stencil: &Stencil,
-    fit: &[Point; 3],
-    value: f64,
-    offset: f64,
-    reading: impl Fn(&Point) -> f64,
-) -> Local {
-    let (slope, curvature) = stencil.apply(fit.map(|p| reading(&p)));
-    Local {
-        value: value - offset,
-        slope,
-        curvature,
+        });
+        half
     }
 }

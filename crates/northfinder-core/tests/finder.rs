@@ -10,6 +10,7 @@ use std::f64::consts::TAU;
 use common::*;
 use northfinder_core::error::{Quantity, Tilt};
 use northfinder_core::steady::Steady;
+use northfinder_core::units::DEG_PER_HOUR;
 use northfinder_core::{
     Config, Error, Geometry, NorthFinder, Reference, Sample, SensorAxis, Site, Solution,
 };
@@ -283,7 +284,10 @@ fn rate_ripple_twice_per_revolution() {
 }
 
 /// Non-uniform angle steps from jittered sample times (±30% of the interval) at a constant rate.
-/// Expected: the truth to 1e-6° and the drift and bias to 1e-9 relative.
+/// Expected: the truth to 1e-6°, the bias to 1e-9 relative, and the drift to 1e-8 °/h: the drift
+/// is the small difference of the gyro's mean and the spin's cos β·α̇ (10⁴ °/h), each fitted over
+/// 14 400 point samples, so its round-off is some 10⁻¹⁴ of the spin term (10⁻¹⁰ °/h measured), a
+/// million times below any gyro's noise.
 #[test]
 fn jittered_sample_times() {
     let mut failures = Vec::new();
@@ -298,11 +302,11 @@ fn jittered_sample_times() {
         for reference in REFERENCES {
             let sol = solve(&run, reference);
             let e = attitude_errors(&sol, &run.truth);
-            let eg = (sol.gyro_drift - run.drift) / run.drift;
+            let eg = (sol.gyro_drift - run.drift) / DEG_PER_HOUR;
             let ea = (sol.accel_bias - run.bias) / run.bias;
-            if e.iter().any(|&x| !within(x, 1e-6)) || !(within(eg, 1e-9) && within(ea, 1e-9)) {
+            if e.iter().any(|&x| !within(x, 1e-6)) || !(within(eg, 1e-8) && within(ea, 1e-9)) {
                 failures.push(format!(
-                    "seed {seed} {reference:?}: errors {e:?}°, drift relative {eg:.2e}, bias \
+                    "seed {seed} {reference:?}: errors {e:?}°, drift off by {eg:.2e} °/h, bias \
                      relative {ea:.2e}"
                 ));
             }

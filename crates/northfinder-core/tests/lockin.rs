@@ -1,18 +1,19 @@
 //! The angle-domain lock-in (DESIGN.md §4) on s(α) = D + a·cos(α+δ) + b·sin(α+δ).
 //!
-//! Expected values are the signal's own (a, b, D): over whole revolutions
-//! I = (1/(mπ))∫s cos, Q = (1/(mπ))∫s sin, D = (1/(2πm))∫s are exactly a, b and D for the sine
-//! reference, and (π/4m)∫s·sgn(cos), (π/4m)∫s·sgn(sin) are exactly a, b for the square reference
-//! (∫cos·sgn(cos) = 4 per revolution, ∫sin·sgn(cos) = 0). The pieces fed to the lock-in are built
-//! here, independently of the finder: each sample's arc runs half-way to its neighbours and is
-//! clipped to the window of m whole revolutions starting at the first arc's start.
+//! Expected values are the signal's own (a, b, D): each sample is a point measurement of the
+//! signal at its own angle, and the lock-in's normal equations recover a sinusoid and a constant
+//! exactly on any sampling, for either reference. The samples of the window of m whole
+//! revolutions are chosen here, independently of the finder. Beside that, the classic formulas
+//! on uniform whole revolutions (`I = (2/n)·Σ y·cos` for the sine; the paper's
+//! `I = (π/2)(1/n)·Σ (y − ȳ)·ρ_c` for the square wave) and the white-noise variance
+//! `σ_I² = 2σ²/n` of the sine's fit, in closed form.
 
 mod common;
 
 use std::f64::consts::TAU;
 
 use common::*;
-use northfinder_core::lockin::{Demodulated, Local, Lockin, LockinSums, Piece};
+use northfinder_core::lockin::{Demodulated, Lockin, Normal, Values};
 use northfinder_core::{Config, Geometry, NorthFinder, Reference, Sample, SensorAxis, Site};
 
 /// The required relative accuracy of (a, b, D).
@@ -31,38 +32,9 @@ impl Signal {
         let x = alpha + self.delta;
         self.d + self.a * x.cos() + self.b * x.sin()
     }
-    fn slope(&self, alpha: f64) -> f64 {
-        let x = alpha + self.delta;
-        -self.a * x.sin() + self.b * x.cos()
-    }
-    fn curvature(&self, alpha: f64) -> f64 {
-        self.d - self.value(alpha)
-    }
     fn amplitude(&self) -> f64 {
         self.a.hypot(self.b)
     }
-}
-
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Slope {
-    /// The signal's analytic first and second derivatives.
-    Exact,
-    /// The derivatives of the parabola through the sample and its two neighbours (Lagrange
-    /// three-point formulas on non-uniform points; the nearest inner triple at the ends).
-    Central,
-}
-
-/// First and second derivative at x₁ of the parabola through (x₀, f₀), (x₁, f₁), (x₂, f₂):
-/// with h₁ = x₁ − x₀, h₂ = x₂ − x₁,
-/// `f' = −h₂/(h₁(h₁+h₂))·f₀ + (h₂−h₁)/(h₁h₂)·f₁ + h₁/(h₂(h₁+h₂))·f₂` and
-/// `f'' = 2·[f₀/(h₁(h₁+h₂)) − f₁/(h₁h₂) + f₂/(h₂(h₁+h₂))]`, evaluated at x (x₀, x₁ or x₂) by
-/// moving along the parabola: f'(x) = f'(x₁) + f''·(x − x₁).
-fn parabola(x: [f64; 3], f: [f64; 3], at: f64) -> (f64, f64) {
-    let (h1, h2) = (x[1] - x[0], x[2] - x[1]);
-    let d1 =
-        -h2 / (h1 * (h1 + h2)) * f[0] + (h2 - h1) / (h1 * h2) * f[1] + h1 / (h2 * (h1 + h2)) * f[2];
-    let d2 = 2.0 * (f[0] / (h1 * (h1 + h2)) - f[1] / (h1 * h2) + f[2] / (h2 * (h1 + h2)));
-    (d1 + d2 * (at - x[1]), d2)
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -98,13 +70,15 @@ fn angles(case: &Case) -> Vec<f64> {
         .collect()
 }
 
-/// Feeds the lock-in one piece per sample (clipped to the window) and demodulates.
-fn demodulate(
+/// Fits the samples of the window of `revs` whole revolutions (counted from the first sample's
+/// angle less half a step, as the finder counts them) with the lock-in, each sample a point
+/// measurement of the signal at its own angle; `keep` leaves samples out (a gap).
+fn demodulate_kept(
     reference: Reference,
     signal: &Signal,
     alphas: &[f64],
     revs: u32,
-    slope: Slope,
+    keep: impl Fn(usize) -> bool,
 ) -> Demodulated {
     let lockin = Lockin {
         reference,
@@ -112,52 +86,33 @@ fn demodulate(
     };
     let n = alphas.len();
     let dir = (alphas[1] - alphas[0]).signum();
-    // Progress coordinate p = dir·(α − origin), window p ∈ [0, 2π·revs].
     let origin = alphas[0] - 0.5 * (alphas[1] - alphas[0]);
     let end = TAU * f64::from(revs);
-    let mut sums = LockinSums::default();
-    for k in 0..n {
-        let lo = if k == 0 {
-            origin
-        } else {
-            0.5 * (alphas[k - 1] + alphas[k])
-        };
-        let hi = if k + 1 == n {
-            alphas[k] + 0.5 * (alphas[k] - alphas[k - 1])
-        } else {
-            0.5 * (alphas[k] + alphas[k + 1])
-        };
-        let (p_lo, p_hi) = (dir * (lo - origin), dir * (hi - origin));
-        let (u, v) = (p_lo.max(0.0), p_hi.min(end));
-        if v <= u {
+    let (mut normal, mut values) = (Normal::default(), Values::default());
+    for k in (0..n).filter(|&k| keep(k)) {
+        let p = dir * (alphas[k] - origin);
+        if p >= end {
             continue;
         }
-        let value = signal.value(alphas[k]);
-        let local = match slope {
-            Slope::Exact => Local {
-                value,
-                slope: signal.slope(alphas[k]),
-                curvature: signal.curvature(alphas[k]),
-            },
-            Slope::Central => {
-                let i = k.clamp(1, n - 2);
-                let x = [alphas[i - 1], alphas[i], alphas[i + 1]];
-                let (d1, d2) = parabola(x, x.map(|a| signal.value(a)), alphas[k]);
-                Local {
-                    value,
-                    slope: d1,
-                    curvature: d2,
-                }
-            }
-        };
-        let piece = Piece {
-            from: origin + dir * u,
-            to: origin + dir * v,
-            centre: alphas[k],
-        };
-        lockin.accumulate(&mut sums, &piece, &local, None);
+        let step = |j: usize| (alphas[j] - alphas[k]).abs();
+        let half = 0.5
+            * match (k.checked_sub(1), (k + 1 < n).then_some(k + 1)) {
+                (Some(a), Some(b)) => step(a).min(step(b)),
+                (Some(a), None) | (None, Some(a)) => step(a),
+                (None, None) => unreachable!(),
+            };
+        let basis = lockin.basis(alphas[k], half, k as f64 * 0.01);
+        normal.add_basis(&basis, false);
+        values.add_reading(&basis, signal.value(alphas[k]));
     }
-    lockin.demodulate(&sums)
+    lockin
+        .demodulate(&normal, &values, false)
+        .expect("determined")
+        .demodulated
+}
+
+fn demodulate(reference: Reference, signal: &Signal, alphas: &[f64], revs: u32) -> Demodulated {
+    demodulate_kept(reference, signal, alphas, revs, |_| true)
 }
 
 /// Relative errors (of a and b against the amplitude, of D against |D|, or against the amplitude
@@ -193,24 +148,22 @@ const SIGNALS: [Signal; 3] = [
     },
 ];
 
-/// Runs every signal of `SIGNALS` through every case with both references and both slopes;
-/// returns a report of the cases beyond `TOL` (empty when all pass).
+/// Runs every signal of `SIGNALS` through every case with each reference; returns a report of
+/// the cases beyond `TOL` (empty when all pass).
 fn run(cases: &[Case], references: &[Reference]) -> Vec<String> {
     let mut failures = Vec::new();
     for case in cases {
         let alphas = angles(case);
         for &reference in references {
             for signal in &SIGNALS {
-                for slope in [Slope::Central, Slope::Exact] {
-                    let got = demodulate(reference, signal, &alphas, case.revs, slope);
-                    let e = errors(signal, &got);
-                    if e.iter().any(|&x| !within(x, TOL)) {
-                        failures.push(format!(
-                            "{} {reference:?} {slope:?} D={} a={} b={} δ={}: relative errors \
-                             a {:.2e}, b {:.2e}, D {:.2e}",
-                            case.name, signal.d, signal.a, signal.b, signal.delta, e[0], e[1], e[2]
-                        ));
-                    }
+                let got = demodulate(reference, signal, &alphas, case.revs);
+                let e = errors(signal, &got);
+                if e.iter().any(|&x| !within(x, TOL)) {
+                    failures.push(format!(
+                        "{} {reference:?} D={} a={} b={} δ={}: relative errors a {:.2e}, b \
+                         {:.2e}, D {:.2e}",
+                        case.name, signal.d, signal.a, signal.b, signal.delta, e[0], e[1], e[2]
+                    ));
                 }
             }
         }
@@ -333,8 +286,8 @@ fn arbitrary_sample_points() {
     assert_all(run(&cases, &[Reference::Square, Reference::Sine]));
 }
 
-/// The mean alone, with a constant 1000× the amplitude, must come back exactly: the trapezoid-like
-/// quadrature of a constant is exact on any sampling, and the window is whole revolutions.
+/// The mean alone, with a constant 1000× the amplitude, must come back exactly: the mean is
+/// fitted jointly, so no imbalance of the references over the samples can leak it.
 #[test]
 fn large_constant_mean_is_exact() {
     let case = Case {
@@ -348,7 +301,7 @@ fn large_constant_mean_is_exact() {
     let alphas = angles(&case);
     let signal = SIGNALS[2];
     for reference in [Reference::Square, Reference::Sine] {
-        let got = demodulate(reference, &signal, &alphas, case.revs, Slope::Central);
+        let got = demodulate(reference, &signal, &alphas, case.revs);
         let e = errors(&signal, &got);
         assert!(e[2] <= TOL, "{reference:?}: D relative error {:.2e}", e[2]);
     }
@@ -450,93 +403,97 @@ fn bandpass_resonator_at_its_centre() {
     assert!(worst < 2e-4, "residual {worst}");
 }
 
-/// The square wave's quadrant shortcut ([`Lockin::moments_within`], [`Lockin::accumulate_within`])
-/// against the general search ([`Lockin::moments`], [`Lockin::accumulate_moments`]): for pieces
-/// anywhere on the circle (negative, unwrapped far out, either order, ending on a switch), a
-/// piece inside the quadrant gives the same moments and the same sums to the bit, and a piece
-/// that leaves it is refused.
+/// Rows missing (a gap of a tenth of a revolution, and every 7th sample of another stretch):
+/// still exact, for both references, both directions.
 #[test]
-fn quadrant_shortcut_is_the_search_to_the_bit() {
-    use std::f64::consts::FRAC_PI_2;
-    // xorshift64*: a fixed, dependency-free stream of test angles.
-    let mut state = 0x9E37_79B9_7F4A_7C15_u64;
-    let mut uniform = move || {
-        state ^= state >> 12;
-        state ^= state << 25;
-        state ^= state >> 27;
-        (state.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
-    };
-    let (mut inside, mut outside) = (0, 0);
-    for phase in [0.0, 0.3, -1.2, FRAC_PI_2, 2.5] {
-        let lockin = Lockin {
-            reference: Reference::Square,
-            phase,
+fn gaps_cost_nothing_on_a_noise_free_signal() {
+    let mut failures = Vec::new();
+    for (dir, start) in [(1.0, 0.0), (-1.0, 2.1)] {
+        let case = Case {
+            name: "gaps",
+            per_rev: 7200.0,
+            start,
+            dir,
+            jitter: 0.0,
+            revs: 2,
         };
-        for _ in 0..4000 {
-            let centre = (uniform() - 0.5) * 2000.0;
-            let width = 1e-4 + uniform() * 0.3;
-            let (lo, hi) = (centre - width * uniform(), centre + width * uniform());
-            // One in four ends exactly on a switch.
-            let hi = if uniform() < 0.25 {
-                let k = ((hi + phase) / FRAC_PI_2).floor();
-                k * FRAC_PI_2 - phase
-            } else {
-                hi
-            };
-            if hi <= lo {
-                continue;
-            }
-            let piece = if uniform() < 0.5 {
-                Piece {
-                    from: lo,
-                    to: hi,
-                    centre,
-                }
-            } else {
-                Piece {
-                    from: hi,
-                    to: lo,
-                    centre,
-                }
-            };
-            let quadrant = lockin
-                .quadrant(if uniform() < 0.5 { lo } else { hi })
-                .unwrap();
-            let general = lockin.moments(&piece);
-            let s = Local {
-                value: uniform() - 0.5,
-                slope: uniform() - 0.5,
-                curvature: uniform() - 0.5,
-            };
-            match lockin.moments_within(&quadrant, &piece) {
-                Some(w) => {
-                    inside += 1;
-                    assert_eq!(w.moments(), general, "{piece:?} at phase {phase}");
-                    for tau in [None, Some(3.5)] {
-                        let (mut a, mut b) = (LockinSums::default(), LockinSums::default());
-                        a.mean = 0.25;
-                        b.mean = 0.25;
-                        lockin.accumulate_within(&mut a, &w, &s, tau);
-                        lockin.accumulate_moments(&mut b, &general, &s, tau);
-                        assert_eq!(a, b, "{piece:?} at phase {phase}");
-                    }
-                }
-                None => {
-                    outside += 1;
-                    // Refused: the piece leaves the quadrant (its ends are in different
-                    // quadrants, or its low end is not in this one).
-                    let q = |x: f64| ((x + phase) * std::f64::consts::FRAC_2_PI).floor();
-                    let k = q(lo.min(hi));
-                    let same = lockin.quadrant(lo).unwrap() == quadrant;
-                    let ends_in_k = (k + 1.0) * FRAC_PI_2 >= hi + phase;
-                    assert!(!(same && ends_in_k), "{piece:?} refused at phase {phase}");
+        let alphas = angles(&case);
+        let keep = |k: usize| {
+            !(3000..3720).contains(&k) && (!(9000..11000).contains(&k) || k.is_multiple_of(7))
+        };
+        for reference in [Reference::Square, Reference::Sine] {
+            for signal in &SIGNALS {
+                let e = errors(
+                    signal,
+                    &demodulate_kept(reference, signal, &alphas, 2, keep),
+                );
+                if e.iter().any(|&x| !within(x, TOL)) {
+                    failures.push(format!("{reference:?} dir {dir} D={}: {e:?}", signal.d));
                 }
             }
         }
     }
-    // Both branches are exercised.
-    assert!(
-        inside > 1000 && outside > 1000,
-        "{inside} inside, {outside} outside"
-    );
+    assert_all(failures);
+}
+
+/// On uniform whole revolutions the fit is the classic lock-in: `I = (2/n)·Σ y·cos α` for the
+/// sine (to round-off), and the paper's `I = (π/2)·(1/n)·Σ (y − ȳ)·ρ_c` for the square wave, to
+/// the O(h²) of its discretisation (Σ ρ_c·cos α = 2n/π only in the limit: 2·10⁻⁷ at 7200 a
+/// revolution), on a signal with noise-like content at other frequencies too.
+#[test]
+fn uniform_whole_revolutions_are_the_classic_lock_in() {
+    let n = 7200usize;
+    let alphas: Vec<f64> = (0..n).map(|k| 0.3 + TAU * k as f64 / n as f64).collect();
+    let mut rng = Rng::new(17);
+    let y: Vec<f64> = alphas
+        .iter()
+        .map(|a| 4.0 + 0.7 * a.cos() - 0.2 * a.sin() + rng.normal())
+        .collect();
+    for reference in [Reference::Sine, Reference::Square] {
+        let lockin = Lockin {
+            reference,
+            phase: 0.0,
+        };
+        let (mut normal, mut values) = (Normal::default(), Values::default());
+        let mut classic = 0.0;
+        let mean = y.iter().sum::<f64>() / n as f64;
+        let h = 0.5 * TAU / n as f64;
+        for (a, v) in alphas.iter().zip(&y) {
+            let b = lockin.basis(*a, h, 0.0);
+            normal.add_basis(&b, false);
+            values.add_reading(&b, *v);
+            classic += (v - mean) * b.r[1];
+        }
+        let classic = match reference {
+            Reference::Sine => 2.0 * classic / n as f64,
+            _ => std::f64::consts::FRAC_PI_2 * classic / n as f64,
+        };
+        let fit = lockin.demodulate(&normal, &values, false).unwrap();
+        let tol = match reference {
+            Reference::Sine => 1e-12,
+            _ => 1e-6,
+        };
+        let got = fit.demodulated.in_phase;
+        assert!(
+            (got - classic).abs() < tol * classic.abs(),
+            "{reference:?}: fit {got} classic {classic}"
+        );
+        // White noise of unit variance: σ_I = √(2/n) for the sine, π/(2√2) times it for the
+        // square wave, whose four samples a revolution that straddle a switch carry |ρ| < 1:
+        // Σρ² falls short of n by at most 4, the σ by at most 2/n relative (2.8·10⁻⁴).
+        let (si, sq) = lockin.noise(&normal, &fit, 1.0);
+        let (want, tol) = match reference {
+            Reference::Sine => ((2.0 / n as f64).sqrt(), 1e-9),
+            _ => (
+                (2.0 / n as f64).sqrt() * std::f64::consts::PI / (2.0 * 2f64.sqrt()),
+                2.0 / n as f64,
+            ),
+        };
+        for s in [si, sq] {
+            assert!(
+                (s / want - 1.0).abs() < tol,
+                "{reference:?}: σ {s} against {want}"
+            );
+        }
+    }
 }

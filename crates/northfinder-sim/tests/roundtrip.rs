@@ -14,24 +14,28 @@ use northfinder_solve::Record;
 mod common;
 use northfinder_solve::GyroOutput;
 
-/// Angles must come back within 1e-6°, drifts within 1e-9 relative. With an
-/// *unwrapped* encoder far from zero, f64 records themselves set a floor that can be larger: the
-/// gyro reads its drift on top of cos β·α̇ (≈ 10⁶ × a 0.01 °/h drift), and the rate comes from the
-/// encoder angles at the window's ends, whose last bit is ulp(|α|) ≈ |α|·2.2e-16. Over a window
-/// of Θ rad that is ≈ 2·ulp(|α|_max)/Θ of the rate, 1.5e-9 of a 0.01 °/h drift at 12 °/s and
-/// |α| = 20 rad. For unwrapped cases the bound is the larger of 1e-9 and four times that floor;
-/// wrapped encoders (angles below 2π) are held to 1e-9.
+/// Angles must come back within 1e-6°, drifts within 1e-9 relative, or the f64 floor where it is
+/// larger. The gyro reads its drift on top of cos β·α̇ (≈ 10⁶ × a 0.01 °/h drift), and the drift
+/// is the difference of two fitted means, the gyro's and the encoder rate's, each a sum over the
+/// n samples: their round-off is some ε·√n of the spin term (a random walk of n roundings; four
+/// times that is the bound, 8·10⁻⁸ of a 0.01 °/h drift at 5 °/s over 7200 samples). With an
+/// *unwrapped* encoder far from zero the record itself sets a further floor: the encoder angles'
+/// last bit is ulp(|α|) ≈ |α|·2.2e-16, ≈ 2·ulp(|α|_max)/Θ of the rate over a window of Θ rad
+/// (1.5e-9 of a 0.01 °/h drift at 12 °/s and |α| = 20 rad), bounded at four times that.
 const ANGLE_TOL_DEG: f64 = 1e-6;
 const DRIFT_REL_TOL: f64 = 1e-9;
 
 fn gyro_drift_floor(c: &Case, skew: f64) -> f64 {
+    let rate = c.rate.abs() * DEG;
+    let spin = skew.cos() * rate;
+    let samples = c.revolutions * 360.0 / c.rate.abs() * 100.0;
+    let sums = 4.0 * f64::EPSILON * samples.sqrt() * spin;
     if c.wrapped {
-        return 0.0;
+        return sums;
     }
     let max_angle = (c.start.abs() + 360.0 * c.revolutions) * DEG;
     let window = c.revolutions.floor() * std::f64::consts::TAU;
-    let rate = c.rate.abs() * DEG;
-    4.0 * 2.0 * max_angle * f64::EPSILON / window * skew.cos() * rate
+    sums + 4.0 * 2.0 * max_angle * f64::EPSILON / window * spin
 }
 
 #[derive(Clone, Copy, Debug)]

@@ -5,8 +5,8 @@
 //! ([`Simulator::white_only`]), every trial shares one clock, one encoder record and one
 //! noise-free record; trial sample k reads `x_k = s_k + σ·w_k`. The lock-in sums are linear in
 //! the readings ([`northfinder_core::trace`]), so one traced run of the finder over the
-//! noise-free record gives, for every revolution r and every value sum f (mean, cos, sin)
-//! of each channel, the weights `W_{r,f,k}` with
+//! noise-free record gives, for every revolution r and every value sum f (of the instruments
+//! 1, ρ_c, ρ_s) of each channel, the weights `W_{r,f,k}` (sample k's instruments) with
 //!
 //! ```text
 //! sum_{r,f} = Σ_k W_{r,f,k}·(x_k − x_o)       (x_o the run's first reading)
@@ -22,7 +22,6 @@
 //! sums as well; no Monte Carlo method asks for one, and a plan refuses it.)
 
 use northfinder_core::finder::Closed;
-use northfinder_core::lockin::{Local, Lockin, LockinSums};
 use northfinder_core::trace::{self, Revolution, Trace};
 use northfinder_core::{Error, NorthFinder, Solution};
 use rand::Rng;
@@ -35,7 +34,7 @@ use northfinder_solve::Method;
 /// A (gyro, accelerometer) pair: the two channels side by side, as the draws come.
 type Pair = [f64; 2];
 
-/// The value sums a plan weighs: mean, cos, sin.
+/// The value sums a plan weighs: those of the instruments 1, ρ_c, ρ_s (no trend).
 const FIELDS: usize = 3;
 
 /// One revolution's weights of both channels' value sums over samples `start..`, as
@@ -73,8 +72,8 @@ struct Block {
 #[derive(Clone, Debug)]
 enum Weights {
     /// Samples whose cos and sin weights are their mean weight times fixed signs: the square
-    /// wave's, away from its switches (a sample and both neighbours of its parabola inside one
-    /// quadrant, every moment a sign flip of the constant's). Their sums are one dot product,
+    /// wave's, away from its switches (the sample's arc inside one quadrant, where its
+    /// instruments are (1, ±1, ±1)). Their sums are one dot product,
     /// `A = Σ_k W_mean,k·x_k`, then A, cos·A and sin·A: a third of the work and the memory.
     Signed { cos: f64, sin: f64, mean: Vec<f64> },
     /// Any others, all three fields.
@@ -151,17 +150,13 @@ impl Turn {
     fn new(
         sums: Revolution,
         start: usize,
-        unit: &[(LockinSums, LockinSums)],
+        unit: &[([f64; FIELDS], [f64; FIELDS])],
         readings: &[Pair],
         origin: Pair,
     ) -> Self {
-        let fields = |s: &LockinSums| [s.mean, s.cos, s.sin];
         let pairs: Vec<[Pair; FIELDS]> = unit
             .iter()
-            .map(|(g, a)| {
-                let (g, a) = (fields(g), fields(a));
-                core::array::from_fn(|f| [g[f], a[f]])
-            })
+            .map(|(g, a)| core::array::from_fn(|f| [g[f], a[f]]))
             .collect();
         let readings = &readings[start..];
         let mut clean = [[0.0; 2]; FIELDS];
@@ -205,7 +200,9 @@ impl Turn {
             )
         });
         for (c, sums) in [&mut r.gyro, &mut r.accel].into_iter().enumerate() {
-            [sums.mean, sums.cos, sums.sin] = value.map(|v| v[c]);
+            for (f, v) in value.iter().enumerate() {
+                sums.ry[f] = v[c];
+            }
         }
         r
     }
@@ -248,9 +245,9 @@ fn mul(a: Pair, b: Pair) -> Pair {
     [a[0] * b[0], a[1] * b[1]]
 }
 
-/// A revolution as traced: the geometry's sums, the first sample weighed, and each sample's unit
-/// responses (gyro, accelerometer).
-type Traced = (Revolution, usize, Vec<(LockinSums, LockinSums)>);
+/// A revolution as traced: the geometry's sums, the first sample weighed, and each sample's
+/// instruments (gyro, accelerometer): its reading's weights in the value sums.
+type Traced = (Revolution, usize, Vec<([f64; FIELDS], [f64; FIELDS])>);
 
 /// The plan of a fused Monte Carlo: one scenario, one method.
 #[derive(Clone, Debug)]
@@ -269,7 +266,6 @@ pub struct Plan {
 
 /// What the trace of the noise-free run collects.
 struct Recorder {
-    lockins: (Lockin, Lockin),
     first: Option<usize>,
     turns: Vec<Traced>,
     second: Vec<(u32, usize)>,
@@ -282,30 +278,20 @@ impl Trace for Recorder {
         self.second.clear();
     }
 
-    fn piece(&mut self, p: &trace::Traced) {
+    fn sample(&mut self, p: &trace::Traced) {
         self.first.get_or_insert(p.sample);
         let r = p.revolution as usize;
         if self.turns.len() <= r {
             self.turns
-                .push((Revolution::default(), p.fit[0], Vec::new()));
+                .push((Revolution::default(), p.sample, Vec::new()));
         }
         let (_, start, unit) = &mut self.turns[r];
-        let (g, a) = self.lockins;
-        // Reading j's weight in each sum: the sum's response to a unit reading at j alone.
-        let (slope, curvature) = (p.stencil.slope(), p.stencil.curvature());
-        for (j, &index) in p.fit.iter().enumerate() {
-            let local = Local {
-                value: if index == p.sample { 1.0 } else { 0.0 },
-                slope: slope[j],
-                curvature: curvature[j],
-            };
-            let i = index - *start;
-            if unit.len() <= i {
-                unit.resize(i + 1, Default::default());
-            }
-            g.accumulate_moments(&mut unit[i].0, &p.gyro, &local, None);
-            a.accumulate_moments(&mut unit[i].1, &p.accel, &local, None);
+        let i = p.sample - *start;
+        if unit.len() <= i {
+            unit.resize(i + 1, Default::default());
         }
+        let first3 = |r: [f64; 4]| [r[0], r[1], r[2]];
+        unit[i] = (first3(p.gyro), first3(p.accel));
         if p.second_difference {
             self.second.push((p.revolution, p.sample));
         }
@@ -339,7 +325,6 @@ impl Plan {
         }
         let clean = sim.noise_free();
         let mut recorder = Recorder {
-            lockins: config.lockins(),
             first: None,
             turns: Vec::new(),
             second: Vec::new(),
@@ -457,7 +442,7 @@ fn closed_revolutions(recorder: &Recorder) -> usize {
     recorder
         .turns
         .iter()
-        .take_while(|(sums, _, _)| sums.gyro.weight > 0.0)
+        .take_while(|(sums, _, _)| sums.gyro_normal.count > 0.0)
         .count()
 }
 
