@@ -1,9 +1,13 @@
 //! The streaming north finder: fed one sample at a time, fixed memory, no heap.
 //!
 //! It checks and unwraps the encoder, and feeds each sample, a point measurement at its own
-//! encoder angle, to one lock-in per channel ([`crate::lockin`]): the gyro, the accelerometer,
-//! and the encoder's own rate (whose mean is the spin the gyro's mean contains, and whose
-//! once-per-revolution part the optimal method removes from the gyro's). Revolutions are counted
+//! encoder angle, to one lock-in per channel ([`crate::lockin`]): the gyro and the
+//! accelerometer; and it fits the encoder angle itself ([`EncoderFit`]),
+//! `α = α_o + ω·τ + a·cos(α+δ) + b·sin(α+δ) + …`, for the mean spin ω that the gyro's mean
+//! contains and, for the optimal method, the
+//! once-per-revolution part of the rate, `α̇ ≈ ω·(1 + b·cos − a·sin)`, to remove from the
+//! gyro's. No rate is differentiated from the encoder: its noise enters the fit as the
+//! displacement noise it is. Revolutions are counted
 //! from the encoder, not from the clock: a sample stands for the arc of half a step to either
 //! side, so 7200 samples at 5 °/s and 100 Hz are exactly one revolution, and sample k belongs to
 //! revolution ⌊(α_k − α_o)/2π⌋ from the run's origin α_o (its first sample's angle less half a
@@ -14,14 +18,13 @@
 //!
 //! A gap (rows missing), a row dropped or an encoder's noise costs only the information of the
 //! samples concerned: the lock-in weighs samples as a least-squares fit does, never by the width
-//! of the arc to their neighbours, and the mean spin comes from the same fit of the encoder's
-//! rate.
+//! of the arc to their neighbours, and the mean spin is the encoder fit's slope.
 
 use core::f64::consts::TAU;
 
 use crate::earth::Site;
 use crate::error::Error;
-use crate::lockin::{Basis, Demodulated, Fitted, Lockin, Normal, Reference, Values};
+use crate::lockin::{Basis, Demodulated, Fitted, LeastSquares, Lockin, Normal, Reference, Values};
 use crate::sample::{Checks, Sample};
 use crate::solve::{
     check_setup, solve, Demodulation, Geometry, Noise, Problem, Solution, DEFAULT_MAX_TILT,
@@ -59,8 +62,8 @@ pub struct Config {
     /// Remove the spin's own rate from the gyro before demodulation: the gyro reads
     /// `cos β·α̇` on top of the Earth rate, and a ripple of α̇ at the rotation frequency enters the
     /// heading one for one (DESIGN.md §4). With this on, `cos β` times the I and Q of the
-    /// encoder's rate (demodulated like a third channel) is subtracted from the gyro's (the
-    /// optimal method; the paper's does not).
+    /// encoder's rate (from the encoder fit, see the module docs) is subtracted from the gyro's
+    /// (the optimal method; the paper's does not).
     pub spin_removal: bool,
     /// Estimate a linear drift of each channel jointly with its mean and once-per-revolution
     /// signal (the trend term of [`crate::lockin`]; sine reference only, else the estimate is
@@ -111,14 +114,14 @@ struct Point {
 /// normal matrices, each channel's values, the second differences and the sample count.
 #[derive(Clone, Copy, Debug, Default)]
 struct Sums {
-    /// The gyro lock-in's normal matrices (the encoder rate's too).
+    /// The gyro lock-in's normal matrices.
     gyro_normal: Normal,
     /// The accelerometer lock-in's (unused when both lock-ins are the same).
     accel_normal: Normal,
     gyro: Values,
     accel: Values,
-    /// The encoder's rate, with the gyro's lock-in.
-    rate: Values,
+    /// The encoder fit ([`EncoderFit`]).
+    encoder: EncoderFit,
     /// Σ of the squared second differences `y_{k+1} − 2y_k + y_{k−1}` of the gyro and the
     /// accelerometer readings, and how many: white noise of variance σ² gives 6σ² each (on
     /// uniform samples), the once-per-revolution signal next to nothing.
@@ -134,7 +137,7 @@ impl Sums {
         self.accel_normal.add(&other.accel_normal);
         self.gyro.add(&other.gyro);
         self.accel.add(&other.accel);
-        self.rate.add(&other.rate);
+        self.encoder.merge(&other.encoder);
         self.gyro_d2 += other.gyro_d2;
         self.accel_d2 += other.accel_d2;
         self.d2_count += other.d2_count;
@@ -146,7 +149,7 @@ impl Sums {
         Revolution {
             gyro: self.gyro,
             accel: self.accel,
-            rate: self.rate,
+            encoder: self.encoder,
             gyro_normal: self.gyro_normal,
             accel_normal: if shared {
                 self.gyro_normal
@@ -305,7 +308,7 @@ impl Closed {
     /// and accelerometer readings y_o, and `second_differences` the sums of the squared second
     /// differences of the gyro's and the accelerometer's readings over the samples that
     /// [`Traced::second_difference`] marks in whole revolutions. Revolutions beyond the run's own
-    /// are ignored; the encoder rate's sums are the run's own.
+    /// are ignored; the encoder fit's sums are the run's own.
     pub fn solve_with(
         &self,
         revolutions: &[Revolution],
@@ -350,9 +353,10 @@ struct Run {
     /// The angle covered so far from the origin (to the end of the last sample's arc), rad.
     covered: f64,
     revolutions: u32,
-    /// The first sample's gyro, accelerometer and encoder-rate values, subtracted from every
-    /// sample before it is summed (and added back to the means), so that the gyro's large
-    /// constant part costs no precision.
+    /// The first sample's gyro and accelerometer values, subtracted from every sample before it
+    /// is summed (and added back to the means), so that the gyro's large constant part costs no
+    /// precision; and its rate |α̇| (from the parabola through the first samples), the encoder
+    /// fit's ω_o.
     offset: (f64, f64, f64),
     /// +1 or −1: the spin direction.
     direction: f64,
@@ -362,6 +366,29 @@ struct Run {
     scatter: [Scatter; 2],
     /// `cos β` of the gyro when the spin's rate is removed ([`Config::spin_removal`]).
     spin_cos: Option<f64>,
+}
+
+/// The fit of the encoder angle turned, `u = dir·(α − α_o)`, less ω_o·τ (ω_o the first sample's
+/// rate |α̇|, so that what is fitted is small):
+///
+/// ```text
+/// u − ω_o·τ = u_o + a·cos(α+δ) + b·sin(α+δ) + (ω − ω_o)·τ + Σ_{k=2,3} (a_k·cos k(α+δ) + b_k·sin k(α+δ))
+/// ```
+///
+/// Its slope is the mean spin ω. The harmonics are there so that a displacement at two, three or
+/// four times per revolution (a motor's cogging, a bearing's ripple, and the second order of a
+/// large ripple, whose A·cos 2α in time is A·cos 2α + A²·sin 4α in angle) cannot lean on the
+/// slope: a sinusoid's correlation with τ over whole cycles is ∝ 1/(kΩ), which biases the slope
+/// by ≈ 12·A/(kΩ·T²) unless it is fitted (0.3 °/h of drift from a 0.5% 2× ripple over two
+/// revolutions). Basis order (1, cos, sin, τ, cos 2, sin 2, …, cos 4, sin 4), all of α + δ.
+pub type EncoderFit = LeastSquares<10>;
+
+/// The encoder fit's spin: the rate's mean |ω| and once-per-revolution part (I, Q), and the
+/// σ of I and Q.
+#[derive(Clone, Copy, Debug)]
+struct Spin {
+    rate: Demodulated,
+    noise: Noise,
 }
 
 /// Running first and second moments of per-revolution I and Q, taken from the first
@@ -490,12 +517,11 @@ impl Run {
         };
         let g = fit(&self.gyro, &d.gyro_normal, &d.gyro)?;
         let a = fit(&self.accel, accel_normal, &d.accel)?;
-        let r = fit(&self.gyro, &d.gyro_normal, &d.rate)?;
-        let mut gyro = self.without_spin(&g.demodulated, &r.demodulated);
+        let spin = self.spin(&d.encoder).ok_or(Error::Undetermined)?;
+        let mut gyro = self.without_spin(&g.demodulated, &spin.rate);
         let mut accel = a.demodulated;
         gyro.mean += self.offset.0;
         accel.mean += self.offset.1;
-        let mean_rate = r.demodulated.mean + self.offset.2;
         let white = |d2: f64| {
             if d.d2_count > 0.0 {
                 libm::sqrt(d2 / (6.0 * d.d2_count))
@@ -515,22 +541,49 @@ impl Run {
                     quadrature,
                 }
             };
+        let mut gyro_noise = noise(&self.gyro, &d.gyro_normal, &g, d.gyro_d2, &self.scatter[0]);
+        if let (Some(c), true) = (self.spin_cos, m < SCATTER_REVOLUTIONS || trend) {
+            // The encoder fit's noise, carried into the gyro's I and Q by the spin's removal
+            // (the scatter of the revolutions has it already).
+            gyro_noise.in_phase = libm::hypot(gyro_noise.in_phase, c * spin.noise.in_phase);
+            gyro_noise.quadrature = libm::hypot(gyro_noise.quadrature, c * spin.noise.quadrature);
+        }
         let demodulation = Demodulation {
             gyro,
             accel,
-            mean_rate: if mean_rate == 0.0 {
-                0.0
-            } else {
-                mean_rate.abs() * direction
-            },
+            mean_rate: direction * spin.rate.mean,
             revolutions: self.revolutions,
             samples_used: d.samples,
             first_sample: self.first_index,
             start_time: self.first_time,
-            gyro_noise: noise(&self.gyro, &d.gyro_normal, &g, d.gyro_d2, &self.scatter[0]),
+            gyro_noise,
             accel_noise: noise(&self.accel, accel_normal, &a, d.accel_d2, &self.scatter[1]),
         };
         solve(&config.problem, &demodulation)
+    }
+
+    /// The encoder fit over the sums ([`EncoderFit`]). The rate's once-per-revolution part is
+    /// `α̇ ≈ ω + ω·(b·cos − a·sin)` in the direction of the spin: I = ω·b, Q = −ω·a, their σ
+    /// the fit's (`σ_u² = RSS/(n − 10)`, `Cov = σ_u²·A⁻¹`). None if the samples do not
+    /// determine it.
+    fn spin(&self, fit: &EncoderFit) -> Option<Spin> {
+        let solved = fit.solve()?;
+        let theta = &solved.theta;
+        let rate = self.offset.2 + theta[3];
+        let sd = |i: usize| {
+            libm::fabs(rate) * libm::sqrt(solved.variance * solved.inverse[i][i].max(0.0))
+        };
+        Some(Spin {
+            rate: Demodulated {
+                in_phase: rate * theta[2],
+                quadrature: -rate * theta[1],
+                mean: rate,
+            },
+            noise: Noise {
+                in_phase: sd(2),
+                quadrature: sd(1),
+            },
+        })
     }
 
     /// The gyro channel's lock-in output with `cos β` times the encoder rate's I and Q removed
@@ -552,14 +605,14 @@ impl Run {
                 .demodulate(normal, values, false)
                 .map(|f| f.demodulated)
         };
-        let (Some(g), Some(a), Some(rate)) = (
+        let (Some(g), Some(a), Some(spin)) = (
             fit(&self.gyro, &r.gyro_normal, &r.gyro),
             fit(&self.accel, &r.accel_normal, &r.accel),
-            fit(&self.gyro, &r.gyro_normal, &r.rate),
+            self.spin(&r.encoder),
         ) else {
             return;
         };
-        self.scatter[0].add(&self.without_spin(&g, &rate));
+        self.scatter[0].add(&self.without_spin(&g, &spin.rate));
         self.scatter[1].add(&a);
     }
 
@@ -608,7 +661,7 @@ impl Run {
         };
         if prev.is_none() {
             self.origin = cur.angle - dir * half;
-            self.offset = (cur.gyro, cur.accel, rate);
+            self.offset = (cur.gyro, cur.accel, libm::fabs(rate));
         }
         let u = dir * (cur.angle - self.origin);
         while u >= f64::from(self.revolutions + 1) * TAU - CLOSURE {
@@ -630,7 +683,15 @@ impl Run {
         }
         p.gyro.add_reading(&bg, cur.gyro - self.offset.0);
         p.accel.add_reading(&ba, cur.accel - self.offset.1);
-        p.rate.add_reading(&bg, rate - self.offset.2);
+        let x = gyro.phase + cur.angle;
+        let (s1, c1) = libm::sincos(x);
+        let (s2, c2) = (2.0 * s1 * c1, c1 * c1 - s1 * s1);
+        let (s3, c3) = (s2 * c1 + c2 * s1, c2 * c1 - s2 * s1);
+        let (s4, c4) = (2.0 * s2 * c2, c2 * c2 - s2 * s2);
+        p.encoder.add(
+            &[1.0, c1, s1, tau, c2, s2, c3, s3, c4, s4],
+            u - self.offset.2 * tau,
+        );
         p.samples += 1;
         // Second differences of interior samples, for the white-noise estimate.
         let second_difference = if let (Some(pr), Some(n)) = (prev, next) {

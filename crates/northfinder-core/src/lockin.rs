@@ -258,9 +258,9 @@ fn square_average(lo: f64, hi: f64, phase: f64) -> (f64, f64) {
 
 /// The inverse of the leading `n`×`n` block of `m` by Gauss–Jordan elimination with partial
 /// pivoting; None if it is singular or not finite.
-pub fn invert(m: &[[f64; TERMS]; TERMS], n: usize) -> Option<[[f64; TERMS]; TERMS]> {
+pub fn invert<const N: usize>(m: &[[f64; N]; N], n: usize) -> Option<[[f64; N]; N]> {
     let mut a = *m;
-    let mut inv = [[0.0; TERMS]; TERMS];
+    let mut inv = [[0.0; N]; N];
     for (i, row) in inv.iter_mut().enumerate().take(n) {
         row[i] = 1.0;
     }
@@ -292,4 +292,88 @@ pub fn invert(m: &[[f64; TERMS]; TERMS], n: usize) -> Option<[[f64; TERMS]; TERM
         }
     }
     Some(inv)
+}
+
+/// A least-squares fit of `y ≈ θᵀ·x` with N basis functions, summed sample by sample:
+/// `A = Σ x·xᵀ`, `b = Σ x·y`, `Σ y²` and the count.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LeastSquares<const N: usize> {
+    /// Σ x_i·x_j.
+    pub a: [[f64; N]; N],
+    /// Σ x_i·y.
+    pub b: [f64; N],
+    /// Σ y².
+    pub squares: f64,
+    /// The number of samples.
+    pub count: f64,
+}
+
+impl<const N: usize> Default for LeastSquares<N> {
+    fn default() -> Self {
+        Self {
+            a: [[0.0; N]; N],
+            b: [0.0; N],
+            squares: 0.0,
+            count: 0.0,
+        }
+    }
+}
+
+/// A solved [`LeastSquares`]: θ, `A⁻¹`, and the residuals' variance `RSS/(n − N)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Solved<const N: usize> {
+    /// θ.
+    pub theta: [f64; N],
+    /// A⁻¹: θ's covariance over the residual variance.
+    pub inverse: [[f64; N]; N],
+    /// `RSS/(n − N)` (0 when n ≤ N).
+    pub variance: f64,
+}
+
+impl<const N: usize> LeastSquares<N> {
+    /// Adds a sample.
+    #[inline]
+    pub fn add(&mut self, x: &[f64; N], y: f64) {
+        for i in 0..N {
+            for j in i..N {
+                self.a[i][j] += x[i] * x[j];
+            }
+            self.b[i] += x[i] * y;
+        }
+        self.squares += y * y;
+        self.count += 1.0;
+    }
+
+    /// Adds another set of sums to these.
+    pub fn merge(&mut self, other: &Self) {
+        for i in 0..N {
+            for j in i..N {
+                self.a[i][j] += other.a[i][j];
+            }
+            self.b[i] += other.b[i];
+        }
+        self.squares += other.squares;
+        self.count += other.count;
+    }
+
+    /// The fit; None if the samples do not determine it.
+    pub fn solve(&self) -> Option<Solved<N>> {
+        let mut a = self.a;
+        for i in 1..N {
+            let (upper, lower) = a.split_at_mut(i);
+            for (j, row) in upper.iter().enumerate() {
+                lower[0][j] = row[i];
+            }
+        }
+        let inverse = invert(&a, N)?;
+        let theta: [f64; N] =
+            core::array::from_fn(|i| (0..N).map(|j| inverse[i][j] * self.b[j]).sum::<f64>());
+        let rss = self.squares - (0..N).map(|i| theta[i] * self.b[i]).sum::<f64>();
+        let dof = self.count - N as f64;
+        Some(Solved {
+            theta,
+            inverse,
+            variance: if dof > 0.0 { rss.max(0.0) / dof } else { 0.0 },
+        })
+    }
 }

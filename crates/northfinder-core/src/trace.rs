@@ -29,15 +29,15 @@ pub struct Traced {
     pub second_difference: bool,
 }
 
-/// A completed revolution's value sums of the gyro, the accelerometer and the encoder's rate.
+/// A completed revolution's sums: the gyro's and the accelerometer's, and the encoder fit's.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Revolution {
     /// The gyro's.
     pub gyro: Values,
     /// The accelerometer's.
     pub accel: Values,
-    /// The encoder rate's (with the gyro's lock-in).
-    pub rate: Values,
+    /// The encoder fit's sums.
+    pub encoder: crate::finder::EncoderFit,
     /// The gyro lock-in's normal matrices over the revolution.
     pub gyro_normal: Normal,
     /// The accelerometer lock-in's.

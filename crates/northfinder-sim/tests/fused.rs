@@ -14,7 +14,10 @@ use common::paper;
 
 /// |a − b| ≤ tol·(|a| + |b|) + floor, field by field. Round-off in sums of ~10⁴ terms of
 /// relative precision 1e-16 stays below 1e-11 relative; the floors are ~1e-9 of each quantity's
-/// noise (azimuth σ ≈ 1e-4 rad, drift σ ≈ 3e-9 rad/s, bias σ ≈ 2e-6 m/s²).
+/// noise (azimuth σ ≈ 1e-4 rad, bias σ ≈ 2e-6 m/s²), but for the gyro's mean, the mean rate and
+/// the drift, the difference of the first two: they carry the spin term cos β·α̇ ≈ 0.05 rad/s,
+/// whose last bits (a few ulps, 1e-17 rad/s) the fused and unfused sums round differently, so
+/// their floor is 1e-16 rad/s (2·10⁻¹⁵ of the spin term, 3·10⁻⁸ of the drift's σ).
 fn assert_close(a: &Solution, b: &Solution, what: &str) {
     let close = |x: f64, y: f64, floor: f64, name: &str| {
         assert!(
@@ -26,7 +29,7 @@ fn assert_close(a: &Solution, b: &Solution, what: &str) {
     close(x.azimuth, y.azimuth, 1e-13, "azimuth");
     close(x.pitch, y.pitch, 1e-13, "pitch");
     close(x.roll, y.roll, 1e-13, "roll");
-    close(a.gyro_drift, b.gyro_drift, 1e-18, "gyro drift");
+    close(a.gyro_drift, b.gyro_drift, 1e-16, "gyro drift");
     close(a.accel_bias, b.accel_bias, 1e-15, "accel bias");
     close(a.sigma.azimuth, b.sigma.azimuth, 1e-13, "azimuth σ");
     close(a.sigma.pitch, b.sigma.pitch, 1e-13, "pitch σ");
@@ -34,9 +37,9 @@ fn assert_close(a: &Solution, b: &Solution, what: &str) {
     assert_eq!(d.revolutions, e.revolutions, "{what}: revolutions");
     assert_eq!(d.samples_used, e.samples_used, "{what}: samples used");
     assert_eq!(d.first_sample, e.first_sample, "{what}: first sample");
-    close(d.gyro.mean, e.gyro.mean, 1e-18, "gyro mean");
+    close(d.gyro.mean, e.gyro.mean, 1e-16, "gyro mean");
     close(d.accel.mean, e.accel.mean, 1e-15, "accel mean");
-    close(d.mean_rate, e.mean_rate, 1e-18, "mean rate");
+    close(d.mean_rate, e.mean_rate, 1e-16, "mean rate");
 }
 
 fn check(scenario: &Scenario, what: &str) {

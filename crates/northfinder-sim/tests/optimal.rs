@@ -13,46 +13,51 @@ use northfinder_solve::GyroOutput;
 
 use common::{noise_free_paper, paper};
 
-/// Noise-free, with a 2·10⁻⁴ ripple at 1× and 2× the rotation frequency (which costs the paper's
-/// and the sine lock-in degrees; a larger one the steadiness gate would rightly call unsteady):
-/// the optimal method removes it, in all octants and both spin directions, to the accuracy of
-/// the two channels' local models (the gyro's Taylor polynomial in α, the encoder rate's
-/// parabola in t), which differ at second order: ≈ (ω·Δt)² ≈ 8e-7 of the ripple's ≈ 5° effect,
-/// so the bound is 1e-5° (measured ≈ 1e-6°); its own σ is (next to) zero.
+/// Noise-free, with a 2·10⁻⁴ ripple at 1× and at 2× the rotation frequency, alone and together
+/// (which costs the paper's and the sine lock-in degrees; a larger one the steadiness gate would
+/// rightly call unsteady): the optimal method removes it, in all octants and both spin
+/// directions; its own σ is (next to) zero. Its removal is the encoder fit's first-order rate
+/// `α̇ ≈ ω·(1 + b·cos − a·sin)`: exact to 1e-5° for either ripple alone (measured ≈ 3e-6°), and
+/// with both, off by their cross term, second order: a rate error of at most ≈ cos β·ω·r₁·r₂
+/// against the Earth-rate signal Ω cos φ·sin β, so the bound is 1e-5° plus that ratio (2.2e-3°
+/// here; measured 0.3–0.4 of it).
 #[test]
 fn noise_free_ripple_is_removed() {
-    for azimuth in [10.0, 60.0, 100.0, 170.0, 190.0, 260.0, 280.0, 350.0] {
-        for rate in ["5.0", "-5.0"] {
-            let sc = noise_free_paper(&[
-                &format!("vehicle.azimuth_deg={azimuth}"),
-                &format!("platform.rate_deg_s={rate}"),
-                "platform.ripple_1x=2e-4",
-                "platform.ripple_2x=2e-4",
-                "platform.ripple_2x_phase_deg=40.0",
-                "sampling.duration_s=73.0",
-            ]);
-            let sim = Simulator::new(&sc);
-            let truth = *sim.truth();
-            let record = sim.record(1);
-            let s = common::solve(
-                Method::Optimal,
-                &truth,
-                record.samples(0, 0),
-                GyroOutput::Rate,
-            )
-            .unwrap();
-            let err = wrap_pi(s.attitude.azimuth - truth.attitude.azimuth) / DEG;
-            assert!(err.abs() < 1e-5, "A {azimuth}, ω {rate}: error {err:e}°");
-            assert!(s.sigma.azimuth < 1e-6 * DEG, "σ {}", s.sigma.azimuth);
-            let paper = common::solve(
-                Method::Paper,
-                &truth,
-                record.samples(0, 0),
-                GyroOutput::Rate,
-            )
-            .unwrap();
-            let perr = wrap_pi(paper.attitude.azimuth - truth.attitude.azimuth) / DEG;
-            assert!(perr.abs() > 1.0, "the paper method should suffer: {perr}°");
+    for (r1, r2) in [(2e-4, 0.0), (0.0, 2e-4), (2e-4, 2e-4)] {
+        for azimuth in [10.0, 60.0, 100.0, 170.0, 190.0, 260.0, 280.0, 350.0] {
+            for rate in ["5.0", "-5.0"] {
+                let sc = noise_free_paper(&[
+                    &format!("vehicle.azimuth_deg={azimuth}"),
+                    &format!("platform.rate_deg_s={rate}"),
+                    &format!("platform.ripple_1x={r1:e}"),
+                    &format!("platform.ripple_2x={r2:e}"),
+                    "platform.ripple_2x_phase_deg=40.0",
+                    "sampling.duration_s=73.0",
+                ]);
+                let sim = Simulator::new(&sc);
+                let truth = *sim.truth();
+                let record = sim.record(1);
+                let solve = |method| {
+                    common::solve(method, &truth, record.samples(0, 0), GyroOutput::Rate).unwrap()
+                };
+                let s = solve(Method::Optimal);
+                let paper = solve(Method::Paper);
+                let err = wrap_pi(s.attitude.azimuth - truth.attitude.azimuth) / DEG;
+                let perr = wrap_pi(paper.attitude.azimuth - truth.attitude.azimuth) / DEG;
+                let (beta, phi) = (truth.geometry.gyro.skew, truth.site.latitude);
+                let cross = beta.cos() * sc.platform.rate_deg_s.abs() * DEG * r1 * r2
+                    / (northfinder_core::earth::EARTH_RATE * phi.cos() * beta.sin());
+                let bound = 1e-5 + cross / DEG;
+                assert!(
+                    err.abs() < bound,
+                    "r {r1} {r2}, A {azimuth}, ω {rate}: error {err:e}° (bound {bound:e}°)"
+                );
+                assert!(s.sigma.azimuth < 1e-6 * DEG, "σ {}", s.sigma.azimuth);
+                if r1 > 0.0 {
+                    // The 1× ripple is what enters the heading (2× alone makes no 1× signal).
+                    assert!(perr.abs() > 0.3, "the paper method should suffer: {perr}°");
+                }
+            }
         }
     }
 }
