@@ -78,26 +78,18 @@ pub fn follow(
             }
         };
         lines.push(line);
-        let done = session
-            .push(row)
-            .map_err(|e| fail(&lines, SolveError::Core(e)))?;
+        let done = session.push_line(row, line).map_err(|e| fail(&lines, e))?;
         if let Some(revolution) = done {
             match session.estimate() {
-                Ok(s) => emit(&progress(revolution, row.time, &s, json))?,
+                Ok(s) => emit(&progress(revolution, row.time, &s.solution, json))?,
                 Err(e) => emit(&format!("revolution {revolution}: no estimate yet: {e}\n"))?,
             }
         }
     }
     let session = session.ok_or_else(|| reader.empty())?;
     let (layout, rows) = (session.layout(), session.rows());
-    let solution = session
-        .finish()
-        .map_err(|e| fail(&lines, SolveError::Core(e)))?;
-    Ok(Solved {
-        solution,
-        layout,
-        rows,
-    })
+    let assessed = session.finish().map_err(|e| fail(&lines, e))?;
+    Ok(Solved::new(assessed, layout, rows))
 }
 
 /// One revolution's line.

@@ -52,7 +52,9 @@ pub fn run(args: Args) -> Result<()> {
              (solve it with `northfinder solve`, --pair G,A for one pairing)"
         ));
     }
-    let solution = northfinder_solve::solve(&record, &file, &setup, method, Pairing::All)?;
+    let solved = northfinder_solve::solve(&record, &file, &setup, method, Pairing::All)?;
+    crate::solve::warn(&solved);
+    let solution = solved.solution;
     let samples = rate_samples(&record).with_context(|| format!("record `{file}`"))?;
     let d = &solution.demodulation;
     let used = if method == Method::Indexed {
@@ -250,8 +252,9 @@ mod tests {
                 .collect();
             let record = Record::pair(samples, GyroOutput::Rate);
             let setup = northfinder_solve::Setup::new(site, geometry).unwrap();
-            let solution =
-                northfinder_solve::solve(&record, "test", &setup, method, Pairing::All).unwrap();
+            let solution = northfinder_solve::solve(&record, "test", &setup, method, Pairing::All)
+                .unwrap()
+                .solution;
             assert!((solution.attitude.azimuth / DEG - 60.0).abs() < 1e-3);
             let d = &solution.demodulation;
             let (mut gyro, mut accel) = (0f64, 0f64);

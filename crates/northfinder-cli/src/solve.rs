@@ -129,6 +129,7 @@ pub fn run(args: Args) -> Result<()> {
     } else {
         northfinder_solve::solve_path(&args.solver.record, &setup, method, pairing)?
     };
+    warn(&solved);
     if args.json {
         let v = to_json(&solved, method, pairing, &args);
         // Following, one object a line, like the revolutions' before it.
@@ -140,6 +141,13 @@ pub fn run(args: Args) -> Result<()> {
         emit(&format!("{json}\n"))
     } else {
         emit(&table(&solved, method, pairing, &file))
+    }
+}
+
+/// Prints an answer's warnings on standard error, one a line.
+pub fn warn(solved: &Solved) {
+    for w in &solved.warnings {
+        eprintln!("northfinder: warning: {w}");
     }
 }
 
@@ -185,6 +193,14 @@ fn to_json(solved: &Solved, method: Method, pairing: Pairing, args: &Args) -> se
         "azimuth_sigma_deg": s.sigma.azimuth / DEG,
         "pitch_sigma_deg": s.sigma.pitch / DEG,
         "roll_sigma_deg": s.sigma.roll / DEG,
+        "warnings": solved.warnings.iter().map(|w| w.to_string()).collect::<Vec<_>>(),
+        "gaps": {
+            "count": solved.screened.gaps.count,
+            "longest_s": solved.screened.gaps.longest.map_or(0.0, |(t, _)| t),
+            "total_s": solved.screened.gaps.total,
+        },
+        "outliers": solved.screened.outliers.count,
+        "sampling_interval_s": solved.screened.interval,
     });
     if solved.layout.channels == Channels::Triad {
         v["channels"] = json!(3);
@@ -244,10 +260,7 @@ fn table(solved: &Solved, method: Method, pairing: Pairing, file: &str) -> Strin
         format!("  gyro drift   {:>12.5} °/h", s.gyro_drift / DEG_PER_HOUR),
         format!("  accel bias   {:>12.2} µg", s.accel_bias / MICRO_G),
         format!("  spin rate    {:>12.5} °/s (mean)", d.mean_rate / DEG),
-        format!(
-            "  Earth rate   {:>12.4} × expected (far from 1: check latitude, skew, units)",
-            s.earth_rate_ratio
-        ),
+        format!("  Earth rate   {:>12.4} × expected", s.earth_rate_ratio),
     ]
     .join("\n")
         + "\n"

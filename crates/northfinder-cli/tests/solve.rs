@@ -258,8 +258,22 @@ fn latitude_too_close_to_a_pole_is_refused() {
     for lat in ["nan", "inf"] {
         fails(["solve", p(&csv), "--latitude-deg", lat], &["latitude"]);
     }
-    // 89° itself is still accepted.
-    ok(["solve", p(&csv), "--latitude-deg", "89", "--json"]);
+    // 89° itself is still accepted as a latitude: this 30° record is then refused for what it
+    // shows, 50× the horizontal Earth rate 89° implies, not for the latitude.
+    fails(
+        ["solve", p(&csv), "--latitude-deg", "89", "--json"],
+        &["Earth rate", "latitude 89.000°"],
+    );
+    let sim = write_scenario(
+        dir.path(),
+        "north.toml",
+        &std::fs::read_to_string(paper_scenario())
+            .unwrap()
+            .replace("latitude_deg = 30.0", "latitude_deg = 89.0"),
+    );
+    let north = dir.path().join("north.csv");
+    simulate_to(&sim, &north);
+    ok(["solve", p(&north), "--latitude-deg", "89", "--json"]);
 }
 
 #[test]

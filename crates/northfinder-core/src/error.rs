@@ -137,6 +137,19 @@ impl Error {
         }
     }
 
+    /// The same error about sample `index` instead (for callers that feed the finder a subset
+    /// of their rows, and name the row they came from); errors about no sample are unchanged.
+    pub fn with_index(self, index: usize) -> Self {
+        match self {
+            Error::NonFinite { quantity, .. } => Error::NonFinite { index, quantity },
+            Error::TimeNotIncreasing { .. } => Error::TimeNotIncreasing { index },
+            Error::EncoderStalled { .. } => Error::EncoderStalled { index },
+            Error::EncoderReversed { .. } => Error::EncoderReversed { index },
+            Error::EncoderStepTooLarge { step, .. } => Error::EncoderStepTooLarge { index, step },
+            other => other,
+        }
+    }
+
     /// The problem without the sample index, for callers that name the sample their own way
     /// (a file's line, say).
     pub fn problem(&self) -> Problem<'_> {

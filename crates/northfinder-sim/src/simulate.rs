@@ -308,6 +308,7 @@ impl Simulator {
             Pairing::All,
             self.readings(rng),
         )
+        .map(|assessed| assessed.solution)
     }
 
     /// Whether a trial's readings are a fixed record plus white noise and nothing else random:

@@ -40,7 +40,9 @@ fn noise_free_channels_and_pairings_agree() {
             let (setup, layout) = (sim.setup().unwrap(), sim.layout());
             assert_eq!(layout.channels, Channels::Triad);
             let solve = |method, pairing| {
-                solve_rows(&setup, method, layout, pairing, readings.iter().copied()).unwrap()
+                solve_rows(&setup, method, layout, pairing, readings.iter().copied())
+                    .unwrap()
+                    .solution
             };
             for method in Method::DYNAMIC {
                 let combined = solve(method, Pairing::All);

@@ -2,6 +2,7 @@
 
 use core::fmt;
 
+use crate::checks::Implausible;
 use crate::method::Method;
 use crate::record::RecordError;
 
@@ -19,6 +20,17 @@ pub enum SolveError {
     },
     /// A pairing of channels was asked of a record of one pair.
     PairNeedsTriad,
+    /// Rows are missing over more of the platform's turn than the lock-in can bridge.
+    GapTooLong {
+        /// The row after the gap, 0-based.
+        index: usize,
+        /// The time between the rows around it, s.
+        time: f64,
+        /// The encoder's step across it, rad.
+        step: f64,
+    },
+    /// The record cannot be what its header says ([`crate::checks::physics`]).
+    Implausible(Implausible),
     /// A pairing of channels the triad does not have.
     NoSuchPair {
         /// The gyro's channel, 0-based.
@@ -39,6 +51,7 @@ impl SolveError {
     pub fn index(&self) -> Option<usize> {
         match self {
             SolveError::Core(e) => e.index(),
+            SolveError::GapTooLong { index, .. } => Some(*index),
             _ => None,
         }
     }
@@ -69,6 +82,15 @@ impl fmt::Display for SolveError {
                     _ => "it needs the whole record",
                 }
             ),
+            SolveError::GapTooLong { time, step, .. } => write!(
+                f,
+                "rows missing: the platform turned {:.2}° in the {time:.3} s since the previous \
+                 row (at most {:.0}° can be bridged; the lock-in needs the platform's whole turn \
+                 covered)",
+                step.abs() / northfinder_core::units::DEG,
+                northfinder_core::finder::MAX_STEP / northfinder_core::units::DEG
+            ),
+            SolveError::Implausible(i) => write!(f, "{i}"),
             SolveError::PairNeedsTriad => f.write_str(
                 "a pairing of channels needs a triad record (columns gyro1…3, accel1…3); this \
                  record has one pair",

@@ -26,6 +26,7 @@
 #![warn(missing_docs)]
 
 pub mod bandpass;
+pub mod checks;
 pub mod error;
 pub mod indexed;
 pub mod method;
@@ -35,9 +36,10 @@ pub mod setup;
 pub mod solve;
 pub mod triad;
 
+pub use checks::Warning;
 pub use error::{Error, SolveError};
 pub use method::Method;
 pub use record::{Channels, GyroOutput, Layout, Record, Row};
-pub use session::{Pairing, Session};
+pub use session::{Assessed, Pairing, Session};
 pub use setup::Setup;
 pub use solve::{solve, solve_path, solve_rows, Solved};

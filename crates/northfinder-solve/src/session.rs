@@ -9,6 +9,14 @@
 //! - A triad's channels are solved side by side and combined after every revolution and at the
 //!   end ([`crate::triad::combine`]), or one pairing is solved alone ([`Pairing::Pair`]).
 //!
+//! - Every row is first screened ([`crate::checks::screen`]): gaps in the time column are
+//!   counted, and a row whose readings jump out of their neighbours (a spike) is left out, which
+//!   costs only that sample. The decision for a row waits for the two after it (the first 64
+//!   rows wait for the readings' scale).
+//! - Every estimate is checked against the physics the record must carry
+//!   ([`crate::checks::physics`]): refused when the record cannot be what its header says,
+//!   warned of when the answer is degraded.
+//!
 //! Row indices in errors are 0-based indices of the rows pushed, in both gyro modes (in
 //! increment mode midpoint k comes from rows k − 1 and k and is reported as row k).
 
@@ -16,6 +24,8 @@ use northfinder_core::increments::Midpoints;
 use northfinder_core::solve::Problem;
 use northfinder_core::{Error, NorthFinder, Solution};
 
+use crate::checks::screen::GAP_FACTOR;
+use crate::checks::{physics, Screen, Screened, Warning};
 use crate::method::Method;
 use crate::record::{Channels, GyroOutput, Layout, Row};
 use crate::setup::Setup;
@@ -61,15 +71,60 @@ struct Channel {
     midpoints: Midpoints,
 }
 
+/// An answer with what it was checked for.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Assessed {
+    /// The answer.
+    pub solution: Solution,
+    /// What it stands with.
+    pub warnings: Vec<Warning>,
+    /// What the screen saw of the rows.
+    pub screened: Screened,
+}
+
+/// The rows the channels have been fed, by their index in the record: the finders count only
+/// those, so their errors are named by this map (of the last few: an error names the row just
+/// fed).
+#[derive(Clone, Copy, Debug, Default)]
+struct Fed {
+    rows: [usize; 8],
+    count: usize,
+    /// The last row fed's time.
+    time: Option<f64>,
+}
+
+impl Fed {
+    fn push(&mut self, index: usize, time: f64) {
+        self.rows[self.count % 8] = index;
+        self.count += 1;
+        self.time = Some(time);
+    }
+
+    /// The record's row of the finders' sample `k`.
+    fn row(&self, k: usize) -> usize {
+        if k < self.count && self.count - k <= 8 {
+            self.rows[k % 8]
+        } else {
+            k
+        }
+    }
+}
+
 /// A record being solved, one row at a time (see the module docs).
 #[derive(Clone, Debug)]
 pub struct Session {
     method: Method,
     layout: Layout,
+    setup: Setup,
     channels: Vec<Channel>,
     /// Channel 1's problem: what combined channels are solved with.
     problem: Problem,
+    screen: Screen,
+    /// The record's sampling interval as the screen last knew it, s.
+    interval: f64,
+    fed: Fed,
     rows: usize,
+    revolutions: u32,
 }
 
 impl Session {
@@ -105,9 +160,17 @@ impl Session {
         Ok(Self {
             method,
             layout,
+            setup: *setup,
             problem: setup.config(method)?.problem,
             channels,
+            screen: Screen::new(
+                layout.channels.count(),
+                layout.gyro == GyroOutput::Increment,
+            ),
+            interval: 0.0,
+            fed: Fed::default(),
             rows: 0,
+            revolutions: 0,
         })
     }
 
@@ -131,54 +194,113 @@ impl Session {
         self.channels[0].finder.revolutions()
     }
 
-    /// Feeds one row. Returns `Some(n)` when it let revolution n complete. An error's index
-    /// ([`Error::index`]) is the row's.
-    pub fn push(&mut self, row: Row) -> Result<Option<u32>, Error> {
+    /// Feeds one row (as the file's line `rows + 2` would hold it). Returns `Some(n)` when a
+    /// revolution completed, n the revolutions so far. An error's index is the row's.
+    pub fn push(&mut self, row: Row) -> Result<Option<u32>, SolveError> {
+        let line = self.rows as u64 + 2;
+        self.push_line(row, line)
+    }
+
+    /// [`Session::push`] for a row read from `line` of its file (which warnings name).
+    pub fn push_line(&mut self, row: Row, line: u64) -> Result<Option<u32>, SolveError> {
+        let index = self.rows;
+        self.rows += 1;
+        let before = self.revolutions;
+        let mut screen = std::mem::replace(&mut self.screen, Screen::new(0, false));
+        self.interval = screen.screened().interval;
+        let result = screen.push(index, line, row, &mut |i, r| self.feed(i, r));
+        self.screen = screen;
+        result?;
+        Ok((self.revolutions > before).then_some(self.revolutions))
+    }
+
+    /// Feeds a row the screen let through to every channel.
+    fn feed(&mut self, index: usize, row: Row) -> Result<(), SolveError> {
+        let (previous, interval) = (self.fed.time, self.interval);
+        self.fed.push(index, row.time);
+        let fed = self.fed;
+        let gap = |e: Error| -> SolveError {
+            let e = e.with_index(fed.row(e.index().unwrap_or(0)));
+            match (e, previous) {
+                // A step too large after a gap in the time column: rows are missing.
+                (Error::EncoderStepTooLarge { index, step }, Some(t))
+                    if interval > 0.0 && row.time - t > GAP_FACTOR * interval =>
+                {
+                    SolveError::GapTooLong {
+                        index,
+                        time: row.time - t,
+                        step,
+                    }
+                }
+                (e, _) => SolveError::Core(e),
+            }
+        };
         let mut done = None;
         for c in &mut self.channels {
             let sample = row.sample(c.gyro, c.accel);
             done = match self.layout.gyro {
-                GyroOutput::Rate => c.finder.push(sample)?,
+                GyroOutput::Rate => c.finder.push(sample).map_err(gap)?,
                 GyroOutput::Increment => {
                     let mut done = None;
-                    for midpoint in c.midpoints.push(sample)? {
-                        done = c.finder.push(midpoint)?.or(done);
+                    for midpoint in c.midpoints.push(sample).map_err(gap)? {
+                        done = c.finder.push(midpoint).map_err(gap)?.or(done);
                     }
                     done
                 }
             };
         }
-        self.rows += 1;
-        Ok(done)
+        if let Some(n) = done {
+            self.revolutions = n;
+        }
+        Ok(())
     }
 
-    /// The estimate over the whole steady revolutions completed so far.
-    pub fn estimate(&self) -> Result<Solution, Error> {
-        self.combined(|c| c.finder.estimate())
+    /// The estimate over the whole steady revolutions completed so far, checked.
+    pub fn estimate(&self) -> Result<Assessed, SolveError> {
+        let solutions = self
+            .channels
+            .iter()
+            .map(|c| c.finder.estimate())
+            .collect::<Result<Vec<_>, _>>()?;
+        self.assess(combined(solutions, &self.problem)?, self.screen.screened())
     }
 
-    /// The answer over every whole steady revolution, the last row's arc closed.
-    pub fn finish(self) -> Result<Solution, Error> {
+    /// The answer over every whole steady revolution, the rows still held judged and fed,
+    /// checked.
+    pub fn finish(mut self) -> Result<Assessed, SolveError> {
+        let mut screen = std::mem::replace(&mut self.screen, Screen::new(0, false));
+        screen.settle();
+        screen.finish(&mut |i, r| self.feed(i, r))?;
         let problem = self.problem;
+        let (setup, gyro) = (self.setup, self.layout.gyro);
         let solutions = self
             .channels
             .into_iter()
             .map(|c| c.finder.finish())
             .collect::<Result<Vec<_>, _>>()?;
-        combined(solutions, &problem)
+        let solution = combined(solutions, &problem)?;
+        assess(&setup, gyro, solution, screen.screened())
     }
 
-    fn combined(
-        &self,
-        solve: impl Fn(&Channel) -> Result<Solution, Error>,
-    ) -> Result<Solution, Error> {
-        let solutions = self
-            .channels
-            .iter()
-            .map(solve)
-            .collect::<Result<Vec<_>, _>>()?;
-        combined(solutions, &self.problem)
+    fn assess(&self, solution: Solution, screened: Screened) -> Result<Assessed, SolveError> {
+        assess(&self.setup, self.layout.gyro, solution, screened)
     }
+}
+
+/// A solution checked against the physics.
+fn assess(
+    setup: &Setup,
+    gyro: GyroOutput,
+    solution: Solution,
+    screened: Screened,
+) -> Result<Assessed, SolveError> {
+    let warnings =
+        physics::check(setup, gyro, &solution, &screened).map_err(SolveError::Implausible)?;
+    Ok(Assessed {
+        solution,
+        warnings,
+        screened,
+    })
 }
 
 /// One channel's solution as it is; several combined ([`crate::triad::combine`]).
@@ -197,6 +319,10 @@ mod tests {
 
     /// The sine method's session of one pair: these tests are about rows, not methods.
     fn run(samples: Vec<Sample>, output: GyroOutput) -> Result<Solution, Error> {
+        let unwrap = |e: SolveError| match e {
+            SolveError::Core(e) => e,
+            e => panic!("{e}"),
+        };
         let setup = Setup::new(
             Site {
                 latitude: 0.5,
@@ -208,21 +334,50 @@ mod tests {
         let mut session =
             Session::new(&setup, Method::Sine, Layout::pair(output), Pairing::All).unwrap();
         for s in samples {
-            session.push(Row::from(s))?;
+            session.push(Row::from(s)).map_err(unwrap)?;
         }
-        session.finish()
+        session.finish().map(|a| a.solution).map_err(unwrap)
     }
 
-    /// Steady spin of 0.05° a sample; the gyro values do not matter to these errors.
-    fn samples(n: usize) -> Vec<Sample> {
+    /// Steady spin of 0.05° a sample at 100 Hz, the paper's level instrument facing north at
+    /// latitude 0.5 rad: what its ideal sensors read (the rows' errors are what the tests are
+    /// about; the readings only need to be physical). An increment record's gyro is the rate
+    /// times the interval.
+    fn samples_of(n: usize, output: GyroOutput) -> Vec<Sample> {
+        use northfinder_core::model::Inputs;
+        use northfinder_core::{Attitude, SensorAxis};
+        let site = Site {
+            latitude: 0.5,
+            height: 0.0,
+        };
+        let level = Attitude {
+            azimuth: 0.0,
+            pitch: 0.0,
+            roll: 0.0,
+        };
+        let inputs = Inputs::at(&site, &level);
+        let axis = SensorAxis::PAPER;
+        let (step, dt) = (8.726_646_259_971_648e-4, 0.01);
+        let rate = step / dt;
         (0..n)
-            .map(|k| Sample {
-                time: k as f64 * 0.01,
-                encoder: k as f64 * 8.726_646_259_971_648e-4,
-                gyro: 1e-3,
-                accel: 5.0,
+            .map(|k| {
+                let alpha = k as f64 * step;
+                let gyro = inputs.gyro(&axis, alpha, rate);
+                Sample {
+                    time: k as f64 * dt,
+                    encoder: alpha,
+                    gyro: match output {
+                        GyroOutput::Rate => gyro,
+                        GyroOutput::Increment => gyro * dt,
+                    },
+                    accel: inputs.accel(&axis, alpha),
+                }
             })
             .collect()
+    }
+
+    fn samples(n: usize) -> Vec<Sample> {
+        samples_of(n, GyroOutput::Rate)
     }
 
     #[test]
@@ -288,7 +443,7 @@ mod tests {
         for revolutions in [1u32, 2] {
             let n = 7200 * revolutions as usize;
             for output in GyroOutput::ALL {
-                let s = run(samples(n), output).unwrap();
+                let s = run(samples_of(n, output), output).unwrap();
                 let d = &s.demodulation;
                 assert_eq!(d.revolutions, revolutions, "{output:?}");
                 assert_eq!(d.first_sample, 0, "{output:?}");
@@ -297,7 +452,7 @@ mod tests {
         }
         // One row short is not.
         for output in GyroOutput::ALL {
-            let e = run(samples(7199), output).unwrap_err();
+            let e = run(samples_of(7199, output), output).unwrap_err();
             match e {
                 Error::TooFewRevolutions { revolutions } => {
                     assert!((revolutions - 7199.0 / 7200.0).abs() < 1e-9, "{output:?}");
@@ -306,7 +461,7 @@ mod tests {
             }
         }
         // A single row gives no midpoint, and so no revolution.
-        let e = run(samples(1), GyroOutput::Increment).unwrap_err();
+        let e = run(samples_of(1, GyroOutput::Increment), GyroOutput::Increment).unwrap_err();
         assert!(matches!(e, Error::TooFewRevolutions { .. }), "{e:?}");
     }
 }

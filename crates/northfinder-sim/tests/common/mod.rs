@@ -59,6 +59,7 @@ pub fn solve(
         northfinder_solve::Pairing::All,
         rows,
     )
+    .map(|assessed| assessed.solution)
     .map_err(|e| match e {
         northfinder_solve::SolveError::Core(e) => e,
         e => panic!("not a core error: {e}"),

@@ -1,0 +1,365 @@
+//! The physics a record must carry, checked on every solve: the spin the gyro sees against the
+//! encoder's, gravity against the accelerometer, the Earth rate against the latitude.
+//!
+//! Each ratio is 1 for a record that is what its header says, to far better than the
+//! thresholds below, and lands on a telling value for the usual mistakes:
+//!
+//! | ratio | is | usual mistakes |
+//! |---|---|---|
+//! | `D_g / (cos β_g · ω)`, the gyro's mean over the spin the encoder shows | 1 ± (drift + W_z)/(cos β·ω), < 10⁻² for any working RLG at ≥ 0.5 °/s | −1: the gyro's sign or the encoder's direction flipped; 0: a dead gyro; the sample interval Δt: increments under `gyro_rad_s`; 1/Δt: rates under `gyro_dtheta_rad`; 1/(π/180) = 57.3: the gyro in °/s; 0.01745: the encoder in degrees; 1000: the time in ms |
+//! | `|f| / g`, the specific force the accelerometer saw, `√((D_a/cos β_a)² + (A_a/sin β_a)²)`, over normal gravity | 1 ± bias/g, < 10⁻³ for a navigation accelerometer | 1/9.80665: the accelerometer in g; 1000/9.80665: in mg; D_a < 0: its sign flipped; 0: dead |
+//! | the horizontal Earth rate the gyro saw over `Ω·cos φ` ([`northfinder_core::solve::Heading::earth_rate_ratio`]) | 1 within a few of its σ, which is the heading's σ in rad | cos φ_true/cos φ: a wrong latitude; a wrong skew or gyro scale |
+//!
+//! Refused (the record cannot be what its header says, and no heading from it can be trusted):
+//! a spin ratio off 1 by more than [`SPIN_REFUSE`], a gravity ratio off 1 by more than
+//! [`GRAVITY_REFUSE`] or a negative accelerometer mean, an Earth-rate ratio outside
+//! [[`EARTH_RATE_MIN`], [`EARTH_RATE_MAX`]], more than [`OUTLIERS_REFUSE`] of the rows outlying.
+//! Warned (the answer stands, degraded or to be checked): a spin ratio off by more than
+//! [`SPIN_WARN`], a gravity ratio off by more than [`GRAVITY_WARN`], an Earth-rate ratio more
+//! than [`EARTH_RATE_SIGMAS`] of its σ and [`EARTH_RATE_WARN`] off 1, any gap, any outlier.
+
+use core::fmt;
+
+use northfinder_core::units::{DEG, MICRO_G};
+use northfinder_core::Solution;
+
+use super::screen::{Gaps, Outliers, Screened};
+use crate::record::GyroOutput;
+use crate::setup::Setup;
+
+/// The spin ratio off 1 beyond which a record is refused.
+pub const SPIN_REFUSE: f64 = 0.05;
+/// … and warned of.
+pub const SPIN_WARN: f64 = 0.01;
+/// The gravity ratio off 1 beyond which a record is refused (10 000 µg).
+pub const GRAVITY_REFUSE: f64 = 0.01;
+/// … and warned of (2000 µg).
+pub const GRAVITY_WARN: f64 = 0.002;
+/// The Earth-rate ratio below which (or above [`EARTH_RATE_MAX`]) a heading is refused.
+pub const EARTH_RATE_MIN: f64 = 0.5;
+/// See [`EARTH_RATE_MIN`].
+pub const EARTH_RATE_MAX: f64 = 2.0;
+/// An Earth-rate ratio this many of its σ off 1 …
+pub const EARTH_RATE_SIGMAS: f64 = 5.0;
+/// … and this far off 1 is warned of.
+pub const EARTH_RATE_WARN: f64 = 0.02;
+/// The fraction of rows left out as outliers beyond which a record is refused.
+pub const OUTLIERS_REFUSE: f64 = 0.01;
+
+/// Why a record was refused: it cannot be what its header says.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum Implausible {
+    /// The gyro's mean is not cos β times the spin the encoder shows.
+    Spin {
+        /// `D_g / (cos β·ω)`.
+        ratio: f64,
+        /// The sampling interval, s.
+        interval: f64,
+        /// Whether the record's gyro column holds increments.
+        increments: bool,
+    },
+    /// The accelerometer did not see gravity.
+    Gravity {
+        /// `|f|/g`.
+        ratio: f64,
+        /// The sign of its mean.
+        sign: f64,
+    },
+    /// The gyro saw far less or far more Earth rate than the latitude implies.
+    EarthRate {
+        /// The ratio.
+        ratio: f64,
+        /// The latitude given, rad.
+        latitude: f64,
+    },
+    /// Too many readings jump out of their neighbours.
+    Outliers {
+        /// Rows left out.
+        count: usize,
+        /// Rows in all.
+        rows: usize,
+    },
+}
+
+/// What an answer that stands is warned of.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum Warning {
+    /// Rows are missing.
+    Gaps {
+        /// The gaps.
+        gaps: Gaps,
+        /// The sampling interval, s.
+        interval: f64,
+    },
+    /// Rows were left out as outliers.
+    Outliers(Outliers),
+    /// The gyro's mean is off the spin by more than [`SPIN_WARN`].
+    Spin {
+        /// `D_g / (cos β·ω)`.
+        ratio: f64,
+    },
+    /// The accelerometer saw a specific force off gravity by more than [`GRAVITY_WARN`].
+    Gravity {
+        /// `|f|/g`.
+        ratio: f64,
+    },
+    /// The Earth rate is off what the latitude implies, beyond its noise.
+    EarthRate {
+        /// The ratio.
+        ratio: f64,
+        /// Its σ.
+        sigma: f64,
+        /// The latitude given, rad.
+        latitude: f64,
+    },
+}
+
+/// Checks a solution against the physics; the warnings it stands with, or why it is refused.
+pub fn check(
+    setup: &Setup,
+    gyro: GyroOutput,
+    solution: &Solution,
+    screened: &Screened,
+) -> Result<Vec<Warning>, Implausible> {
+    let mut warnings = Vec::new();
+    let d = &solution.demodulation;
+    let o = &screened.outliers;
+    if o.count as f64 > OUTLIERS_REFUSE * screened.rows.max(1) as f64 {
+        return Err(Implausible::Outliers {
+            count: o.count,
+            rows: screened.rows,
+        });
+    }
+    // The spin: the gyro's mean against cos β times the encoder's (the drift and the vertical
+    // Earth rate are below 10⁻² of it). A static record (the indexed method) has none.
+    let spin = setup.geometry.gyro.skew.cos() * d.mean_rate;
+    let ratio = d.gyro.mean / spin;
+    let spinning = d.revolutions > 0;
+    if spinning && !(ratio.is_finite() && (ratio - 1.0).abs() <= SPIN_REFUSE) {
+        return Err(Implausible::Spin {
+            ratio,
+            interval: screened.interval,
+            increments: gyro == GyroOutput::Increment,
+        });
+    }
+    if spinning && (ratio - 1.0).abs() > SPIN_WARN {
+        warnings.push(Warning::Spin { ratio });
+    }
+    // Gravity: the specific force's two parts, along and across the spin axis.
+    let g = setup.site.gravity();
+    let (sa, ca) = setup.geometry.accel.skew.sin_cos();
+    let along = d.accel.mean / ca;
+    let across = d.accel.in_phase.hypot(d.accel.quadrature) / sa;
+    let ratio = along.hypot(across) / g;
+    if !(ratio.is_finite() && (ratio - 1.0).abs() <= GRAVITY_REFUSE && d.accel.mean > 0.0) {
+        return Err(Implausible::Gravity {
+            ratio,
+            sign: d.accel.mean.signum(),
+        });
+    }
+    if (ratio - 1.0).abs() > GRAVITY_WARN {
+        warnings.push(Warning::Gravity { ratio });
+    }
+    // The Earth rate: its ratio's σ is the heading's (a relative error of the horizontal rate
+    // vector's length has the same noise as its angle).
+    let ratio = solution.earth_rate_ratio;
+    let latitude = setup.site.latitude;
+    if !(EARTH_RATE_MIN..=EARTH_RATE_MAX).contains(&ratio) {
+        return Err(Implausible::EarthRate { ratio, latitude });
+    }
+    let sigma = solution.sigma.azimuth;
+    if (ratio - 1.0).abs() > EARTH_RATE_WARN && (ratio - 1.0).abs() > EARTH_RATE_SIGMAS * sigma {
+        warnings.push(Warning::EarthRate {
+            ratio,
+            sigma,
+            latitude,
+        });
+    }
+    if screened.gaps.count > 0 {
+        warnings.push(Warning::Gaps {
+            gaps: screened.gaps,
+            interval: screened.interval,
+        });
+    }
+    if o.count > 0 {
+        warnings.push(Warning::Outliers(*o));
+    }
+    Ok(warnings)
+}
+
+/// The common mistake a spin ratio points at, if any (within 3%).
+fn spin_mistake(ratio: f64, interval: f64, increments: bool) -> Option<String> {
+    let near = |x: f64| x != 0.0 && (ratio / x - 1.0).abs() < 0.03;
+    let mut candidates: Vec<(f64, String)> = vec![
+        (
+            -1.0,
+            "the gyro's sign is flipped (or the encoder counts the other way): negate one of them"
+                .to_owned(),
+        ),
+        (
+            1.0 / DEG,
+            "the gyro is in °/s: multiply its column by π/180".to_owned(),
+        ),
+        (
+            3600.0 / DEG,
+            "the gyro is in °/h: multiply its column by π/648000".to_owned(),
+        ),
+        (
+            DEG,
+            "the encoder is in degrees: multiply its column by π/180".to_owned(),
+        ),
+        (
+            1000.0,
+            "the time column is in milliseconds: divide it by 1000".to_owned(),
+        ),
+        (
+            1e6,
+            "the time column is in microseconds: divide it by 10⁶".to_owned(),
+        ),
+    ];
+    if interval > 0.0 {
+        if increments {
+            candidates.push((
+                1.0 / interval,
+                "the gyro column holds rates, not increments: name it `gyro_rad_s`".to_owned(),
+            ));
+        } else {
+            candidates.push((
+                interval,
+                "the gyro column holds angle increments, not rates: name it `gyro_dtheta_rad`"
+                    .to_owned(),
+            ));
+        }
+    }
+    candidates
+        .into_iter()
+        .find(|(x, _)| near(*x))
+        .map(|(_, s)| s)
+}
+
+impl fmt::Display for Implausible {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Implausible::Spin {
+                ratio,
+                interval,
+                increments,
+            } => {
+                write!(
+                    f,
+                    "the gyro's mean is {ratio:.4} × cos β·α̇, the spin it must see on this \
+                     platform (1 within 1%)"
+                )?;
+                match spin_mistake(ratio, interval, increments) {
+                    Some(cause) => write!(f, ": {cause}"),
+                    None if ratio.abs() < SPIN_REFUSE => f.write_str(
+                        ": the gyro reads no spin (a dead channel, or a column of zeros?)",
+                    ),
+                    None => f.write_str(
+                        ": check the gyro's units and sign, the encoder's units and direction, \
+                         the time column's units and the skew (--skew-deg)",
+                    ),
+                }
+            }
+            Implausible::Gravity { ratio, sign } => {
+                write!(
+                    f,
+                    "the accelerometer saw {ratio:.4} × normal gravity (1 within 1%)"
+                )?;
+                let near = |x: f64| (ratio / x - 1.0).abs() < 0.03;
+                if sign < 0.0 && near(1.0) {
+                    f.write_str(": its sign is flipped (its mean is negative): negate its column")
+                } else if near(1.0 / 9.80665) {
+                    f.write_str(": the accelerometer is in g: multiply its column by 9.80665")
+                } else if near(1000.0 / 9.80665) {
+                    f.write_str(": the accelerometer is in mg: multiply its column by 0.00980665")
+                } else if ratio < GRAVITY_REFUSE {
+                    f.write_str(": it reads no gravity (a dead channel, or a column of zeros?)")
+                } else {
+                    f.write_str(
+                        ": check the accelerometer's units and sign, and its skew (--skew-deg)",
+                    )
+                }
+            }
+            Implausible::EarthRate { ratio, latitude } => write!(
+                f,
+                "the gyro saw {ratio:.3} × the horizontal Earth rate latitude {:.3}° implies \
+                 (at most {EARTH_RATE_MIN}–{EARTH_RATE_MAX} can be a heading): check the latitude, \
+                 the skew, the gyro's scale and units",
+                latitude / DEG
+            ),
+            Implausible::Outliers { count, rows } => write!(
+                f,
+                "{count} of {rows} rows hold readings that jump out of their neighbours (more \
+                 than {:.0}% of the rows): the logger is faulty or the columns are not what \
+                 their names say",
+                OUTLIERS_REFUSE * 100.0
+            ),
+        }
+    }
+}
+
+impl fmt::Display for Warning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Warning::Gaps { gaps, interval } => {
+                let (longest, line) = gaps.longest.unwrap_or((0.0, 0));
+                write!(
+                    f,
+                    "gaps: {} in the time column (longest {longest:.3} s before line {line}, \
+                     {:.3} s in all, at a sampling interval of {interval} s); the answer and \
+                     its σ count only the samples there are",
+                    gaps.count, gaps.total
+                )
+            }
+            Warning::Outliers(o) => {
+                let (line, channel, z) = o.worst.unwrap_or((0, 0, 0.0));
+                write!(
+                    f,
+                    "outliers: {} row(s) left out whose readings jump out of their neighbours \
+                     (the worst at line {line}, channel {channel}, {z:.3e} × the readings' \
+                     scatter); check the logger",
+                    o.count
+                )
+            }
+            Warning::Spin { ratio } => write!(
+                f,
+                "spin: the gyro's mean is {ratio:.4} × cos β·α̇ (expected 1 within 1%): a scale \
+                 factor, skew or drift of that size? the drift estimate carries it"
+            ),
+            Warning::Gravity { ratio } => write!(
+                f,
+                "gravity: the accelerometer saw {ratio:.5} × normal gravity (≈ {:+.0} µg): a \
+                 scale factor, skew or bias of that size? check the height (--height-m) and \
+                 the units",
+                (ratio - 1.0) * 9.80665 / MICRO_G
+            ),
+            Warning::EarthRate {
+                ratio,
+                sigma,
+                latitude,
+            } => {
+                write!(
+                    f,
+                    "Earth rate: the gyro saw {ratio:.4} × the horizontal Earth rate latitude \
+                     {:.3}° implies ({:.1} of its σ off 1)",
+                    latitude / DEG,
+                    (ratio - 1.0).abs() / sigma.max(f64::MIN_POSITIVE)
+                )?;
+                let c = ratio * latitude.cos();
+                if c <= 1.0 {
+                    write!(
+                        f,
+                        "; it fits latitude ±{:.2}°: check the latitude, the skew, the gyro's \
+                         scale and units",
+                        c.acos() / DEG
+                    )
+                } else {
+                    f.write_str(": check the latitude, the skew, the gyro's scale and units")
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,404 @@
+//! The rows screened before they are solved: gaps in the time column, and readings that jump
+//! out of their neighbours (a spike, a logger's glitch, a `1e300`).
+//!
+//! **Gaps.** The record's own sampling interval is the median of its first
+//! [`WARM_UP`] − 1 intervals; a later or earlier interval longer than [`GAP_FACTOR`] times it is a
+//! gap, whose length is the time it lost (the interval less one sampling interval). Gaps are
+//! only counted here: the lock-in weighs samples as points, so a gap costs the information of
+//! the samples it lost and nothing more (a gap so long that the encoder moves more than the
+//! core's step limit is refused by the core, and named a gap by the session).
+//!
+//! **Spikes.** Each reading x_k of each sensor channel is judged by its deviation from the median
+//! of the five around it, `x_k − median(x_{k−2}, …, x_{k+2})`: a once-per-revolution signal, a
+//! slow drift or a corner (the end of a spin-up) moves that median with it, a single bad reading
+//! does not. The readings' scale comes from every reading's deviation from its neighbours'
+//! mean, `e_k = x_k − (x_{k−1} + x_{k+1})/2` (its noise, √1.5 σ for white noise, and its
+//! curvature), robust and with no model: `σ̂ = max(q₅₀/0.674, q₉₀/1.645, q₉₉/2.576)` of the
+//! |e| of every reading so far (the quantiles of |z| for Gaussian e; the larger quantiles keep σ̂
+//! above zero when a pulse counter's quantization makes most e exactly 0). A reading whose
+//! median deviation exceeds `SPIKE · σ̂` is an outlier: for Gaussian noise (whose median deviation
+//! has about σ, against σ̂ ≈ 1.22σ) that happens with probability below 2·Φ(−12) ≈ 4·10⁻³³ a
+//! reading, never in any record; for a spike it is the rule. A row with an
+//! outlier in any channel is left out (a gap of one sample, which costs only that sample), or,
+//! in an increment record, whose next increment's interval starts where it ends, its readings
+//! are replaced by their neighbours' mean; either way it is counted. The decision for row k
+//! waits for row k + 2; the first [`WARM_UP`] rows wait until the scale has been seen.
+
+use std::collections::VecDeque;
+
+use crate::record::Row;
+
+/// Rows held at the start before the first is judged: the sampling interval and the readings'
+/// scale are taken from them.
+pub const WARM_UP: usize = 64;
+
+/// An interval longer than this many sampling intervals is a gap.
+pub const GAP_FACTOR: f64 = 1.5;
+
+/// A reading this many robust standard deviations from its neighbours' median is an outlier.
+pub const SPIKE: f64 = 12.0;
+
+/// The readings' scale is at least this fraction of their median: on a noise-free record the
+/// deviations are round-off and the signal's curvature (≈ 10⁻¹², 10⁻⁸ at a sway's peak), which
+/// must not be judged against a scale of zero.
+pub const FLOOR: f64 = 1e-7;
+
+/// The gaps of a record's time column.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Gaps {
+    /// How many.
+    pub count: usize,
+    /// The longest gap's lost time, s, and the line of the row after it.
+    pub longest: Option<(f64, u64)>,
+    /// All the time lost, s.
+    pub total: f64,
+}
+
+/// The readings left out as outliers.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Outliers {
+    /// Rows left out.
+    pub count: usize,
+    /// The worst: its line, the channel (0-based: gyros first, then accelerometers) and
+    /// |e|/σ̂.
+    pub worst: Option<(u64, usize, f64)>,
+}
+
+/// What the screen saw of a record.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Screened {
+    /// The record's sampling interval, s (0 before two rows).
+    pub interval: f64,
+    /// Its gaps.
+    pub gaps: Gaps,
+    /// The rows left out.
+    pub outliers: Outliers,
+    /// The rows seen.
+    pub rows: usize,
+}
+
+/// A histogram of |e| on a log₂ scale, four bins an octave from 2⁻¹⁰⁰ to 2¹⁰⁰: quantiles to
+/// ±9%, in bounded memory whatever the record's length.
+#[derive(Clone, Debug)]
+struct Scale {
+    bins: Vec<u64>,
+    zeros: u64,
+    count: u64,
+}
+
+const OCTAVES: f64 = 100.0;
+const PER_OCTAVE: f64 = 4.0;
+
+impl Scale {
+    fn new() -> Self {
+        Self {
+            bins: vec![0; (2.0 * OCTAVES * PER_OCTAVE) as usize],
+            zeros: 0,
+            count: 0,
+        }
+    }
+
+    fn add(&mut self, e: f64) {
+        self.count += 1;
+        if e == 0.0 {
+            self.zeros += 1;
+            return;
+        }
+        let bin = ((e.log2() + OCTAVES) * PER_OCTAVE).floor();
+        let bin = bin.clamp(0.0, (self.bins.len() - 1) as f64) as usize;
+        self.bins[bin] += 1;
+    }
+
+    /// The q-quantile of |e| (a bin's upper edge).
+    fn quantile(&self, q: f64) -> f64 {
+        let want = (q * self.count as f64).ceil() as u64;
+        if want <= self.zeros {
+            return 0.0;
+        }
+        let mut seen = self.zeros;
+        for (i, &n) in self.bins.iter().enumerate() {
+            seen += n;
+            if seen >= want {
+                return ((i as f64 + 1.0) / PER_OCTAVE - OCTAVES).exp2();
+            }
+        }
+        f64::INFINITY
+    }
+
+    /// σ̂ (see the module docs).
+    fn sigma(&self) -> f64 {
+        (self.quantile(0.5) / 0.674)
+            .max(self.quantile(0.9) / 1.645)
+            .max(self.quantile(0.99) / 2.576)
+    }
+}
+
+/// A row in the screen's window.
+#[derive(Clone, Copy, Debug)]
+struct Entry {
+    index: usize,
+    line: u64,
+    row: Row,
+    released: bool,
+}
+
+/// The screen (see the module docs): rows in, the rows to solve out, in order.
+#[derive(Clone, Debug)]
+pub struct Screen {
+    /// The sensor channels: gyros then accelerometers, `channels` of each.
+    channels: usize,
+    /// Whether an outlier row is repaired (its readings its neighbours' mean: increments)
+    /// rather than left out (rates).
+    repair: bool,
+    /// The rows around the next to judge: up to two released ones, then those waiting.
+    window: VecDeque<Entry>,
+    /// The |e| of each sensor channel so far.
+    scales: Vec<Scale>,
+    warmed: bool,
+    /// The first intervals and the lines they end at, until the sampling interval is known.
+    first_intervals: Vec<(u64, f64)>,
+    last_time: Option<f64>,
+    screened: Screened,
+}
+
+impl Screen {
+    /// A screen for rows of `channels` gyro–accelerometer channels, whose outlier rows are
+    /// repaired (`repair`: increments) or left out (rates).
+    pub fn new(channels: usize, repair: bool) -> Self {
+        Self {
+            channels,
+            repair,
+            window: VecDeque::new(),
+            scales: (0..2 * channels).map(|_| Scale::new()).collect(),
+            warmed: false,
+            first_intervals: Vec::new(),
+            last_time: None,
+            screened: Screened::default(),
+        }
+    }
+
+    /// What the screen has seen so far.
+    pub fn screened(&self) -> Screened {
+        self.screened
+    }
+
+    /// Takes row `index` (read from `line` of its file); calls `release` with each row judged
+    /// good, in order.
+    pub fn push<E>(
+        &mut self,
+        index: usize,
+        line: u64,
+        row: Row,
+        release: &mut impl FnMut(usize, Row) -> Result<(), E>,
+    ) -> Result<(), E> {
+        self.interval(line, row.time);
+        self.screened.rows += 1;
+        self.window.push_back(Entry {
+            index,
+            line,
+            row,
+            released: false,
+        });
+        if !self.warmed {
+            if self.window.len() < WARM_UP {
+                return Ok(());
+            }
+            self.warmed = true;
+            // The warm-up's readings set the scale before any of them is judged.
+            for p in 0..self.window.len() - 2 {
+                self.learn(p);
+            }
+            while self.pending() + 2 < self.window.len() {
+                self.judge(self.pending(), release)?;
+            }
+            return Ok(());
+        }
+        // The row two back now has both neighbours each side.
+        let p = self.window.len() - 3;
+        if p >= self.pending() {
+            self.learn(p);
+            self.judge(p, release)?;
+        }
+        Ok(())
+    }
+
+    /// The record has ended: judges and releases the rows still waiting.
+    pub fn finish<E>(
+        &mut self,
+        release: &mut impl FnMut(usize, Row) -> Result<(), E>,
+    ) -> Result<(), E> {
+        let from = if self.warmed {
+            self.window.len().saturating_sub(2)
+        } else {
+            0
+        };
+        for p in from.max(self.pending())..self.window.len() {
+            self.learn(p);
+        }
+        while self.pending() < self.window.len() {
+            self.judge(self.pending(), release)?;
+        }
+        Ok(())
+    }
+
+    /// The position of the first row waiting.
+    fn pending(&self) -> usize {
+        self.window
+            .iter()
+            .position(|e| !e.released)
+            .unwrap_or(self.window.len())
+    }
+
+    /// Channel k's reading of a row: gyros first, then accelerometers.
+    fn reading(&self, row: &Row, k: usize) -> f64 {
+        if k < self.channels {
+            row.gyro[k]
+        } else {
+            row.accel[k - self.channels]
+        }
+    }
+
+    /// e of channel k at window position p: its reading less the mean of its neighbours,
+    /// `e_k = x_k − (x_{k−1} + x_{k+1})/2`, and that mean; e = 0 for the record's first and last
+    /// rows. The readings' scale is learnt from these (every reading's curvature and noise).
+    fn deviation(&self, p: usize, k: usize) -> (f64, f64) {
+        let here = self.reading(&self.window[p].row, k);
+        if p == 0 || p + 1 >= self.window.len() {
+            return (0.0, here);
+        }
+        let mean = 0.5
+            * (self.reading(&self.window[p - 1].row, k) + self.reading(&self.window[p + 1].row, k));
+        (here - mean, mean)
+    }
+
+    /// The reading of channel k at window position p less the median of the five around it
+    /// (0 for the record's first and last two rows): what a reading is judged by. A spike moves
+    /// it by its whole size, its neighbours not at all; a smooth signal, a slow drift, even a
+    /// corner (a spin-up's end) next to nothing.
+    fn median_deviation(&self, p: usize, k: usize) -> f64 {
+        if p < 2 || p + 3 > self.window.len() {
+            return 0.0;
+        }
+        let mut x = [0.0; 5];
+        for (slot, e) in x.iter_mut().zip(self.window.range(p - 2..p + 3)) {
+            *slot = self.reading(&e.row, k);
+        }
+        let here = x[2];
+        x.sort_by(f64::total_cmp);
+        here - x[2]
+    }
+
+    /// Adds the |e| of the row at position p to the scales.
+    fn learn(&mut self, p: usize) {
+        for k in 0..2 * self.channels {
+            let (e, _) = self.deviation(p, k);
+            self.scales[k].add(e.abs());
+        }
+    }
+
+    /// Judges the row at position p (the first waiting): an outlier leaves the window, a good
+    /// row is released; then the window keeps at most two released rows.
+    fn judge<E>(
+        &mut self,
+        p: usize,
+        release: &mut impl FnMut(usize, Row) -> Result<(), E>,
+    ) -> Result<(), E> {
+        let mut worst: Option<(usize, f64)> = None;
+        for k in 0..2 * self.channels {
+            let (_, mean) = self.deviation(p, k);
+            // A noise-free record's deviations are round-off and curvature: the scale is kept
+            // above 10⁻⁷ of the readings themselves.
+            let sigma = self.scales[k].sigma().max(FLOOR * mean.abs());
+            let e = self.median_deviation(p, k).abs();
+            if e > SPIKE * sigma && e > 0.0 {
+                let z = if sigma > 0.0 {
+                    e / sigma
+                } else {
+                    f64::INFINITY
+                };
+                if worst.is_none_or(|(_, w)| z > w) {
+                    worst = Some((k, z));
+                }
+            }
+        }
+        let entry = self.window[p];
+        if let Some((k, z)) = worst {
+            let o = &mut self.screened.outliers;
+            o.count += 1;
+            if o.worst.is_none_or(|(_, _, w)| z > w) {
+                o.worst = Some((entry.line, k, z));
+            }
+            if !self.repair {
+                self.window.remove(p);
+                return Ok(());
+            }
+            // An increment cannot be left out (the next one's interval starts where it ends):
+            // its readings become their neighbours' mean, which carries no information of its
+            // own.
+            for k in 0..2 * self.channels {
+                let (_, mean) = self.deviation(p, k);
+                let row = &mut self.window[p].row;
+                if k < self.channels {
+                    row.gyro[k] = mean;
+                } else {
+                    row.accel[k - self.channels] = mean;
+                }
+            }
+        }
+        let entry = self.window[p];
+        self.window[p].released = true;
+        while self.pending() > 2 {
+            self.window.pop_front();
+        }
+        release(entry.index, entry.row)
+    }
+
+    /// Counts the interval before the row of `line`.
+    fn interval(&mut self, line: u64, time: f64) {
+        let Some(last) = self.last_time.replace(time) else {
+            return;
+        };
+        let dt = time - last;
+        if self.screened.interval == 0.0 {
+            self.first_intervals.push((line, dt));
+            if self.first_intervals.len() < WARM_UP - 1 {
+                return;
+            }
+            self.settle_interval();
+            return;
+        }
+        self.gap(line, dt);
+    }
+
+    /// The sampling interval from the first intervals (their median), then their gaps.
+    fn settle_interval(&mut self) {
+        let mut sorted: Vec<f64> = self.first_intervals.iter().map(|&(_, dt)| dt).collect();
+        sorted.sort_by(f64::total_cmp);
+        self.screened.interval = sorted[sorted.len() / 2];
+        for (line, dt) in std::mem::take(&mut self.first_intervals) {
+            self.gap(line, dt);
+        }
+    }
+
+    /// Counts an interval of `dt` before the row of `line` if it is a gap.
+    fn gap(&mut self, line: u64, dt: f64) {
+        let interval = self.screened.interval;
+        if dt > GAP_FACTOR * interval {
+            let lost = dt - interval;
+            let g = &mut self.screened.gaps;
+            g.count += 1;
+            g.total += lost;
+            if g.longest.is_none_or(|(l, _)| lost > l) {
+                g.longest = Some((lost, line));
+            }
+        }
+    }
+
+    /// The record has ended before its sampling interval was settled: settle it on what there
+    /// is.
+    pub fn settle(&mut self) {
+        if self.screened.interval == 0.0 && !self.first_intervals.is_empty() {
+            self.settle_interval();
+        }
+    }
+}
