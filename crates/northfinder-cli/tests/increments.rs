@@ -145,18 +145,18 @@ fn increment_record_errors_name_the_file_line() {
     let (_, dtheta_csv) = rate_and_increment_records(dir.path(), "south", &south_scenario(true));
     let base = lines(&dtheta_csv);
     let path = edited(dir.path(), "dtheta-back.csv", &base, |l| {
-        step_encoder(l, 3001, 1e-4); // the spin is clockwise
+        step_encoder(l, 3001, 0.05); // the spin is clockwise: 2.9° back
     });
-    solve_fails(&path, &["dtheta-back.csv", "line 3001", "backwards"]);
+    solve_fails(&path, &["dtheta-back.csv", "line 3001", "turned back"]);
     let path = edited(dir.path(), "dtheta-stall.csv", &base, |l| {
-        stall_encoder(l, 501)
+        stall_encoder(l, 501, 1001)
     });
-    solve_fails(&path, &["dtheta-stall.csv", "line 501"]);
+    solve_fails(&path, &["dtheta-stall.csv", "line 1501", "has not moved"]);
     let path = edited(dir.path(), "dtheta-blank.csv", &base, |l| {
-        step_encoder(l, 3001, 1e-4);
+        step_encoder(l, 3001, 0.05);
         l.insert(1, String::new()); // the bad row is now on line 3002
     });
-    solve_fails(&path, &["dtheta-blank.csv", "line 3002", "backwards"]);
+    solve_fails(&path, &["dtheta-blank.csv", "line 3002", "turned back"]);
     let path = edited(dir.path(), "dtheta-nan.csv", &base, |l| {
         set_field(l, 1234, 2, "NaN")
     });

@@ -51,17 +51,17 @@ const BAD_EDITS: [BadEdit; 10] = [
         edit: |l| set_field(l, 100, 0, "0.5"),
         needles: &["time.csv", "line 100"],
     },
-    // The encoder going backwards.
+    // The encoder turning back by 2.9° (more than its noise may).
     BadEdit {
         file: "back.csv",
-        edit: |l| step_encoder(l, 3001, -1e-4),
-        needles: &["back.csv", "line 3001", "backwards"],
+        edit: |l| step_encoder(l, 3001, -0.05),
+        needles: &["back.csv", "line 3001", "turned back"],
     },
-    // The encoder stands still.
+    // The encoder stands still for 1001 rows.
     BadEdit {
         file: "stall.csv",
-        edit: |l| stall_encoder(l, 501),
-        needles: &["stall.csv", "line 501"],
+        edit: |l| stall_encoder(l, 501, 1001),
+        needles: &["stall.csv", "line 1501", "has not moved"],
     },
     // A row with a field missing.
     BadEdit {
@@ -116,12 +116,12 @@ fn encoder_error_names_the_file_line_despite_blank_lines() {
     let dir = tmp();
     let (csv, _) = paper_record(dir.path(), 7);
     let path = edited(dir.path(), "back-blank.csv", &lines(&csv), |l| {
-        step_encoder(l, 3001, -1e-4);
+        step_encoder(l, 3001, -0.05);
         l.insert(1, String::new()); // the bad row is now on line 3002
     });
     assert_eq!(
         lines(&path)[3001].split(',').nth(1).unwrap(),
-        (field(&lines(&csv), 3000, 1) - 1e-4).to_string()
+        (field(&lines(&csv), 3000, 1) - 0.05).to_string()
     );
-    solve_fails(&path, &["back-blank.csv", "line 3002", "backwards"]);
+    solve_fails(&path, &["back-blank.csv", "line 3002", "turned back"]);
 }

@@ -53,12 +53,12 @@ pub enum Error {
         /// Sample index.
         index: usize,
     },
-    /// The encoder did not move between two samples.
+    /// The encoder did not move for more than [`crate::sample::MAX_STILL`] samples.
     EncoderStalled {
         /// Sample index.
         index: usize,
     },
-    /// The encoder turned against the direction of the first step.
+    /// The encoder turned back by more than [`crate::sample::MAX_BACK`] from its furthest.
     EncoderReversed {
         /// Sample index.
         index: usize,
@@ -74,6 +74,8 @@ pub enum Error {
     TooFewRevolutions {
         /// The revolutions it does hold (fractional).
         revolutions: f64,
+        /// When the spin became steady, s, if the part before it was left out (a spin-up).
+        steady_from: Option<f64>,
     },
     /// The platform's rate never settled: the record ended while it was still changing (a
     /// spin-up that did not finish, or a rate that wanders by more than the steadiness tolerance).
@@ -169,11 +171,16 @@ impl fmt::Display for Problem<'_> {
                 write!(f, "the {quantity} is not a finite number")
             }
             Error::TimeNotIncreasing { .. } => f.write_str("time does not increase"),
-            Error::EncoderStalled { .. } => f.write_str(
-                "the encoder did not move since the previous sample; the platform must spin steadily",
+            Error::EncoderStalled { .. } => write!(
+                f,
+                "the encoder has not moved for {} samples; the platform must spin steadily",
+                crate::sample::MAX_STILL + 1
             ),
-            Error::EncoderReversed { .. } => f.write_str(
-                "the encoder turned backwards; the platform must spin one way",
+            Error::EncoderReversed { .. } => write!(
+                f,
+                "the encoder turned back by more than {:.0}° from the furthest it had turned; \
+                 the platform must spin one way",
+                crate::sample::MAX_BACK / DEG
             ),
             Error::EncoderStepTooLarge { step, .. } => write!(
                 f,
@@ -181,11 +188,19 @@ impl fmt::Display for Problem<'_> {
                 step / DEG,
                 crate::finder::MAX_STEP / DEG
             ),
-            Error::TooFewRevolutions { revolutions } => write!(
-                f,
-                "the record holds {revolutions:.4} revolutions of the platform; at least one whole \
-                 revolution is needed"
-            ),
+            Error::TooFewRevolutions {
+                revolutions,
+                steady_from,
+            } => {
+                write!(
+                    f,
+                    "the record holds {revolutions:.4} revolutions of the platform"
+                )?;
+                if let Some(t) = steady_from {
+                    write!(f, " after its spin became steady at t = {t:.3} s")?;
+                }
+                f.write_str("; at least one whole revolution is needed")
+            }
             Error::RateNotSteady { time, change } => write!(
                 f,
                 "the platform's rate was still changing at t = {time:.3} s (by {change:.2e} of \

@@ -25,7 +25,7 @@ use core::f64::consts::TAU;
 use crate::earth::Site;
 use crate::error::Error;
 use crate::lockin::{Basis, Demodulated, Fitted, LeastSquares, Lockin, Normal, Reference, Values};
-use crate::sample::{Checks, Sample};
+use crate::sample::{Checks, Sample, DIRECTION_ROWS};
 use crate::solve::{
     check_setup, solve, Demodulation, Geometry, Noise, Problem, Solution, DEFAULT_MAX_TILT,
 };
@@ -178,6 +178,9 @@ pub struct NorthFinder {
     /// unwrapped angle `encoder + 2π·turns`).
     encoder: f64,
     turns: f64,
+    /// The first samples, held until the spin's direction is known ([`Checks::direction`]).
+    early: [Point; DIRECTION_ROWS],
+    early_count: usize,
     /// The lock-ins over the samples since the steady part (or the candidate for it) began.
     run: Run,
 }
@@ -194,6 +197,8 @@ impl NorthFinder {
             direction: 0.0,
             encoder: 0.0,
             turns: 0.0,
+            early: [Point::default(); DIRECTION_ROWS],
+            early_count: 0,
         }
     }
 
@@ -236,13 +241,33 @@ impl NorthFinder {
         let index = self.pushed;
         let new = self.check(sample, index)?;
         self.pushed += 1;
-        if self.gate.judge(new.time, new.angle) == Verdict::Restart {
-            self.run = Run::new(&self.config);
-            trace.restart(index);
-        }
         let before = self.run.revolutions;
-        self.run.push(new, self.direction, trace);
+        if self.direction == 0.0 {
+            // Held until the spin's direction is known (a noisy encoder's first steps may go
+            // either way).
+            if self.early_count == DIRECTION_ROWS {
+                return Err(Error::EncoderStalled { index });
+            }
+            self.early[self.early_count] = new;
+            self.early_count += 1;
+            return Ok(None);
+        }
+        for k in 0..self.early_count {
+            self.feed(self.early[k], trace);
+        }
+        self.early_count = 0;
+        self.feed(new, trace);
         Ok((self.run.revolutions > before).then_some(self.run.revolutions))
+    }
+
+    /// A checked sample, to the steadiness gate and the run.
+    #[inline]
+    fn feed(&mut self, point: Point, trace: &mut impl Trace) {
+        if self.gate.judge(point.time, point.angle) == Verdict::Restart {
+            self.run = Run::new(&self.config);
+            trace.restart(point.index);
+        }
+        self.run.push(point, self.direction, trace);
     }
 
     /// The estimate over the whole steady revolutions completed so far.
@@ -352,6 +377,8 @@ struct Run {
     origin: f64,
     /// The angle covered so far from the origin (to the end of the last sample's arc), rad.
     covered: f64,
+    /// The encoder fit's basis at the run's first and latest samples.
+    ends: ([f64; 10], [f64; 10]),
     revolutions: u32,
     /// The first sample's gyro and accelerometer values, subtracted from every sample before it
     /// is summed (and added back to the means), so that the gyro's large constant part costs no
@@ -443,6 +470,7 @@ impl Run {
             first_time: 0.0,
             origin: 0.0,
             covered: 0.0,
+            ends: ([0.0; 10], [0.0; 10]),
             revolutions: 0,
             offset: (0.0, 0.0, 0.0),
             direction: 0.0,
@@ -483,8 +511,38 @@ impl Run {
         let fit = self.window;
         let half = self.process(Some(&fit[1]), &fit[2], None, &fit, trace);
         self.count = 0;
+        // The angle the run covers, n samples of one mean step each, from the encoder fit
+        // rather than from the end readings themselves: an encoder's noise would move those (by
+        // 1.6 of its σ at each end, with the half-steps), the fit hardly.
+        let mut all = self.done.encoder;
+        all.merge(&self.partial.encoder);
+        let n = all.count;
+        let mut uncertain = 0.0;
+        if let (Some(fitted), true) = (all.solve(), n > 1.0) {
+            let at = |x: &[f64; 10]| {
+                (0..10).map(|i| fitted.theta[i] * x[i]).sum::<f64>() + self.offset.2 * x[3]
+            };
+            self.covered = (at(&self.ends.1) - at(&self.ends.0)) * n / (n - 1.0);
+            // Its σ: σ_u²·dxᵀ·A⁻¹·dx, dx the basis' change between the ends.
+            let dx: [f64; 10] = core::array::from_fn(|i| self.ends.1[i] - self.ends.0[i]);
+            let mut v = 0.0;
+            for (i, row) in fitted.inverse.iter().enumerate() {
+                for (j, a) in row.iter().enumerate() {
+                    v += dx[i] * a * dx[j];
+                }
+            }
+            uncertain = libm::sqrt((fitted.variance * v).max(0.0));
+        }
+        // The slack: a quarter of the mean step, or five σ of the covered angle (a noisy
+        // encoder's), whichever is larger.
+        let step = if n > 1.0 {
+            self.covered / n
+        } else {
+            2.0 * half
+        };
+        let slack = CLOSURE.max(END_SLACK * step).max(5.0 * uncertain);
         let boundary = f64::from(self.revolutions + 1) * TAU;
-        if self.covered >= boundary - CLOSURE.max(END_SLACK * 2.0 * half) {
+        if self.covered >= boundary - slack {
             self.close_revolution(trace);
         }
     }
@@ -496,6 +554,7 @@ impl Run {
             }
             return Err(Error::TooFewRevolutions {
                 revolutions: self.covered / TAU,
+                steady_from: (self.first_index > 0).then_some(self.first_time),
             });
         }
         let d = &self.done;
@@ -688,10 +747,12 @@ impl Run {
         let (s2, c2) = (2.0 * s1 * c1, c1 * c1 - s1 * s1);
         let (s3, c3) = (s2 * c1 + c2 * s1, c2 * c1 - s2 * s1);
         let (s4, c4) = (2.0 * s2 * c2, c2 * c2 - s2 * s2);
-        p.encoder.add(
-            &[1.0, c1, s1, tau, c2, s2, c3, s3, c4, s4],
-            u - self.offset.2 * tau,
-        );
+        let x = [1.0, c1, s1, tau, c2, s2, c3, s3, c4, s4];
+        p.encoder.add(&x, u - self.offset.2 * tau);
+        if prev.is_none() {
+            self.ends.0 = x;
+        }
+        self.ends.1 = x;
         p.samples += 1;
         // Second differences of interior samples, for the white-noise estimate.
         let second_difference = if let (Some(pr), Some(n)) = (prev, next) {

@@ -23,16 +23,43 @@ pub struct Sample {
     pub accel: f64,
 }
 
+/// The largest backward travel of the encoder from the furthest it has turned that counts as its
+/// noise (a noisy or jittered encoder, sampled faster than it steps, steps back now and then):
+/// 2°. A platform that turns back by more is refused.
+pub const MAX_BACK: f64 = 2.0 * crate::units::DEG;
+
+/// The spin's direction is taken once the encoder has travelled this far from its first reading,
+/// one way (1°, ten times the noisiest encoder a scenario may have), or after
+/// [`DIRECTION_ROWS`] rows.
+pub const DIRECTION_AFTER: f64 = crate::units::DEG;
+
+/// The rows after which the direction is taken from the travel so far, however short.
+pub const DIRECTION_ROWS: usize = 64;
+
+/// Consecutive rows of an unchanged encoder reading that count as its resolution (a coarse
+/// encoder at a slow spin repeats its reading for as many rows as a count takes): more is a
+/// stopped platform or a stale encoder, refused.
+pub const MAX_STILL: u32 = 1000;
+
 /// The checks every stream of samples must pass, row by row: finite values, time increasing,
-/// and an encoder that moves between rows, one way, by at most [`crate::finder::MAX_STEP`]
-/// (taken the short way round, so wrapped and unwrapped encoders are alike). The one home of
-/// those rules, for the north finder and the increment converter.
+/// and an encoder that moves one way, by at most [`crate::finder::MAX_STEP`] between rows (taken
+/// the short way round, so wrapped and unwrapped encoders are alike), without turning back by
+/// more than [`MAX_BACK`] from the furthest it has been, nor standing still for more than
+/// [`MAX_STILL`] rows. The one home of those rules, for the north finder and the increment
+/// converter.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Checks {
     /// The previous row's time and encoder reading.
     last: Option<(f64, f64)>,
-    /// +1 or −1 once the first step is known, 0 before.
+    /// +1 or −1 once known, 0 before.
     direction: f64,
+    /// The signed sum of the steps since the first row, rad.
+    travel: f64,
+    /// The furthest `direction·travel` has been.
+    peak: f64,
+    /// Rows checked, and consecutive rows of an unchanged encoder.
+    rows: usize,
+    still: u32,
 }
 
 impl Checks {
@@ -41,10 +68,14 @@ impl Checks {
         Self {
             last: None,
             direction: 0.0,
+            travel: 0.0,
+            peak: 0.0,
+            rows: 0,
+            still: 0,
         }
     }
 
-    /// The spin's direction: +1, −1, or 0 before the second row.
+    /// The spin's direction: +1, −1, or 0 until it is known (see [`DIRECTION_AFTER`]).
     pub fn direction(&self) -> f64 {
         self.direction
     }
@@ -55,13 +86,19 @@ impl Checks {
     pub fn check(&mut self, s: &Sample, index: usize) -> Result<Option<f64>, Error> {
         // The usual row, in one branch: finite, later, and a step the short way in the spin's
         // direction no larger than the limit (which is below π, so the raw difference is the
-        // step; a non-finite encoder fails the bounds). Anything else goes through the rules one by one, to name what is wrong.
+        // step; a non-finite encoder fails the bounds), the encoder at its furthest. Anything
+        // else goes through the rules one by one, to name what is wrong.
         if let Some((time, encoder)) = self.last {
             let d = s.encoder - encoder;
             let forward = d * self.direction;
             let finite = s.time.is_finite() & s.gyro.is_finite() & s.accel.is_finite();
-            if finite & (s.time > time) & (forward > 0.0) & (forward <= MAX_STEP) {
+            let ahead = self.direction * self.travel >= self.peak;
+            if finite & (s.time > time) & (forward > 0.0) & (forward <= MAX_STEP) & ahead {
                 self.last = Some((s.time, s.encoder));
+                self.travel += d;
+                self.peak = self.direction * self.travel;
+                self.still = 0;
+                self.rows += 1;
                 return Ok(Some(d));
             }
         }
@@ -95,21 +132,36 @@ impl Checks {
                 } else {
                     wrap_pi(raw)
                 };
-                if d == 0.0 {
-                    return Err(Error::EncoderStalled { index });
-                }
                 if d.abs() > MAX_STEP {
                     return Err(Error::EncoderStepTooLarge { index, step: d });
                 }
-                if self.direction == 0.0 {
-                    self.direction = d.signum();
-                } else if d.signum() != self.direction {
-                    return Err(Error::EncoderReversed { index });
+                if d == 0.0 {
+                    self.still += 1;
+                    if self.still > MAX_STILL {
+                        return Err(Error::EncoderStalled { index });
+                    }
+                } else {
+                    self.still = 0;
+                }
+                self.travel += d;
+                if self.direction == 0.0
+                    && (self.travel.abs() >= DIRECTION_AFTER
+                        || (self.rows + 1 >= DIRECTION_ROWS && self.travel != 0.0))
+                {
+                    self.direction = self.travel.signum();
+                }
+                if self.direction != 0.0 {
+                    let progress = self.direction * self.travel;
+                    if progress < self.peak - MAX_BACK {
+                        return Err(Error::EncoderReversed { index });
+                    }
+                    self.peak = self.peak.max(progress);
                 }
                 Some(d)
             }
         };
         self.last = Some((s.time, s.encoder));
+        self.rows += 1;
         Ok(step)
     }
 }

@@ -11,8 +11,11 @@
 //! `ω_w = (n·Σtα − Σt·Σα) / (n·Σt² − (Σt)²)`,
 //!
 //! which averages the encoder's noise and quantization down (a 1″ random error at 100 Hz gives
-//! a 2-s slope good to ≈ 7 × 10⁻⁶ of 5 °/s). Two consecutive windows *agree* when
-//! `|ω_w − ω_{w−1}| ≤ tolerance · |ω_w|`. The steady part starts
+//! a 2-s slope good to ≈ 7 × 10⁻⁶ of 5 °/s), with its standard error `SE_w` from the residuals'
+//! scatter about the line. Two consecutive windows *agree* when
+//! `|ω_w − ω_{w−1}| ≤ tolerance · |ω_w| + 5·√(SE_w² + SE_{w−1}²)`: within the tolerance, or
+//! within what the encoder's noise, quantization and the sampling jitter make two steady
+//! windows differ by ([`NOISE_SIGMAS`]), whichever the record shows. The steady part starts
 //!
 //! - at the first sample, if windows 0 and 1 agree (a record taken at speed);
 //! - otherwise at the start of window w, for the first w ≥ 2 such that windows w − 1 and w agree.
@@ -57,6 +60,11 @@ impl Default for Steady {
     }
 }
 
+/// Two windows' rates may differ by this many standard errors of their difference and still
+/// agree: by chance that happens once in 1.7 million window pairs, while a spin-up's windows
+/// differ by its whole change over a window, hundreds of times more.
+pub const NOISE_SIGMAS: f64 = 5.0;
+
 /// What a sample means to the gate.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Verdict {
@@ -78,6 +86,7 @@ struct Window {
     sa: f64,
     stt: f64,
     sta: f64,
+    saa: f64,
 }
 
 impl Window {
@@ -96,12 +105,27 @@ impl Window {
         self.sa += a;
         self.stt += t * t;
         self.sta += t * a;
+        self.saa += a * a;
     }
 
-    /// The least-squares slope, if the window holds two samples or more.
-    fn slope(&self) -> Option<f64> {
-        let det = self.n * self.stt - self.st * self.st;
-        (self.n >= 2.0 && det > 0.0).then(|| (self.n * self.sta - self.st * self.sa) / det)
+    /// The least-squares slope and its standard error (from the residuals' scatter about the
+    /// line: the encoder's noise, quantization and jitter, and what of the ripple a window
+    /// holds; 0 with fewer than three samples), if the window holds two samples or more.
+    fn slope(&self) -> Option<(f64, f64)> {
+        let n = self.n;
+        let sxx = self.stt - self.st * self.st / n;
+        let sxy = self.sta - self.st * self.sa / n;
+        let syy = self.saa - self.sa * self.sa / n;
+        if !(n >= 2.0 && sxx > 0.0) {
+            return None;
+        }
+        let slope = sxy / sxx;
+        let se = if n > 2.0 {
+            libm::sqrt(((syy - slope * sxy) / (n - 2.0)).max(0.0) / sxx)
+        } else {
+            0.0
+        };
+        Some((slope, se))
     }
 }
 
@@ -114,8 +138,9 @@ pub struct Gate {
     /// Index of the open window, and its sums.
     index: u64,
     open: Window,
-    /// The last closed window's slope (None before the first closes, or if it was too sparse).
-    last: Option<f64>,
+    /// The last closed window's slope and its standard error (None before the first closes,
+    /// or if it was too sparse).
+    last: Option<(f64, f64)>,
     /// Whether a comparison has failed, with the time and size of the latest failure.
     failed: Option<(f64, f64)>,
     steady: bool,
@@ -136,6 +161,7 @@ impl Gate {
                 sa: 0.0,
                 stt: 0.0,
                 sta: 0.0,
+                saa: 0.0,
             },
             last: None,
             failed: None,
@@ -179,7 +205,7 @@ impl Gate {
 
     /// Closes the open window when the sample at `time` opens the next one.
     fn close(&mut self, time: f64) -> Verdict {
-        let Some(slope) = self.open.slope() else {
+        let Some((slope, se)) = self.open.slope() else {
             // Too sparse to judge: take the record as steady.
             self.steady = true;
             return Verdict::Steady;
@@ -187,9 +213,11 @@ impl Gate {
         let verdict = match self.last {
             // The first window: nothing to compare with yet.
             None => Verdict::Settling,
-            Some(last) => {
+            Some((last, last_se)) => {
                 let change = libm::fabs(slope - last) / libm::fabs(slope);
-                if change <= self.config.tolerance {
+                // The windows' own noise: their slopes differ by chance by √(SE₁² + SE₂²).
+                let noise = NOISE_SIGMAS * libm::hypot(se, last_se) / libm::fabs(slope);
+                if change <= self.config.tolerance + noise {
                     self.steady = true;
                     Verdict::Steady
                 } else {
@@ -200,7 +228,7 @@ impl Gate {
         };
         // A window that follows a failure starts the candidate solution afresh: so does the
         // solution it restarts (see the module docs).
-        self.last = Some(slope);
+        self.last = Some((slope, se));
         verdict
     }
 }

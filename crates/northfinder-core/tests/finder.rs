@@ -403,7 +403,7 @@ fn too_few_revolutions() {
     run.samples = 5760;
     let e = NorthFinder::run(paper_config(), run.generate()).unwrap_err();
     match e {
-        Error::TooFewRevolutions { revolutions } => {
+        Error::TooFewRevolutions { revolutions, .. } => {
             assert!((revolutions - 0.8).abs() < 0.01, "{revolutions}")
         }
         _ => panic!("{e:?}"),
@@ -458,25 +458,59 @@ fn time_not_increasing() {
     }
 }
 
+/// A noisy encoder steps back now and then: a step back that stays within 2° of the furthest the
+/// encoder has turned is its noise, and the sample is taken; a turn back by more is a platform
+/// that reverses, refused at the sample that shows it.
 #[test]
 fn encoder_reversed() {
-    let e = push_bad(|last| Sample {
-        time: last.time + 0.01,
-        encoder: last.encoder - 0.05 * DEG,
-        ..*last
-    });
-    assert_eq!(e, Error::EncoderReversed { index: 5 });
-    assert_names(&e, &["backwards"]);
+    let samples = Run::paper().generate();
+    let mut finder = NorthFinder::new(paper_config());
+    for s in &samples[..40] {
+        finder.push(*s).expect("good sample");
+    }
+    let last = samples[39];
+    let back = |by: f64, k: f64| Sample {
+        time: last.time + 0.01 * k,
+        encoder: last.encoder - by,
+        ..last
+    };
+    finder
+        .push(back(0.05 * DEG, 1.0))
+        .expect("a noise-sized step back");
+    finder
+        .push(back(1.9 * DEG, 2.0))
+        .expect("within 2° of the furthest");
+    let e = finder.push(back(2.1 * DEG, 3.0)).unwrap_err();
+    assert_eq!(e, Error::EncoderReversed { index: 42 });
+    assert_names(&e, &["turned back", "2°"]);
 }
 
+/// A coarse encoder repeats its reading for as many samples as a count takes: that is its
+/// resolution, and the samples are taken; one that has not moved for more than 1000 samples is
+/// a stopped platform or a stale encoder, refused.
 #[test]
 fn encoder_stalled() {
-    let e = push_bad(|last| Sample {
-        time: last.time + 0.01,
-        ..*last
-    });
-    assert_eq!(e, Error::EncoderStalled { index: 5 });
-    assert_names(&e, &["did not move"]);
+    let samples = Run::paper().generate();
+    let mut finder = NorthFinder::new(paper_config());
+    for s in &samples[..40] {
+        finder.push(*s).expect("good sample");
+    }
+    let last = samples[39];
+    for k in 1..=1000 {
+        let same = Sample {
+            time: last.time + 0.01 * f64::from(k),
+            ..last
+        };
+        finder.push(same).expect("a repeated reading");
+    }
+    let e = finder
+        .push(Sample {
+            time: last.time + 10.01,
+            ..last
+        })
+        .unwrap_err();
+    assert_eq!(e, Error::EncoderStalled { index: 1040 });
+    assert_names(&e, &["has not moved", "1001 samples"]);
 }
 
 /// A step of more than 45° between samples, and skews outside (0°, 90°], are refused.

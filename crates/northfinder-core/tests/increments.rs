@@ -464,7 +464,7 @@ fn a_record_of_whole_revolutions_keeps_them_all() {
         assert_eq!(s.demodulation.first_sample, 0);
     }
     match NorthFinder::run(config, convert(&rows(7199))) {
-        Err(Error::TooFewRevolutions { revolutions }) => {
+        Err(Error::TooFewRevolutions { revolutions, .. }) => {
             assert!(
                 (revolutions - 7199.0 / 7200.0).abs() < 1e-9,
                 "{revolutions}"
@@ -504,13 +504,13 @@ fn angle_is_conserved() {
     );
 }
 
-/// Faults that the midpoints would blur are caught on the row and name it: a stalled row
-/// (d_k = 0) or one stepping back by less than a step still gives advancing midpoints, half a
-/// step apart. Also non-finite values, time not increasing and a step over `MAX_STEP`; errors
-/// stop `convert`.
+/// Faults that the midpoints would blur are caught on the row and name it: a turn back by more
+/// than 2° still gives advancing midpoints on average, a stalled encoder advancing ones at its
+/// start. Also non-finite values, time not increasing and a step over `MAX_STEP`; errors stop
+/// `convert`.
 #[test]
 fn row_faults_are_named_by_row() {
-    let times: Vec<f64> = (0..20).map(|k| k as f64 * 0.01).collect();
+    let times: Vec<f64> = (0..60).map(|k| k as f64 * 0.01).collect();
     let rows: Vec<Sample> = times.iter().map(|&t| row(t, 1e-4)).collect();
     let first_error = |rows: &[Sample]| -> Error {
         let results: Vec<_> = Midpoints::convert(rows.iter().copied()).collect();
@@ -523,10 +523,6 @@ fn row_faults_are_named_by_row() {
         *errors[0]
     };
     for bad in [1, 2, 7, 19] {
-        let mut r = rows.clone();
-        r[bad].encoder = r[bad - 1].encoder;
-        assert_eq!(first_error(&r), Error::EncoderStalled { index: bad });
-
         let mut r = rows.clone();
         r[bad].time = r[bad - 1].time;
         assert_eq!(first_error(&r), Error::TimeNotIncreasing { index: bad });
@@ -541,14 +537,24 @@ fn row_faults_are_named_by_row() {
             e => panic!("{e:?}"),
         }
     }
-    for bad in [2, 7, 19] {
-        // A step back of a quarter step: the midpoints around it would still advance.
+    for bad in [25, 40] {
+        // A turn back by 2.3° (once the direction is known, after 1°): the midpoints around it
+        // would still advance on average.
         let mut r = rows.clone();
-        r[bad].encoder = r[bad - 1].encoder - 0.0025;
-        let (d_before, d_here) = (0.01, -0.0025);
-        assert!((d_before + d_here) / 2.0 > 0.0);
+        for row in &mut r[bad..] {
+            row.encoder -= 0.05;
+        }
         assert_eq!(first_error(&r), Error::EncoderReversed { index: bad });
     }
+    // A stalled encoder: 1001 rows that repeat a reading.
+    let mut r = rows.clone();
+    r.extend(std::iter::repeat_n(rows[1], 1100));
+    let n = rows.len();
+    for (k, row) in r.iter_mut().enumerate().skip(n) {
+        row.time = rows[n - 1].time + 0.01 * (k - n + 1) as f64;
+        row.encoder = rows[n - 1].encoder;
+    }
+    assert_eq!(first_error(&r), Error::EncoderStalled { index: n + 1000 });
     for bad in [0, 1, 10] {
         for quantity in [
             Quantity::Time,

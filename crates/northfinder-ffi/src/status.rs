@@ -183,7 +183,7 @@ pub(crate) fn of_error(error: &Error) -> (nf_status, f64) {
         Error::EncoderStalled { .. } => (NF_ERR_ENCODER_STALLED, f64::NAN),
         Error::EncoderReversed { .. } => (NF_ERR_ENCODER_REVERSED, f64::NAN),
         Error::EncoderStepTooLarge { step, .. } => (NF_ERR_ENCODER_STEP_TOO_LARGE, step),
-        Error::TooFewRevolutions { revolutions } => (NF_ERR_TOO_FEW_REVOLUTIONS, revolutions),
+        Error::TooFewRevolutions { revolutions, .. } => (NF_ERR_TOO_FEW_REVOLUTIONS, revolutions),
         Error::RateNotSteady { time, .. } => (NF_ERR_RATE_NOT_STEADY, time),
         Error::TiltOutOfRange { tilt, sine, .. } => (
             match tilt {

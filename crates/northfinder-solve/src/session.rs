@@ -382,27 +382,29 @@ mod tests {
 
     #[test]
     fn increment_errors_name_the_input_sample() {
-        // Row 2 is the first whose step can go against the direction of the step before it.
-        for bad in [2, 3, 500, 999] {
+        // A turn back by 2.9° (beyond the 2° an encoder's noise may step back), from row `bad`
+        // on; and an encoder that repeats one reading for 1001 rows from row `bad`.
+        for bad in [100, 500, 999] {
             let mut s = samples(1000);
-            s[bad].encoder = s[bad - 1].encoder - 1e-4;
+            for row in &mut s[bad..] {
+                row.encoder -= 0.05;
+            }
             for output in GyroOutput::ALL {
                 let e = run(s.clone(), output).unwrap_err();
                 assert_eq!(e, Error::EncoderReversed { index: bad }, "{output:?}");
             }
-            let mut s = samples(1000);
-            s[bad].encoder = s[bad - 1].encoder;
+        }
+        for bad in [100, 1500] {
+            let mut s = samples(3000);
+            let held = s[bad - 1].encoder;
+            for row in &mut s[bad..=bad + 1000] {
+                row.encoder = held;
+            }
             for output in GyroOutput::ALL {
                 let e = run(s.clone(), output).unwrap_err();
-                assert_eq!(e, Error::EncoderStalled { index: bad }, "{output:?}");
+                assert_eq!(e, Error::EncoderStalled { index: bad + 1000 }, "{output:?}");
             }
         }
-        // The midpoints around a stalled row still advance, by half a step: only the row check
-        // sees it.
-        let mut s = samples(1000);
-        s[1].encoder = s[0].encoder;
-        let e = run(s, GyroOutput::Increment).unwrap_err();
-        assert_eq!(e, Error::EncoderStalled { index: 1 });
         let mut s = samples(1000);
         s[600].encoder = s[599].encoder + 1.0;
         for output in GyroOutput::ALL {
@@ -454,7 +456,7 @@ mod tests {
         for output in GyroOutput::ALL {
             let e = run(samples_of(7199, output), output).unwrap_err();
             match e {
-                Error::TooFewRevolutions { revolutions } => {
+                Error::TooFewRevolutions { revolutions, .. } => {
                     assert!((revolutions - 7199.0 / 7200.0).abs() < 1e-9, "{output:?}");
                 }
                 e => panic!("{output:?}: {e:?}"),

@@ -256,10 +256,13 @@ pub fn step_encoder(lines: &mut [String], line: usize, delta: f64) {
     set_field(lines, line, 1, &(previous + delta).to_string());
 }
 
-/// Sets the encoder (column 1) of 1-based file line `line` to that of line `line − 1`.
-pub fn stall_encoder(lines: &mut [String], line: usize) {
+/// Sets the encoder (column 1) of the `count` 1-based file lines from `line` on to that of line
+/// `line − 1`: an encoder that stands still.
+pub fn stall_encoder(lines: &mut [String], line: usize, count: usize) {
     let previous = lines[line - 2].split(',').nth(1).unwrap().to_owned();
-    set_field(lines, line, 1, &previous);
+    for l in line..line + count {
+        set_field(lines, l, 1, &previous);
+    }
 }
 
 /// Drops the third column (the gyro's) from every line of a record.

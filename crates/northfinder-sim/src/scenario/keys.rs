@@ -656,6 +656,14 @@ const NOISE: Range = Range::closed(0.0, 1e6, "noise must be zero or positive");
 const SKEW: Range = Range::above(0.0, 90.0, "skew must be in (0°, 90°]");
 const RIPPLE: Range = Range::closed(0.0, 0.1, "relative ripple must be within 0…0.1");
 const ENCODER: Range = Range::closed(0.0, 3600.0, "must be within 0…3600″");
+/// An encoder noisier than 0.1° is no angle measurement for a north finder: the finder takes
+/// the spin's direction once the encoder has turned 1° one way and refuses a turn back by 2°
+/// (northfinder_core::sample), ten and twenty of this σ.
+const ENCODER_NOISE: Range = Range::closed(
+    0.0,
+    360.0,
+    "encoder noise must be within 0…360″ (0.1°, a tenth of what the finder needs to see the spin's direction)",
+);
 const SCALE: Range = Range::closed(-1e5, 1e5, "scale-factor error must be within ±10⁵ ppm");
 const INSTALLATION: Range = Range::closed(
     -36_000.0,
@@ -941,7 +949,7 @@ pub static KEYS: &[Key] = &[
         .unit("″")
         .label("noise")
         .or(ZERO)
-        .range(ENCODER)
+        .range(ENCODER_NOISE)
         .error()
         .doc("white random error, 1σ per reading")
         .module("encoder"),
