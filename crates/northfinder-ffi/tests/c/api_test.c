@@ -151,8 +151,10 @@ int main(void) {
                   NF_ERR_TIME_NOT_INCREASING, "the next, good sample: still refused");
     expect_status(nf_finish(&finder, &sol), NF_ERR_TIME_NOT_INCREASING, "finish: the same");
 
-    /* The other sample checks, each at sample 10 of a fresh record: a value replaced (field 0-3:
-     * time, encoder, gyro, accel), or the encoder moved by `value` from sample 9's (field 4). */
+    /* The other sample checks, each at sample 40 of a fresh record (the spin's direction is
+     * known after 1 degree, 20 samples): a value replaced (field 0-3: time, encoder, gyro,
+     * accel), or the encoder moved by `value` from sample 39's (field 4; 3.4 degrees back is
+     * beyond the 2 degrees of noise a step back may be). */
     {
         struct {
             int field;
@@ -164,7 +166,7 @@ int main(void) {
             {1, INFINITY, NF_ERR_ENCODER_NOT_FINITE, "encoder infinite"},
             {2, NAN, NF_ERR_GYRO_NOT_FINITE, "gyro NaN"},
             {3, -INFINITY, NF_ERR_ACCEL_NOT_FINITE, "accel -infinite"},
-            {4, -0.001, NF_ERR_ENCODER_REVERSED, "encoder backwards"},
+            {4, -0.06, NF_ERR_ENCODER_REVERSED, "encoder backwards"},
             {4, 1.0, NF_ERR_ENCODER_STEP_TOO_LARGE, "encoder step of 57 deg"},
         };
         unsigned c;
@@ -172,9 +174,9 @@ int main(void) {
             double previous[4];
             char what[128];
             nf_finder_init(&finder, &setup);
-            push_range(&finder, 0, 10, NULL);
-            sample(9, previous);
-            sample(10, s);
+            push_range(&finder, 0, 40, NULL);
+            sample(39, previous);
+            sample(40, s);
             if (cases[c].field == 4) {
                 s[1] = previous[1] + cases[c].value;
             } else {
@@ -182,17 +184,26 @@ int main(void) {
             }
             expect_status(nf_push(&finder, s[0], s[1], s[2], s[3], NULL), cases[c].want,
                           cases[c].what);
-            snprintf(what, sizeof what, "%s: last_error names sample 10", cases[c].what);
+            snprintf(what, sizeof what, "%s: last_error names sample 40", cases[c].what);
             expect(nf_last_error(&finder, &err) == NF_OK && err.status == cases[c].want &&
-                       err.sample_index == 10,
+                       err.sample_index == 40,
                    what);
         }
     }
+    /* A repeated encoder reading is a coarse encoder's resolution; 1001 of them a stopped
+     * platform. */
     nf_finder_init(&finder, &setup);
-    push_range(&finder, 0, 10, NULL);
-    sample(9, s);
-    expect_status(nf_push(&finder, s[0] + 0.015, s[1], s[2], s[3], NULL), NF_ERR_ENCODER_STALLED,
-                  "encoder stalled");
+    push_range(&finder, 0, 40, NULL);
+    sample(39, s);
+    {
+        int k, taken = 0;
+        for (k = 1; k <= 1000; k++) {
+            taken += nf_push(&finder, s[0] + 0.01 * k, s[1], s[2], s[3], NULL) == NF_OK;
+        }
+        expect(taken == 1000, "1000 repeated encoder readings taken");
+    }
+    expect_status(nf_push(&finder, s[0] + 10.01, s[1], s[2], s[3], NULL), NF_ERR_ENCODER_STALLED,
+                  "encoder stalled for 1001 samples");
 
     /* A record too short: finish refuses it, with the revolutions it held, and stays finished. */
     nf_finder_init(&finder, &setup);
