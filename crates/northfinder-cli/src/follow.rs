@@ -12,7 +12,7 @@ use anyhow::Result;
 use northfinder_core::units::{ARCMIN, DEG};
 use northfinder_core::Solution;
 use northfinder_solve::record::{Reader, RecentLines, RecordError};
-use northfinder_solve::{Error, Method, Pairing, Session, Setup, SolveError, Solved};
+use northfinder_solve::{Error, Method, Pairing, Session, Setup, SolveError, Solved, Warning};
 
 use crate::emit;
 
@@ -60,6 +60,9 @@ pub fn follow(
                 reader.finish()?
             }
             None => {
+                if !stdin {
+                    truncated(path, &name, reader.bytes())?;
+                }
                 std::thread::sleep(POLL);
                 continue;
             }
@@ -89,7 +92,11 @@ pub fn follow(
     let session = session.ok_or_else(|| reader.empty())?;
     let (layout, rows) = (session.layout(), session.rows());
     let assessed = session.finish().map_err(|e| fail(&lines, e))?;
-    Ok(Solved::new(assessed, layout, rows))
+    let mut solved = Solved::new(assessed, layout, rows);
+    if let Some(line) = reader.unterminated() {
+        solved.warnings.push(Warning::Unterminated { line });
+    }
+    Ok(solved)
 }
 
 /// One revolution's line.
@@ -114,4 +121,22 @@ fn progress(revolution: u32, time: f64, s: &Solution, json: bool) -> String {
             a.roll / DEG
         )
     }
+}
+
+/// An error if the file now holds fewer bytes than were read from it: it was truncated (or
+/// replaced) while it was being followed, and what was read no longer stands for it.
+fn truncated(path: &Path, name: &str, read: u64) -> Result<()> {
+    let len = std::fs::metadata(path)
+        .map_err(|source| RecordError::Read {
+            file: name.to_owned(),
+            source,
+        })?
+        .len();
+    if len < read {
+        return Err(anyhow::anyhow!(
+            "record `{name}` was truncated while it was being followed: it now holds {len} \
+             bytes, {read} had been read; start again on the new file"
+        ));
+    }
+    Ok(())
 }

@@ -20,7 +20,7 @@ pub struct SolverArgs {
     /// column is either the rate at each row's instant (gyro_rad_s, rad/s) or the angle increment
     /// over the interval ending at the row's time (gyro_dtheta_rad, rad), which is solved as the
     /// mean rate over each interval at its midpoint. A spin-up at the start is found from the
-    /// encoder and left out.
+    /// encoder and left out. `-` reads standard input.
     #[arg(value_name = "RECORD")]
     pub record: PathBuf,
     /// Geodetic latitude of the site, degrees, north positive (|φ| ≤ 89°).
@@ -30,7 +30,7 @@ pub struct SolverArgs {
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     pub height_m: f64,
     /// Skew of both sensors' axes from the spin axis, degrees [default: arccos(1/√3) = 54.73561°].
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub skew_deg: Option<f64>,
     /// Solution method.
     #[arg(long, value_enum, default_value_t = MethodArg::Paper)]
@@ -42,7 +42,7 @@ pub struct SolverArgs {
     #[arg(long)]
     pub linear_drift: bool,
     /// Largest |pitch| and |roll| accepted, degrees; beyond it the solution is refused.
-    #[arg(long, default_value_t = 30.0)]
+    #[arg(long, default_value_t = 30.0, allow_hyphen_values = true)]
     pub max_tilt_deg: f64,
 }
 
@@ -114,8 +114,11 @@ pub fn run(args: Args) -> Result<()> {
     let (method, setup) = args.solver.setup()?;
     let pairing = pairing(args.pair.as_deref())?;
     let solved = if args.follow {
-        if !(args.idle_s.is_finite() && args.idle_s >= 0.0) {
-            return Err(anyhow!("--idle-s {} must be zero or positive", args.idle_s));
+        if !(args.idle_s.is_finite() && (0.0..=MAX_IDLE_S).contains(&args.idle_s)) {
+            return Err(anyhow!(
+                "--idle-s {} must be within 0…{MAX_IDLE_S} s",
+                args.idle_s
+            ));
         }
         let idle = std::time::Duration::from_secs_f64(args.idle_s);
         crate::follow::follow(
@@ -143,6 +146,9 @@ pub fn run(args: Args) -> Result<()> {
         emit(&table(&solved, method, pairing, &file))
     }
 }
+
+/// The longest `--idle-s`: a day (a file not written for longer has ended).
+const MAX_IDLE_S: f64 = 86_400.0;
 
 /// Prints an answer's warnings on standard error, one a line.
 pub fn warn(solved: &Solved) {

@@ -3,7 +3,6 @@
 
 use northfinder_core::angle::wrap_pi;
 use northfinder_core::units::{ARCMIN, DEG};
-use northfinder_core::Error;
 use northfinder_sim::simulate::Simulator;
 use northfinder_sim::study::montecarlo::run;
 use northfinder_solve::Method;
@@ -43,19 +42,30 @@ fn clean_record_passes_through() {
     }
 }
 
-/// A short record cannot wait for the filter: refused, not solved.
+/// A short record cannot wait for the filter: refused, not solved, with the ring-down
+/// 9·Q/(π f_r) = 9·72/π = 206.3 s and the steady part's 72 s named.
 #[test]
 fn short_record_is_refused() {
     let sc = paper(&[]);
     let sim = Simulator::new(&sc);
-    let err = common::solve(
-        Method::PaperBandPass,
-        sim.truth(),
-        sim.record(1).samples(0, 0),
-        GyroOutput::Rate,
-    )
-    .unwrap_err();
-    assert!(matches!(err, Error::TooFewRevolutions { .. }), "{err}");
+    let err = sim
+        .solve(Method::PaperBandPass, northfinder_sim::simulate::rng(1, 0))
+        .unwrap_err();
+    match err {
+        northfinder_solve::SolveError::RingDown {
+            settle,
+            steady,
+            revolution,
+        } => {
+            assert!(
+                (settle - 9.0 * 72.0 / std::f64::consts::PI).abs() < 1e-6,
+                "{settle}"
+            );
+            assert!((steady - 72.0).abs() < 0.02 && (revolution - 72.0).abs() < 1e-6);
+        }
+        e => panic!("{e}"),
+    }
+    assert!(err.to_string().contains("rings down for 206.3 s"), "{err}");
 }
 
 /// Sway at 0.5 Hz = 36 f_r (the worst case: the square wave's 35th and 37th harmonics catch it):

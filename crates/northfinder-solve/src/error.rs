@@ -31,6 +31,15 @@ pub enum SolveError {
     },
     /// The record cannot be what its header says ([`crate::checks::physics`]).
     Implausible(Implausible),
+    /// The band-pass cannot ring down and leave a whole revolution in the record's steady part.
+    RingDown {
+        /// The ring-down the band-pass drops, s.
+        settle: f64,
+        /// The steady part's length, s.
+        steady: f64,
+        /// One revolution, s.
+        revolution: f64,
+    },
     /// A pairing of channels the triad does not have.
     NoSuchPair {
         /// The gyro's channel, 0-based.
@@ -91,6 +100,17 @@ impl fmt::Display for SolveError {
                 northfinder_core::finder::MAX_STEP / northfinder_core::units::DEG
             ),
             SolveError::Implausible(i) => write!(f, "{i}"),
+            SolveError::RingDown {
+                settle,
+                steady,
+                revolution,
+            } => write!(
+                f,
+                "the band-pass rings down for {settle:.1} s (9 Q/(π f_r)) and then needs a whole \
+                 revolution, {revolution:.1} s: the record's steady part is only {steady:.1} s \
+                 (record at least {:.0} s, or solve with the paper method)",
+                (settle + revolution).ceil()
+            ),
             SolveError::PairNeedsTriad => f.write_str(
                 "a pairing of channels needs a triad record (columns gyro1…3, accel1…3); this \
                  record has one pair",

@@ -5,10 +5,13 @@ use std::path::Path;
 
 use northfinder_core::{Geometry, Solution};
 
-use crate::checks::{physics, Screen, Screened, Warning};
+use core::cell::Cell;
+
+use crate::checks::screen::Screening;
+use crate::checks::{physics, Screened, Warning};
 use crate::error::{Error, SolveError};
 use crate::method::Method;
-use crate::record::{GyroOutput, Layout, Reader, RecentLines, Record, Row};
+use crate::record::{FileRows, GyroOutput, Layout, Reader, RecentLines, Record, Row};
 use crate::session::{combined, Assessed, Pairing, Session};
 use crate::setup::Setup;
 use crate::{bandpass, indexed};
@@ -48,13 +51,18 @@ impl Solved {
 /// passes ([`bandpass`]) and the static baseline fits the dwells ([`indexed`]), both on the rows
 /// the screen lets through. Every answer is checked ([`crate::checks`]). An error's row index is
 /// the 0-based index in `rows`.
-pub fn solve_rows(
+pub fn solve_rows<I>(
     setup: &Setup,
     method: Method,
     layout: Layout,
     pairing: Pairing,
-    rows: impl IntoIterator<Item = Row>,
-) -> Result<Assessed, SolveError> {
+    rows: I,
+) -> Result<Assessed, SolveError>
+where
+    I: IntoIterator<Item = Row>,
+    I::IntoIter: Clone,
+{
+    let rows = rows.into_iter();
     if method.streams() {
         let mut session = Session::new(setup, method, layout, pairing)?;
         for row in rows {
@@ -62,51 +70,56 @@ pub fn solve_rows(
         }
         return session.finish();
     }
-    // The band-pass and the static baseline take the whole record: the rows the screen lets
-    // through.
-    let mut screen = Screen::new(
+    whole(setup, method, layout, pairing, || {
+        rows.clone().enumerate().map(|(k, r)| (r, k as u64 + 2))
+    })
+}
+
+/// The band-pass and the static baseline, which take a record whole: `pass()` gives its rows
+/// (with their file lines) from the start each time it is called, for a method that reads the
+/// record twice; every pass goes through the screen.
+fn whole<J: Iterator<Item = (Row, u64)>>(
+    setup: &Setup,
+    method: Method,
+    layout: Layout,
+    pairing: Pairing,
+    mut pass: impl FnMut() -> J,
+) -> Result<Assessed, SolveError> {
+    let report = Cell::new(Screened::default());
+    let (channels, repair) = (
         layout.channels.count(),
         layout.gyro == GyroOutput::Increment,
     );
-    let mut kept: Vec<Row> = Vec::new();
-    let mut keep = |_: usize, r: Row| -> Result<(), SolveError> {
-        kept.push(r);
-        Ok(())
-    };
-    for (index, row) in rows.into_iter().enumerate() {
-        screen.push(index, index as u64 + 2, row, &mut keep)?;
-    }
-    screen.settle();
-    screen.finish(&mut keep)?;
+    let mut screened = || Screening::new(pass(), channels, repair, &report);
     let geometries = setup.channels(layout.channels);
     let pairs = pairing.pairs(layout.channels)?;
     let solution = match method {
         Method::PaperBandPass => {
-            let solutions = pairs
-                .into_iter()
-                .map(|(g, a)| {
-                    let config = setup.config_for(method, pair(&geometries, g, a))?;
-                    bandpass::solve(config, kept.iter().map(|r| r.sample(g, a)), layout.gyro)
-                })
-                .collect::<Result<Vec<_>, _>>()?;
+            let mut solutions = Vec::new();
+            for (g, a) in pairs {
+                let config = setup.config_for(method, pair(&geometries, g, a))?;
+                let samples = || screened().map(move |r| r.sample(g, a));
+                solutions.push(bandpass::solve(config, samples, layout.gyro)?);
+            }
             combined(solutions, &setup.config(method)?.problem)?
         }
         _ => match pairs.as_slice() {
             // At rest a triad's channels are fitted together: two positions suffice.
             [(g, a)] if pairing != Pairing::All => {
                 let config = setup.config_for(method, pair(&geometries, *g, *a))?;
-                let samples = kept.iter().map(|r| r.sample(*g, *a));
+                let (g, a) = (*g, *a);
+                let samples = screened().map(move |r| r.sample(g, a));
                 indexed::solve(&config, samples, layout.gyro)?
             }
             _ => indexed::solve_channels(
                 &setup.config(method)?,
                 &geometries,
-                kept.iter().copied(),
+                screened(),
                 layout.gyro,
             )?,
         },
     };
-    let screened = screen.screened();
+    let screened = report.get();
     let warnings = physics::check(setup, layout.gyro, &solution, &screened)
         .map_err(SolveError::Implausible)?;
     Ok(Assessed {
@@ -153,7 +166,11 @@ pub fn solve(
         )
     }
     .map_err(|e| Error::solve(name, |i| record.line(i), e))?;
-    Ok(Solved::new(assessed, record.layout, record.len()))
+    let mut solved = Solved::new(assessed, record.layout, record.len());
+    if let Some(line) = record.unterminated {
+        solved.warnings.push(Warning::Unterminated { line });
+    }
+    Ok(solved)
 }
 
 /// Solves the record file at `path`. The lock-in methods read it a line at a time through the
@@ -167,10 +184,28 @@ pub fn solve_path(
 ) -> Result<Solved, Error> {
     let name = path.display().to_string();
     if !method.streams() {
-        let record = Record::read_path(path)?;
-        return solve(&record, &name, setup, method, pairing);
+        if path.as_os_str() == "-" {
+            // Standard input cannot be read twice: held in memory.
+            let record = Record::read(std::io::stdin().lock(), "-")?;
+            return solve(&record, &name, setup, method, pairing);
+        }
+        return solve_file_twice(path, &name, setup, method, pairing);
     }
-    let mut reader = Reader::open(path)?;
+    if path.as_os_str() == "-" {
+        let stdin = std::io::stdin();
+        return solve_reader(Reader::new(stdin.lock(), "-"), setup, method, pairing);
+    }
+    solve_reader(Reader::open(path)?, setup, method, pairing)
+}
+
+/// [`solve_path`] of a record being read (a file, standard input); a lock-in method only.
+fn solve_reader<R: std::io::BufRead>(
+    mut reader: Reader<R>,
+    setup: &Setup,
+    method: Method,
+    pairing: Pairing,
+) -> Result<Solved, Error> {
+    let name = reader.name().to_owned();
     let mut session: Option<Session> = None;
     let mut lines = RecentLines::default();
     let fail = |lines: &RecentLines, e: SolveError| Error::solve(&name, |i| lines.line(i), e);
@@ -194,6 +229,47 @@ pub fn solve_path(
     }
     let session = session.ok_or_else(|| reader.empty())?;
     let (layout, rows) = (session.layout(), session.rows());
-    let assessed = session.finish().map_err(|e| fail(&lines, e))?;
+    let mut assessed = session.finish().map_err(|e| fail(&lines, e))?;
+    if let Some(line) = reader.unterminated() {
+        assessed.warnings.push(Warning::Unterminated { line });
+    }
+    Ok(Solved::new(assessed, layout, rows))
+}
+
+/// [`solve_path`] for the band-pass and the static baseline: the file read as many times as the
+/// method needs, a line at a time.
+fn solve_file_twice(
+    path: &Path,
+    name: &str,
+    setup: &Setup,
+    method: Method,
+    pairing: Pairing,
+) -> Result<Solved, Error> {
+    let error = core::cell::RefCell::new(None);
+    let lines = core::cell::RefCell::new(RecentLines::default());
+    // The header, for the layout (and the first refusals of a bad file).
+    let mut probe = Reader::open(path)?;
+    if probe.next_row()?.is_none() {
+        probe.finish()?;
+    }
+    let layout = probe.layout().ok_or_else(|| probe.empty())?;
+    let rows = Cell::new(0);
+    let pass = || {
+        rows.set(0);
+        FileRows::open(path, &error, &lines)
+            .map_err(|e| {
+                error.borrow_mut().get_or_insert(e);
+            })
+            .into_iter()
+            .flatten()
+            .inspect(|_| rows.set(rows.get() + 1))
+    };
+    let result = whole(setup, method, layout, pairing, pass);
+    if let Some(e) = error.borrow_mut().take() {
+        return Err(e.into());
+    }
+    let rows = rows.get();
+    let lines = lines.borrow();
+    let assessed = result.map_err(|e| Error::solve(name, |i| lines.line(i), e))?;
     Ok(Solved::new(assessed, layout, rows))
 }

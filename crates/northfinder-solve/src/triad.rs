@@ -60,7 +60,7 @@ pub fn combine(solutions: &[Solution], problem: &Problem) -> Result<Solution, Er
         accel,
         gyro_noise,
         accel_noise,
-        samples_used: solutions.iter().map(|s| s.demodulation.samples_used).sum(),
+        // The rows used: every channel reads every row.
         ..*first
     };
     solve_lockins(problem, &demodulation)

@@ -10,6 +10,9 @@ pub enum OverrideError {
     /// No `=`.
     #[error("expected `table.key=value`")]
     Form,
+    /// A line break in the override (which would smuggle in more TOML than one value).
+    #[error("an override is one line: `table.key=value` without a line break")]
+    LineBreak,
     /// The value is not TOML.
     #[error("`{0}` is not a TOML value (quote strings)")]
     Value(String),
@@ -49,6 +52,9 @@ fn entries(len: usize) -> String {
 
 /// Applies one `table.key=value` override to a file's parsed TOML.
 pub(super) fn set(table: &mut toml::Table, assignment: &str) -> Result<(), OverrideError> {
+    if assignment.contains(['\n', '\r']) {
+        return Err(OverrideError::LineBreak);
+    }
     let (path, value) = assignment.split_once('=').ok_or(OverrideError::Form)?;
     let value: toml::Value = toml::from_str::<toml::Table>(&format!("v = {}", value.trim()))
         .ok()

@@ -47,7 +47,7 @@ pub fn noise_free_paper(set: &[&str]) -> Scenario {
 pub fn solve(
     method: northfinder_solve::Method,
     truth: &northfinder_sim::scenario::Truth,
-    samples: impl IntoIterator<Item = northfinder_core::Sample>,
+    samples: impl IntoIterator<Item = northfinder_core::Sample, IntoIter: Clone>,
     gyro: northfinder_solve::GyroOutput,
 ) -> Result<northfinder_core::Solution, northfinder_core::Error> {
     let setup = northfinder_solve::Setup::new(truth.site, truth.geometry)?;

@@ -105,6 +105,11 @@ pub enum Warning {
         /// `|f|/g`.
         ratio: f64,
     },
+    /// The record's last line ended without a line feed: it may have been cut short.
+    Unterminated {
+        /// Its line.
+        line: u64,
+    },
     /// The Earth rate is off what the latitude implies, beyond its noise.
     EarthRate {
         /// The ratio.
@@ -324,6 +329,11 @@ impl fmt::Display for Warning {
                     o.count
                 )
             }
+            Warning::Unterminated { line } => write!(
+                f,
+                "last line: line {line} ends without a line feed: if the file was cut short (or \
+                 is still being written), its last value may be cut too; the row was used"
+            ),
             Warning::Spin { ratio } => write!(
                 f,
                 "spin: the gyro's mean is {ratio:.4} × cos β·α̇ (expected 1 within 1%): a scale \

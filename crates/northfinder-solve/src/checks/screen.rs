@@ -402,3 +402,67 @@ impl Screen {
         }
     }
 }
+
+/// The rows of an iterator of (row, its file line) that the screen lets through, in order; when
+/// the iterator is exhausted, what the screen saw goes to `report`. Bounded memory: the screen's
+/// window of [`WARM_UP`] rows at most.
+pub struct Screening<'a, I> {
+    rows: I,
+    screen: Screen,
+    ready: VecDeque<Row>,
+    index: usize,
+    finished: bool,
+    report: &'a core::cell::Cell<Screened>,
+}
+
+impl<'a, I: Iterator<Item = (Row, u64)>> Screening<'a, I> {
+    /// The screened rows of `rows`, for `channels` channels (repaired rather than left out when
+    /// `repair`).
+    pub fn new(
+        rows: I,
+        channels: usize,
+        repair: bool,
+        report: &'a core::cell::Cell<Screened>,
+    ) -> Self {
+        Self {
+            rows,
+            screen: Screen::new(channels, repair),
+            ready: VecDeque::new(),
+            index: 0,
+            finished: false,
+            report,
+        }
+    }
+}
+
+impl<I: Iterator<Item = (Row, u64)>> Iterator for Screening<'_, I> {
+    type Item = Row;
+
+    fn next(&mut self) -> Option<Row> {
+        loop {
+            if let Some(row) = self.ready.pop_front() {
+                return Some(row);
+            }
+            if self.finished {
+                return None;
+            }
+            let ready = &mut self.ready;
+            let mut keep = |_: usize, r: Row| -> Result<(), core::convert::Infallible> {
+                ready.push_back(r);
+                Ok(())
+            };
+            match self.rows.next() {
+                Some((row, line)) => {
+                    let Ok(()) = self.screen.push(self.index, line, row, &mut keep);
+                    self.index += 1;
+                }
+                None => {
+                    self.screen.settle();
+                    let Ok(()) = self.screen.finish(&mut keep);
+                    self.finished = true;
+                    self.report.set(self.screen.screened());
+                }
+            }
+        }
+    }
+}

@@ -72,7 +72,7 @@ use northfinder_core::Sample;
 
 pub use columns::{triad_accel_column, triad_gyro_column, Columns};
 pub use error::RecordError;
-pub use read::{Reader, RecentLines, MAX_LINE};
+pub use read::{FileRows, Reader, RecentLines, MAX_LINE};
 
 /// Name of the time column, s.
 pub const TIME_COLUMN: &str = "time_s";
@@ -218,6 +218,9 @@ pub struct Record {
     /// The line of the file each row was read from (header = line 1); empty for a record that
     /// was not read from a file.
     pub lines: Vec<u64>,
+    /// The line of its last row if that ended without a line feed (see
+    /// [`Reader::unterminated`]).
+    pub unterminated: Option<u64>,
 }
 
 impl Record {
@@ -227,6 +230,7 @@ impl Record {
             layout,
             rows,
             lines: Vec::new(),
+            unterminated: None,
         }
     }
 
@@ -239,7 +243,7 @@ impl Record {
     }
 
     /// The samples of gyro `gyro` and accelerometer `accel` (0-based channels).
-    pub fn samples(&self, gyro: usize, accel: usize) -> impl Iterator<Item = Sample> + '_ {
+    pub fn samples(&self, gyro: usize, accel: usize) -> impl Iterator<Item = Sample> + Clone + '_ {
         self.rows.iter().map(move |r| r.sample(gyro, accel))
     }
 
@@ -285,6 +289,7 @@ impl Record {
             record.lines.push(line);
         }
         record.layout = reader.layout().ok_or_else(|| reader.empty())?;
+        record.unterminated = reader.unterminated();
         Ok(record)
     }
 }

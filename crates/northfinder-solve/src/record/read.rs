@@ -29,6 +29,10 @@ pub struct Reader<R> {
     pending: Vec<u8>,
     previous_time: Option<f64>,
     rows: usize,
+    /// Bytes read from the source.
+    bytes: u64,
+    /// The line of a last line that had no line feed, once [`Reader::finish`] took it.
+    unterminated: Option<u64>,
 }
 
 impl Reader<BufReader<File>> {
@@ -55,7 +59,20 @@ impl<R: BufRead> Reader<R> {
             pending: Vec::new(),
             previous_time: None,
             rows: 0,
+            bytes: 0,
+            unterminated: None,
         }
+    }
+
+    /// Bytes read from the source so far.
+    pub fn bytes(&self) -> u64 {
+        self.bytes
+    }
+
+    /// The line of the record's last line if it ended without a line feed: a file cut short
+    /// (or still being written) ends so, and its last value may be cut too.
+    pub fn unterminated(&self) -> Option<u64> {
+        self.unterminated
     }
 
     /// The record's name in messages.
@@ -79,13 +96,14 @@ impl<R: BufRead> Reader<R> {
     pub fn next_row(&mut self) -> Result<Option<(u64, Row)>, RecordError> {
         loop {
             let room = (MAX_LINE + 1).saturating_sub(self.pending.len()) as u64;
-            (&mut self.source)
+            let n = (&mut self.source)
                 .take(room)
                 .read_until(b'\n', &mut self.pending)
                 .map_err(|source| RecordError::Read {
                     file: self.name.clone(),
                     source,
                 })?;
+            self.bytes += n as u64;
             if self.pending.last() != Some(&b'\n') {
                 if self.pending.len() > MAX_LINE {
                     return Err(RecordError::LineTooLong {
@@ -116,7 +134,11 @@ impl<R: BufRead> Reader<R> {
         let row = if last.is_empty() {
             None
         } else {
-            self.line(&last)?
+            let row = self.line(&last)?;
+            if row.is_some() {
+                self.unterminated = Some(self.line);
+            }
+            row
         };
         if self.rows == 0 {
             return Err(self.empty());
@@ -176,27 +198,96 @@ impl<R: BufRead> Reader<R> {
     }
 }
 
-/// The file lines of the last few rows pushed: a row error names the row just pushed (the
-/// finder checks each row as it arrives), so a streaming solve keeps these, not every line.
-#[derive(Clone, Copy, Debug, Default)]
+/// The file lines of the last rows read: a row error names one of the last few rows read (the
+/// finder checks each row as it arrives, the screen holds at most its warm-up's rows), so a
+/// streaming solve keeps these, not every line.
+#[derive(Clone, Copy, Debug)]
 pub struct RecentLines {
-    lines: [u64; 4],
+    lines: [u64; RECENT],
     rows: usize,
+}
+
+/// How many lines [`RecentLines`] keeps: twice the screen's warm-up.
+const RECENT: usize = 2 * crate::checks::screen::WARM_UP;
+
+impl Default for RecentLines {
+    fn default() -> Self {
+        Self {
+            lines: [0; RECENT],
+            rows: 0,
+        }
+    }
 }
 
 impl RecentLines {
     /// Notes the line of the next row.
     pub fn push(&mut self, line: u64) {
-        self.lines[self.rows % 4] = line;
+        self.lines[self.rows % RECENT] = line;
         self.rows += 1;
     }
 
-    /// Row `index`'s line, if it is one of the last four (else 0, which no file line is).
+    /// Row `index`'s line, if it is one of the last kept (else 0, which no file line is).
     pub fn line(&self, index: usize) -> u64 {
-        if index < self.rows && self.rows - index <= 4 {
-            self.lines[index % 4]
+        if index < self.rows && self.rows - index <= RECENT {
+            self.lines[index % RECENT]
         } else {
             0
+        }
+    }
+}
+
+/// A record file's rows as an iterator of (row, line), for a solve that reads the file more
+/// than once: the first error ends the rows and is kept in `error`, the lines read in `lines`.
+pub struct FileRows<'a> {
+    reader: Reader<BufReader<File>>,
+    error: &'a core::cell::RefCell<Option<RecordError>>,
+    lines: &'a core::cell::RefCell<RecentLines>,
+    ended: bool,
+}
+
+impl<'a> FileRows<'a> {
+    /// The rows of the file at `path`.
+    pub fn open(
+        path: &Path,
+        error: &'a core::cell::RefCell<Option<RecordError>>,
+        lines: &'a core::cell::RefCell<RecentLines>,
+    ) -> Result<Self, RecordError> {
+        *lines.borrow_mut() = RecentLines::default();
+        Ok(Self {
+            reader: Reader::open(path)?,
+            error,
+            lines,
+            ended: false,
+        })
+    }
+}
+
+impl Iterator for FileRows<'_> {
+    type Item = (Row, u64);
+
+    fn next(&mut self) -> Option<(Row, u64)> {
+        if self.ended {
+            return None;
+        }
+        let next = match self.reader.next_row() {
+            Ok(Some(row)) => Ok(Some(row)),
+            Ok(None) => self.reader.finish(),
+            Err(e) => Err(e),
+        };
+        match next {
+            Ok(Some((line, row))) => {
+                self.lines.borrow_mut().push(line);
+                Some((row, line))
+            }
+            Ok(None) => {
+                self.ended = true;
+                None
+            }
+            Err(e) => {
+                self.ended = true;
+                self.error.borrow_mut().get_or_insert(e);
+                None
+            }
         }
     }
 }
