@@ -63,6 +63,13 @@ pub enum Error {
         /// Sample index.
         index: usize,
     },
+    /// The encoder reading is beyond [`crate::sample::MAX_ENCODER`]: no angle.
+    EncoderOutOfRange {
+        /// Sample index.
+        index: usize,
+        /// The reading, rad.
+        value: f64,
+    },
     /// The encoder moved more than [`crate::finder::MAX_STEP`] between two samples.
     EncoderStepTooLarge {
         /// Sample index.
@@ -134,6 +141,7 @@ impl Error {
             | Error::TimeNotIncreasing { index }
             | Error::EncoderStalled { index }
             | Error::EncoderReversed { index }
+            | Error::EncoderOutOfRange { index, .. }
             | Error::EncoderStepTooLarge { index, .. } => Some(index),
             _ => None,
         }
@@ -148,6 +156,7 @@ impl Error {
             Error::EncoderStalled { .. } => Error::EncoderStalled { index },
             Error::EncoderReversed { .. } => Error::EncoderReversed { index },
             Error::EncoderStepTooLarge { step, .. } => Error::EncoderStepTooLarge { index, step },
+            Error::EncoderOutOfRange { value, .. } => Error::EncoderOutOfRange { index, value },
             other => other,
         }
     }
@@ -181,6 +190,11 @@ impl fmt::Display for Problem<'_> {
                 "the encoder turned back by more than {:.0}° from the furthest it had turned; \
                  the platform must spin one way",
                 crate::sample::MAX_BACK / DEG
+            ),
+            Error::EncoderOutOfRange { value, .. } => write!(
+                f,
+                "the encoder reads {value:e} rad, no angle (at most {:e} rad, unwrapped)",
+                crate::sample::MAX_ENCODER
             ),
             Error::EncoderStepTooLarge { step, .. } => write!(
                 f,

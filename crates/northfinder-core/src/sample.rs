@@ -36,6 +36,10 @@ pub const DIRECTION_AFTER: f64 = crate::units::DEG;
 /// The rows after which the direction is taken from the travel so far, however short.
 pub const DIRECTION_ROWS: usize = 64;
 
+/// The largest encoder reading accepted, rad: 10⁹ (160 million turns unwrapped), where an f64
+/// still resolves 10⁻⁷ rad; beyond it a reading is no angle (a logger's glitch, `1e300`).
+pub const MAX_ENCODER: f64 = 1e9;
+
 /// Consecutive rows of an unchanged encoder reading that count as its resolution (a coarse
 /// encoder at a slow spin repeats its reading for as many rows as a count takes): more is a
 /// stopped platform or a stale encoder, refused.
@@ -93,7 +97,8 @@ impl Checks {
             let forward = d * self.direction;
             let finite = s.time.is_finite() & s.gyro.is_finite() & s.accel.is_finite();
             let ahead = self.direction * self.travel >= self.peak;
-            if finite & (s.time > time) & (forward > 0.0) & (forward <= MAX_STEP) & ahead {
+            let sane = s.encoder.abs() <= MAX_ENCODER;
+            if finite & sane & (s.time > time) & (forward > 0.0) & (forward <= MAX_STEP) & ahead {
                 self.last = Some((s.time, s.encoder));
                 self.travel += d;
                 self.peak = self.direction * self.travel;
@@ -117,6 +122,12 @@ impl Checks {
             if !value.is_finite() {
                 return Err(Error::NonFinite { index, quantity });
             }
+        }
+        if s.encoder.abs() > MAX_ENCODER {
+            return Err(Error::EncoderOutOfRange {
+                index,
+                value: s.encoder,
+            });
         }
         let step = match self.last {
             None => None,

@@ -25,7 +25,7 @@ use northfinder_core::solve::Problem;
 use northfinder_core::{Error, NorthFinder, Solution};
 
 use crate::checks::screen::GAP_FACTOR;
-use crate::checks::{physics, Screen, Screened, Warning};
+use crate::checks::{physics, Phase, Screen, Screened, Warning};
 use crate::method::Method;
 use crate::record::{Channels, GyroOutput, Layout, Row};
 use crate::setup::Setup;
@@ -120,6 +120,8 @@ pub struct Session {
     /// Channel 1's problem: what combined channels are solved with.
     problem: Problem,
     screen: Screen,
+    /// The accelerometer's phase against the encoder ([`crate::checks::phase`]).
+    phase: Phase,
     /// The record's sampling interval as the screen last knew it, s.
     interval: f64,
     fed: Fed,
@@ -168,6 +170,7 @@ impl Session {
                 layout.gyro == GyroOutput::Increment,
             ),
             interval: 0.0,
+            phase: Phase::default(),
             fed: Fed::default(),
             rows: 0,
             revolutions: 0,
@@ -218,6 +221,7 @@ impl Session {
     fn feed(&mut self, index: usize, row: Row) -> Result<(), SolveError> {
         let (previous, interval) = (self.fed.time, self.interval);
         self.fed.push(index, row.time);
+        self.phase.add(row.time, row.encoder, row.accel[0]);
         let fed = self.fed;
         let gap = |e: Error| -> SolveError {
             let e = e.with_index(fed.row(e.index().unwrap_or(0)));
@@ -262,7 +266,15 @@ impl Session {
             .iter()
             .map(|c| c.finder.estimate())
             .collect::<Result<Vec<_>, _>>()?;
-        self.assess(combined(solutions, &self.problem)?, self.screen.screened())
+        let solution = combined(solutions, &self.problem)?;
+        let slip = self.phase.slip(solution.demodulation.mean_rate);
+        assess(
+            &self.setup,
+            self.layout.gyro,
+            solution,
+            self.screen.screened(),
+            slip,
+        )
     }
 
     /// The answer over every whole steady revolution, the rows still held judged and fed,
@@ -272,18 +284,15 @@ impl Session {
         screen.settle();
         screen.finish(&mut |i, r| self.feed(i, r))?;
         let problem = self.problem;
-        let (setup, gyro) = (self.setup, self.layout.gyro);
+        let (setup, gyro, phase) = (self.setup, self.layout.gyro, self.phase);
         let solutions = self
             .channels
             .into_iter()
             .map(|c| c.finder.finish())
             .collect::<Result<Vec<_>, _>>()?;
         let solution = combined(solutions, &problem)?;
-        assess(&setup, gyro, solution, screen.screened())
-    }
-
-    fn assess(&self, solution: Solution, screened: Screened) -> Result<Assessed, SolveError> {
-        assess(&self.setup, self.layout.gyro, solution, screened)
+        let slip = phase.slip(solution.demodulation.mean_rate);
+        assess(&setup, gyro, solution, screen.screened(), slip)
     }
 }
 
@@ -293,9 +302,10 @@ fn assess(
     gyro: GyroOutput,
     solution: Solution,
     screened: Screened,
+    slip: Option<crate::checks::Slip>,
 ) -> Result<Assessed, SolveError> {
     let warnings =
-        physics::check(setup, gyro, &solution, &screened).map_err(SolveError::Implausible)?;
+        physics::check(setup, gyro, &solution, &screened, slip).map_err(SolveError::Implausible)?;
     Ok(Assessed {
         solution,
         warnings,

@@ -120,7 +120,7 @@ fn whole<J: Iterator<Item = (Row, u64)>>(
         },
     };
     let screened = report.get();
-    let warnings = physics::check(setup, layout.gyro, &solution, &screened)
+    let warnings = physics::check(setup, layout.gyro, &solution, &screened, None)
         .map_err(SolveError::Implausible)?;
     Ok(Assessed {
         solution,

@@ -23,6 +23,7 @@ use core::fmt;
 use northfinder_core::units::{DEG, MICRO_G};
 use northfinder_core::Solution;
 
+use super::phase::{Slip, SCALE_WARN, SIGMAS};
 use super::screen::{Gaps, Outliers, Screened};
 use crate::record::GyroOutput;
 use crate::setup::Setup;
@@ -41,8 +42,10 @@ pub const EARTH_RATE_MIN: f64 = 0.5;
 pub const EARTH_RATE_MAX: f64 = 2.0;
 /// An Earth-rate ratio this many of its σ off 1 …
 pub const EARTH_RATE_SIGMAS: f64 = 5.0;
-/// … and this far off 1 is warned of.
-pub const EARTH_RATE_WARN: f64 = 0.02;
+/// … and this far off 1 is warned of: 0.2%, far above a gyro's scale-factor error (ppm) and
+/// the skew's; a latitude off by δφ moves the ratio by tan φ·δφ (0.2% for 0.2° at 30°) and the
+/// heading by about δφ times the tilt.
+pub const EARTH_RATE_WARN: f64 = 0.002;
 /// The fraction of rows left out as outliers beyond which a record is refused.
 pub const OUTLIERS_REFUSE: f64 = 0.01;
 
@@ -105,6 +108,9 @@ pub enum Warning {
         /// `|f|/g`.
         ratio: f64,
     },
+    /// The accelerometer's signal slips in phase against the encoder's angle
+    /// ([`super::phase`]).
+    PhaseSlip(Slip),
     /// The record's last line ended without a line feed: it may have been cut short.
     Unterminated {
         /// Its line.
@@ -127,6 +133,7 @@ pub fn check(
     gyro: GyroOutput,
     solution: &Solution,
     screened: &Screened,
+    slip: Option<Slip>,
 ) -> Result<Vec<Warning>, Implausible> {
     let mut warnings = Vec::new();
     let d = &solution.demodulation;
@@ -181,6 +188,11 @@ pub fn check(
             sigma,
             latitude,
         });
+    }
+    if let Some(slip) = slip {
+        if slip.scale.abs() > SCALE_WARN && slip.scale.abs() > SIGMAS * slip.sigma {
+            warnings.push(Warning::PhaseSlip(slip));
+        }
     }
     if screened.gaps.count > 0 {
         warnings.push(Warning::Gaps {
@@ -329,6 +341,15 @@ impl fmt::Display for Warning {
                     o.count
                 )
             }
+            Warning::PhaseSlip(Slip { scale, sigma }) => write!(
+                f,
+                "phase slip: the accelerometer's once-per-revolution signal slips against the \
+                 encoder's angle as an encoder scale off by {scale:+.2e} would make it ({:.0} of \
+                 its σ; ≈ {:.1}′ of heading): check the encoder's counts per revolution, and \
+                 that the vehicle did not move during the record",
+                scale.abs() / sigma.max(f64::MIN_POSITIVE),
+                scale.abs() * core::f64::consts::PI / northfinder_core::units::ARCMIN
+            ),
             Warning::Unterminated { line } => write!(
                 f,
                 "last line: line {line} ends without a line feed: if the file was cut short (or \

@@ -1,0 +1,367 @@
+//! Never a confident wrong answer: records as real loggers make them, and as people mislabel
+//! them, solved as a user solves them (`northfinder_solve::solve`, the record read back from its
+//! CSV). Every answer must be refused with the reason, or stand with a warning that names the
+//! problem, or be right within a few of its own σ.
+//!
+//! - The table: each case of the field's usual mistakes, with what must happen.
+//! - The fuzz: random mutations of simulated records (gaps, scaled and flipped columns, outliers,
+//!   byte damage, swapped columns); the count of answers more than 4σ + 0.5′ from the truth
+//!   without any warning must be zero. `PROPTEST_CASES` sets how many records (64 by default
+//!   here, in CI time; the closing measurement ran 10⁴). A wrong latitude is not among the
+//!   mutations: its size shows in the Earth-rate ratio (the table's case), but its sign does not
+//!   (the vertical Earth rate it flips is one with the gyro's unknown drift in the gyro's mean),
+//!   and a wrong hemisphere turns the heading by 2·tan φ·tilt: no record alone can tell.
+
+use northfinder_core::angle::wrap_pi;
+use northfinder_core::units::{ARCMIN, DEG};
+use northfinder_sim::simulate::Simulator;
+use northfinder_sim::Scenario;
+use northfinder_solve::{Method, Pairing, Record, Setup, Solved};
+
+mod common;
+
+/// The paper scenario's record of `seed`, `duration` s long, as CSV text.
+fn csv_of(seed: u64, duration: f64) -> String {
+    let sc = common::paper(&[&format!("sampling.duration_s={duration}")]);
+    let mut bytes = Vec::new();
+    Simulator::new(&sc).record(seed).write(&mut bytes).unwrap();
+    String::from_utf8(bytes).unwrap()
+}
+
+fn scenario() -> Scenario {
+    common::paper(&[])
+}
+
+/// Solves CSV text as `northfinder solve` does, at latitude `latitude_deg`.
+fn solve(text: &str, latitude_deg: f64, method: Method) -> Result<Solved, String> {
+    let sc = scenario();
+    let record = Record::read(text.as_bytes(), "fuzz.csv").map_err(|e| e.to_string())?;
+    let mut site = sc.site();
+    site.latitude = latitude_deg * DEG;
+    let setup = Setup::new(site, sc.geometry()).map_err(|e| e.to_string())?;
+    northfinder_solve::solve(&record, "fuzz.csv", &setup, method, Pairing::All)
+        .map_err(|e| e.to_string())
+}
+
+/// The azimuth error, arcmin.
+fn azimuth_error(s: &Solved) -> f64 {
+    wrap_pi(s.solution.attitude.azimuth - scenario().truth().attitude.azimuth) / ARCMIN
+}
+
+/// Each row's columns edited by `edit` (time, encoder, gyro, accelerometer as numbers).
+fn edit_rows(text: &str, mut edit: impl FnMut(usize, &mut [f64; 4])) -> String {
+    let mut out = String::new();
+    for (k, line) in text.lines().enumerate() {
+        if k == 0 {
+            out.push_str(line);
+        } else {
+            let mut v = [0.0; 4];
+            for (slot, f) in v.iter_mut().zip(line.split(',')) {
+                *slot = f.parse().unwrap();
+            }
+            edit(k - 1, &mut v);
+            out.push_str(&format!("{},{},{},{}", v[0], v[1], v[2], v[3]));
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// The rows `from..to` (0-based data rows) left out.
+fn without_rows(text: &str, from: usize, to: usize) -> String {
+    text.lines()
+        .enumerate()
+        .filter(|&(k, _)| k == 0 || !(from + 1..to + 1).contains(&k))
+        .map(|(_, l)| format!("{l}\n"))
+        .collect()
+}
+
+/// What a case must give.
+enum Expect {
+    /// Refused, the message holding every needle.
+    Refused(&'static [&'static str]),
+    /// Answered within 3 of its own σ, with a warning holding every needle (none: no warning
+    /// needed).
+    Answered(&'static [&'static str]),
+    /// Answered, maybe off, but with a warning holding every needle.
+    Warned(&'static [&'static str]),
+}
+
+#[test]
+fn the_fields_usual_mistakes() {
+    let one = csv_of(42, 72.0);
+    let four = csv_of(42, 288.0);
+    let g = 9.80665;
+    let cases: Vec<(&str, String, f64, Expect)> = vec![
+        (
+            "2-s gap",
+            without_rows(&one, 3000, 3200),
+            30.0,
+            Expect::Answered(&["gaps: 1", "longest 2.000 s"]),
+        ),
+        (
+            "5-s gap",
+            without_rows(&one, 3000, 3500),
+            30.0,
+            Expect::Answered(&["gaps: 1", "longest 5.000 s"]),
+        ),
+        (
+            "8-s gap",
+            without_rows(&one, 3000, 3800),
+            30.0,
+            Expect::Answered(&["gaps: 1", "longest 8.000 s"]),
+        ),
+        (
+            "accelerometer in g",
+            edit_rows(&one, |_, v| v[3] /= g),
+            30.0,
+            Expect::Refused(&["accelerometer is in g"]),
+        ),
+        (
+            "gyro sign flipped",
+            edit_rows(&one, |_, v| v[2] = -v[2]),
+            30.0,
+            Expect::Refused(&["sign is flipped"]),
+        ),
+        (
+            "increments under gyro_rad_s",
+            edit_rows(&one, |_, v| v[2] *= 0.01),
+            30.0,
+            Expect::Refused(&["angle increments, not rates", "gyro_dtheta_rad"]),
+        ),
+        (
+            "encoder in degrees",
+            edit_rows(&one, |_, v| v[1] = v[1].to_degrees()),
+            30.0,
+            Expect::Refused(&["encoder is in degrees"]),
+        ),
+        (
+            "time in ms",
+            edit_rows(&one, |_, v| v[0] *= 1000.0),
+            30.0,
+            Expect::Refused(&["milliseconds"]),
+        ),
+        (
+            "one gyro sample 1e300 (four revolutions)",
+            edit_rows(&four, |k, v| {
+                if k == 10_000 {
+                    v[2] = 1e300
+                }
+            }),
+            30.0,
+            Expect::Answered(&["outliers: 1", "line 10002"]),
+        ),
+        (
+            "gyro and accelerometer all zero",
+            edit_rows(&one, |_, v| (v[2], v[3]) = (0.0, 0.0)),
+            30.0,
+            Expect::Refused(&["reads no spin"]),
+        ),
+        (
+            "latitude 45° given for a 30° record",
+            one.clone(),
+            45.0,
+            Expect::Warned(&["Earth rate", "fits latitude ±29."]),
+        ),
+    ];
+    let mut failures = Vec::new();
+    for (name, text, latitude, expect) in cases {
+        for method in [Method::Paper, Method::Optimal] {
+            let got = solve(&text, latitude, method);
+            let problem = match (&expect, &got) {
+                (Expect::Refused(needles), Err(e)) => needles
+                    .iter()
+                    .find(|n| !e.contains(**n))
+                    .map(|n| format!("refused without `{n}`: {e}")),
+                (Expect::Answered(needles), Ok(s)) => {
+                    let z = azimuth_error(s) / (s.solution.sigma.azimuth / ARCMIN);
+                    let text = warning_text(s);
+                    if z.abs() > 3.0 {
+                        Some(format!("{z:.1}σ off"))
+                    } else {
+                        needles
+                            .iter()
+                            .find(|n| !text.contains(**n))
+                            .map(|n| format!("no warning `{n}`: {text}"))
+                    }
+                }
+                (Expect::Warned(needles), Ok(s)) => {
+                    let text = warning_text(s);
+                    needles
+                        .iter()
+                        .find(|n| !text.contains(**n))
+                        .map(|n| format!("no warning `{n}`: {text}"))
+                }
+                (_, Err(e)) => Some(format!("refused: {e}")),
+                (_, Ok(s)) => Some(format!(
+                    "answered {:+.2}′: {}",
+                    azimuth_error(s),
+                    warning_text(s)
+                )),
+            };
+            if let Some(p) = problem {
+                failures.push(format!("{name}, {}: {p}", method.name()));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+fn warning_text(s: &Solved) -> String {
+    s.warnings
+        .iter()
+        .map(|w| w.to_string())
+        .collect::<Vec<_>>()
+        .join(" | ")
+}
+
+/// One random mutation of a record (see the module docs).
+#[derive(Clone, Debug)]
+enum Mutation {
+    None,
+    Gap {
+        at: usize,
+        len: usize,
+    },
+    Scale {
+        column: usize,
+        factor: f64,
+    },
+    Spike {
+        row: usize,
+        column: usize,
+        value: f64,
+    },
+    Bytes {
+        at: Vec<(usize, u8)>,
+    },
+    Swap {
+        a: usize,
+        b: usize,
+    },
+}
+
+/// The factors a column is mislabelled by in practice: sign, g, degrees, ms, increments and
+/// rates, scale errors, a dead channel.
+const FACTORS: [f64; 14] = [
+    -1.0,
+    1.0 / 9.80665,
+    9.80665,
+    57.295_779_513_082_32,
+    0.017_453_292_519_943_295,
+    1000.0,
+    0.001,
+    0.01,
+    100.0,
+    206_264.806_247_096_36,
+    0.0,
+    1.05,
+    0.95,
+    1.001,
+];
+
+fn mutated(base: &str, m: &Mutation) -> String {
+    match m {
+        Mutation::None => base.to_owned(),
+        Mutation::Gap { at, len } => without_rows(base, *at, at + len),
+        Mutation::Scale { column, factor } => edit_rows(base, |_, v| v[*column] *= factor),
+        Mutation::Spike { row, column, value } => edit_rows(base, |k, v| {
+            if k == *row {
+                v[*column] = *value;
+            }
+        }),
+        Mutation::Bytes { at } => {
+            let mut bytes = base.as_bytes().to_vec();
+            for &(i, b) in at {
+                let i = i % bytes.len();
+                bytes[i] = b;
+            }
+            String::from_utf8_lossy(&bytes).into_owned()
+        }
+        Mutation::Swap { a, b } => edit_rows(base, |_, v| v.swap(*a, *b)),
+    }
+}
+
+fn mutation() -> impl proptest::strategy::Strategy<Value = Mutation> {
+    use proptest::prelude::*;
+    prop_oneof![
+        Just(Mutation::None),
+        (0usize..7000, 1usize..1500).prop_map(|(at, len)| Mutation::Gap { at, len }),
+        (0usize..4, 0usize..FACTORS.len()).prop_map(|(column, f)| Mutation::Scale {
+            column,
+            factor: FACTORS[f]
+        }),
+        (
+            0usize..7200,
+            1usize..4,
+            prop_oneof![
+                Just(1e300),
+                Just(-1e300),
+                Just(1e10),
+                Just(0.0),
+                -1.0f64..1.0,
+                -100.0f64..100.0
+            ]
+        )
+            .prop_map(|(row, column, value)| Mutation::Spike { row, column, value }),
+        proptest::collection::vec((0usize..400_000, any::<u8>()), 1..6)
+            .prop_map(|at| Mutation::Bytes { at }),
+        (0usize..4, 0usize..4).prop_map(|(a, b)| Mutation::Swap { a, b }),
+    ]
+}
+
+/// Counts of the fuzz's outcomes (refused, warned, answered clean), printed to standard error
+/// every 1000 records (`--nocapture` shows them).
+static TALLY: [std::sync::atomic::AtomicUsize; 3] = [
+    std::sync::atomic::AtomicUsize::new(0),
+    std::sync::atomic::AtomicUsize::new(0),
+    std::sync::atomic::AtomicUsize::new(0),
+];
+
+fn tally(got: &Result<Solved, String>) {
+    use std::sync::atomic::Ordering::Relaxed;
+    let k = match got {
+        Err(_) => 0,
+        Ok(s) if !s.warnings.is_empty() => 1,
+        Ok(_) => 2,
+    };
+    TALLY[k].fetch_add(1, Relaxed);
+    let n: usize = TALLY.iter().map(|t| t.load(Relaxed)).sum();
+    if n.is_multiple_of(1000) {
+        let [r, w, a] = [0, 1, 2].map(|i| TALLY[i].load(Relaxed));
+        eprintln!(
+            "fuzz: {n} records: {r} refused, {w} answered with a warning, {a} answered clean"
+        );
+    }
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig {
+        cases: std::env::var("PROPTEST_CASES").ok().and_then(|c| c.parse().ok()).unwrap_or(64),
+        failure_persistence: None,
+        .. proptest::prelude::ProptestConfig::default()
+    })]
+
+    /// No mutated record is answered more than 4σ + 0.5′ from the truth without a warning.
+    #[test]
+    fn no_confident_wrong_answer(
+        seed in 0u64..8,
+        optimal in proptest::bool::ANY,
+        m in mutation(),
+    ) {
+        let base = csv_of(seed, 72.0);
+        let text = mutated(&base, &m);
+        let method = if optimal { Method::Optimal } else { Method::Paper };
+        let got = solve(&text, 30.0, method);
+        tally(&got);
+        if let Ok(s) = got {
+            let err = azimuth_error(&s).abs();
+            let sigma = s.solution.sigma.azimuth / ARCMIN;
+            proptest::prop_assert!(
+                err <= 4.0 * sigma + 0.5 || !s.warnings.is_empty(),
+                "{m:?}, {}: {err:.3}′ off with σ {sigma:.3}′ and no warning",
+                method.name()
+            );
+        }
+    }
+}
