@@ -2,13 +2,13 @@
 //! plot them.
 
 #[macro_use]
-mod report;
+mod text;
 
 mod budget;
 mod follow;
-mod html;
 mod montecarlo;
 mod plot;
+mod report;
 mod simulate;
 mod solve;
 mod sweep;
@@ -41,7 +41,7 @@ enum Command {
     Sweep(sweep::Args),
     Table3(table3::Args),
     Plot(plot::Args),
-    Report(html::Args),
+    Report(report::Args),
 }
 
 /// Where a command's scenario comes from: its file and any overrides.
@@ -107,7 +107,7 @@ fn main() -> ExitCode {
         Command::Sweep(args) => sweep::run(args),
         Command::Table3(args) => table3::run(args),
         Command::Plot(args) => plot::run(args),
-        Command::Report(args) => html::run(args),
+        Command::Report(args) => report::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -9,7 +9,7 @@ use northfinder_sim::Scenario;
 use northfinder_solve::Method;
 use serde_json::json;
 
-use crate::{emit, report, MethodArg};
+use crate::{emit, text, MethodArg};
 
 /// Run a Monte Carlo of a scenario: simulate and solve N records, summarise the errors.
 ///
@@ -54,7 +54,7 @@ pub fn run(args: Args) -> Result<()> {
     }
     let scenario = args.input.read()?;
     let method = Method::from(args.method);
-    let bar = report::Progress::new(args.trials, args.json);
+    let bar = text::Progress::new(args.trials, args.json);
     let outcome = montecarlo::run_with(&scenario, method, args.trials, args.seed, &|| bar.inc());
     bar.finish();
     let outcome = outcome?;
@@ -113,7 +113,7 @@ fn table(o: &Outcome, b: &Option<Budget>, args: &Args, scenario: &Scenario) -> S
         o.trials.len(),
         o.seed
     );
-    outln!(out, "{}", report::truth_line(scenario));
+    outln!(out, "{}", text::truth_line(scenario));
     outln!(out);
     outln!(
         out,
@@ -163,8 +163,8 @@ fn table(o: &Outcome, b: &Option<Budget>, args: &Args, scenario: &Scenario) -> S
     }
     // The drift columns hold estimates, so their statistics are those of the estimates:
     // the errors' shifted by the truth (std and max are taken of the estimates themselves).
-    let gyro = report::stats_of(&o.trials, |t| t.solution.gyro_drift, DEG_PER_HOUR);
-    let accel = report::stats_of(&o.trials, |t| t.solution.accel_bias, MICRO_G);
+    let gyro = text::stats_of(&o.trials, |t| t.solution.gyro_drift, DEG_PER_HOUR);
+    let accel = text::stats_of(&o.trials, |t| t.solution.accel_bias, MICRO_G);
     let (az, pitch, roll) = (
         o.azimuth.in_unit(ARCMIN),
         o.pitch.in_unit(ARCSEC),

@@ -9,7 +9,7 @@ use northfinder_sim::study::sweep::{self, Point, Source, Spread, Sweep, SweepOut
 use northfinder_solve::Method;
 use serde_json::json;
 
-use crate::{emit, report, MethodArg};
+use crate::{emit, text, MethodArg};
 
 /// Sweep one numeric scenario key through a list of values: a Monte Carlo of each method at
 /// each value, its azimuth σ, RMS, bias and 95th percentile of |error| beside the predicted σ
@@ -83,7 +83,7 @@ pub fn run(args: Args) -> Result<()> {
     };
     // Every value's scenario is checked before the first trial (and before the bar appears).
     sweep.scenarios(&source)?;
-    let bar = report::Progress::new(sweep.total_trials(), args.json);
+    let bar = text::Progress::new(sweep.total_trials(), args.json);
     let outcome = sweep.run_with(&source, &|| bar.inc());
     bar.finish();
     let outcome = outcome?;

@@ -11,7 +11,7 @@ use northfinder_sim::Scenario;
 use northfinder_solve::Method;
 use serde_json::json;
 
-use crate::{emit, report};
+use crate::{emit, text};
 
 /// The paper's Table 3: ten groups (simulated records) of the paper scenario solved with the
 /// paper's method, each group's estimated azimuth, pitch, roll, gyro constant drift and
@@ -43,7 +43,7 @@ pub fn run(args: Args) -> Result<()> {
         return Err(anyhow!("--groups must be at least 1"));
     }
     let scenario = Scenario::read_path_with(&args.scenario, &args.set)?;
-    let bar = report::Progress::new(args.groups, args.json);
+    let bar = text::Progress::new(args.groups, args.json);
     let outcome = montecarlo::run_with(&scenario, Method::Paper, args.groups, args.seed, &|| {
         bar.inc()
     });
@@ -94,7 +94,7 @@ impl Summary {
         // The estimated attitude's mean is the truth plus the mean error (an azimuth near north
         // would otherwise average 0.1° and 359.9° to 180°); its std is the error's.
         let v = &scenario.vehicle;
-        let az = report::stats_of(&o.trials, |t| t.azimuth_error, DEG);
+        let az = text::stats_of(&o.trials, |t| t.azimuth_error, DEG);
         mean[0] = (wrap_pi(v.azimuth_deg * DEG + az.mean * DEG) / DEG).rem_euclid(360.0);
         std[0] = az.std;
         Self { rows, mean, std }
@@ -110,7 +110,7 @@ fn table(args: &Args, scenario: &Scenario, s: &Summary) -> String {
         s.rows.len(),
         args.seed
     );
-    outln!(out, "{}", report::truth_line(scenario));
+    outln!(out, "{}", text::truth_line(scenario));
     outln!(out);
     let head = |cells: [&str; COLUMNS + 1]| {
         let mut line = format!("  {:>5}", cells[0]);

@@ -1,5 +1,6 @@
-//! What the reporting commands (`montecarlo`, `sweep`, `table3`) share: writing tables into a
-//! String, the truth line, the statistics of the trials' estimates, and the progress bar.
+//! What the commands that print tables of trials (`montecarlo`, `sweep`, `table3`, and the
+//! `report` page) share: writing text into a String (`outln!`), the truth line, the statistics of
+//! the trials' estimates, and the progress bar on stderr.
 
 use std::io::IsTerminal;
 
