@@ -1,11 +1,12 @@
 //! `northfinder simulate`.
 
-use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
-use northfinder_sim::simulate::Simulator;
+use northfinder_sim::simulate::{rng, Simulator};
+use northfinder_solve::output::write_atomic;
+use northfinder_solve::record::{write_rows, write_rows_path};
 use serde_json::json;
 
 /// Simulate a record of a scenario and write it as CSV.
@@ -28,13 +29,12 @@ pub struct Args {
 pub fn run(args: Args) -> Result<()> {
     let scenario = args.input.read()?;
     let sim = Simulator::new(&scenario);
-    let record = sim.record(args.seed);
+    // Written as generated, a row at a time: a record of any length in bounded memory.
+    let rows = sim.readings(rng(args.seed, 0));
     match &args.out {
-        Some(path) => record.write_path(path)?,
-        None => {
-            let stdout = std::io::stdout();
-            record.write(BufWriter::new(stdout.lock()))?;
-        }
+        Some(path) => write_rows_path(path, sim.layout(), rows)?,
+        None => write_rows(std::io::stdout().lock(), sim.layout(), rows)
+            .context("cannot write the record to standard output")?,
     }
     if let Some(path) = &args.truth {
         // The truth in the scenario's own units, as written in the file.
@@ -51,13 +51,11 @@ pub fn run(args: Args) -> Result<()> {
             "accel_skew_deg": a.skew_deg,
             "seed": args.seed,
         });
-        let file = File::create(path)
-            .with_context(|| format!("cannot create truth file `{}`", path.display()))?;
-        let mut w = BufWriter::new(file);
-        serde_json::to_writer_pretty(&mut w, &truth)?;
-        writeln!(w)?;
-        w.flush()
-            .with_context(|| format!("cannot write truth file `{}`", path.display()))?;
+        write_atomic(path, |w| {
+            serde_json::to_writer_pretty(&mut *w, &truth)?;
+            writeln!(w)
+        })
+        .with_context(|| format!("cannot write truth file `{}`", path.display()))?;
     }
     Ok(())
 }

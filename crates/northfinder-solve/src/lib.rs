@@ -12,6 +12,8 @@
 //!   --follow` both are.
 //! - [`solve`](solve()), [`solve_path`], [`solve_rows`]: the one way in for a whole record.
 //! - [`triad`]: the paper's three channels combined.
+//! - [`checks`]: the screen of the rows and the physics every answer is checked against.
+//! - [`output`]: files written whole or not at all.
 //!
 //! ```no_run
 //! use northfinder_solve::{solve_path, Method, Pairing, Setup};
@@ -30,6 +32,7 @@ pub mod checks;
 pub mod error;
 pub mod indexed;
 pub mod method;
+pub mod output;
 pub mod record;
 pub mod session;
 pub mod setup;

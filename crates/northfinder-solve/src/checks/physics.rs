@@ -394,3 +394,150 @@ impl fmt::Display for Warning {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use northfinder_core::earth::EARTH_RATE;
+    use northfinder_core::lockin::Demodulated;
+    use northfinder_core::solve::{solve, Demodulation, Noise, Problem, DEFAULT_MAX_TILT};
+    use northfinder_core::{Geometry, Site};
+
+    /// A level instrument facing north at 30° spinning at 5 °/s, its lock-in outputs by hand
+    /// (DESIGN.md §3: level and facing north, W = (0, Ω cos φ, Ω sin φ), so the gyro's
+    /// I = sin β·Ω cos φ, Q = 0, D = cos β·(ω + Ω sin φ); the accelerometer's I = Q = 0,
+    /// D = g cos β), with the gyro's mean times `spin`, the accelerometer's readings times
+    /// `gravity`, the gyro's I times `earth`, σ of I and Q `sigma`.
+    fn assessed(
+        spin: f64,
+        gravity: f64,
+        earth: f64,
+        sigma: f64,
+    ) -> Result<Vec<Warning>, Implausible> {
+        let site = Site {
+            latitude: 30f64.to_radians(),
+            height: 0.0,
+        };
+        let geometry = Geometry::PAPER;
+        let setup = Setup::new(site, geometry).unwrap();
+        let (sb, cb) = geometry.gyro.skew.sin_cos();
+        let rate = 5f64.to_radians();
+        let (sp, cp) = site.latitude.sin_cos();
+        let g = site.gravity();
+        let demodulation = Demodulation {
+            gyro: Demodulated {
+                in_phase: earth * sb * EARTH_RATE * cp,
+                quadrature: 0.0,
+                mean: spin * cb * (rate + EARTH_RATE * sp),
+            },
+            accel: Demodulated {
+                in_phase: 0.0,
+                quadrature: 0.0,
+                mean: gravity * g * cb,
+            },
+            mean_rate: rate,
+            revolutions: 1,
+            samples_used: 7200,
+            gyro_noise: Noise {
+                in_phase: sigma,
+                quadrature: sigma,
+            },
+            ..Demodulation::default()
+        };
+        let problem = Problem {
+            site,
+            geometry,
+            max_tilt: DEFAULT_MAX_TILT,
+        };
+        let solution = solve(&problem, &demodulation).unwrap();
+        let screened = Screened {
+            interval: 0.01,
+            rows: 7200,
+            ..Screened::default()
+        };
+        check(&setup, GyroOutput::Rate, &solution, &screened, None)
+    }
+
+    fn refused(r: Result<Vec<Warning>, Implausible>, needle: &str) {
+        match r {
+            Err(e) => assert!(e.to_string().contains(needle), "{e}"),
+            Ok(w) => panic!("not refused ({needle}): {w:?}"),
+        }
+    }
+
+    #[test]
+    fn a_true_record_stands_without_warning() {
+        assert_eq!(assessed(1.0, 1.0, 1.0, 1e-9).unwrap(), vec![]);
+    }
+
+    /// The spin ratio: within 1% silent, 1–5% warned, beyond refused, the usual mistakes named.
+    /// (The ratio is the gyro's mean over cos β·ω: here 1 + Ω sin φ/ω = 1 + 4.2·10⁻⁴ for the
+    /// vertical Earth rate the mean holds too, within every threshold's margin.)
+    #[test]
+    fn spin_thresholds() {
+        assert_eq!(assessed(1.009, 1.0, 1.0, 1e-9).unwrap(), vec![]);
+        assert!(matches!(
+            assessed(1.02, 1.0, 1.0, 1e-9).unwrap()[..],
+            [Warning::Spin { .. }]
+        ));
+        assert!(assessed(1.049, 1.0, 1.0, 1e-9).is_ok());
+        refused(assessed(1.051, 1.0, 1.0, 1e-9), "1.051");
+        refused(assessed(-1.0, 1.0, 1.0, 1e-9), "sign is flipped");
+        refused(
+            assessed(0.01, 1.0, 1.0, 1e-9),
+            "angle increments, not rates",
+        );
+        refused(assessed(1000.0, 1.0, 1.0, 1e-9), "milliseconds");
+        refused(
+            assessed(180.0 / std::f64::consts::PI, 1.0, 1.0, 1e-9),
+            "°/s",
+        );
+        refused(
+            assessed(std::f64::consts::PI / 180.0, 1.0, 1.0, 1e-9),
+            "degrees",
+        );
+        refused(assessed(0.0, 1.0, 1.0, 1e-9), "reads no spin");
+    }
+
+    /// |f|/g: within 0.2% silent, to 1% warned, beyond refused; g and mg named.
+    #[test]
+    fn gravity_thresholds() {
+        assert_eq!(assessed(1.0, 1.0019, 1.0, 1e-9).unwrap(), vec![]);
+        assert!(matches!(
+            assessed(1.0, 1.005, 1.0, 1e-9).unwrap()[..],
+            [Warning::Gravity { .. }]
+        ));
+        refused(assessed(1.0, 1.0101, 1.0, 1e-9), "1.0101");
+        refused(assessed(1.0, 1.0 / 9.80665, 1.0, 1e-9), "in g");
+        refused(assessed(1.0, 1000.0 / 9.80665, 1.0, 1e-9), "in mg");
+        refused(assessed(1.0, -1.0, 1.0, 1e-9), "sign is flipped");
+    }
+
+    /// The Earth-rate ratio (its σ the heading's: here σ_I over the signal): warned beyond 0.2%
+    /// and 5σ, refused outside 0.5–2, with the latitude it fits (cos φ' = ratio·cos 30°).
+    #[test]
+    fn earth_rate_thresholds() {
+        let signal =
+            northfinder_core::SensorAxis::PAPER.skew.sin() * EARTH_RATE * 30f64.to_radians().cos();
+        // 0.3% off, σ 0.01% of the signal: warned, and the latitude it fits named.
+        let w = assessed(1.0, 1.0, 1.003, 1e-4 * signal).unwrap();
+        assert!(matches!(w[..], [Warning::EarthRate { .. }]), "{w:?}");
+        let fits = (1.003 * 30f64.to_radians().cos()).acos().to_degrees();
+        assert!(
+            w[0].to_string().contains(&format!("±{fits:.2}°")),
+            "{}",
+            w[0]
+        );
+        // 0.3% off but σ 0.1% of it: within 5σ, silent; 0.15% off: below the floor, silent.
+        assert_eq!(assessed(1.0, 1.0, 1.003, 1e-3 * signal).unwrap(), vec![]);
+        assert_eq!(assessed(1.0, 1.0, 1.0015, 1e-6 * signal).unwrap(), vec![]);
+        refused(
+            assessed(1.0, 1.0, 2.1, 1e-9),
+            "2.100 × the horizontal Earth rate",
+        );
+        refused(
+            assessed(1.0, 1.0, 0.4, 1e-9),
+            "0.400 × the horizontal Earth rate",
+        );
+    }
+}

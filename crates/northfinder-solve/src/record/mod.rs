@@ -73,6 +73,7 @@ use northfinder_core::Sample;
 pub use columns::{triad_accel_column, triad_gyro_column, Columns};
 pub use error::RecordError;
 pub use read::{FileRows, Reader, RecentLines, MAX_LINE};
+pub use write::{write_rows, write_rows_path};
 
 /// Name of the time column, s.
 pub const TIME_COLUMN: &str = "time_s";

@@ -1,12 +1,11 @@
 //! Writing a record.
 
-use std::fs::File;
 use std::io::{self, BufWriter, Write};
 use std::path::Path;
 
 use super::{
-    triad_accel_column, triad_gyro_column, Channels, Record, RecordError, ENCODER_COLUMN,
-    TIME_COLUMN,
+    triad_accel_column, triad_gyro_column, Channels, Layout, Record, RecordError, Row,
+    ENCODER_COLUMN, TIME_COLUMN,
 };
 
 impl Record {
@@ -18,49 +17,65 @@ impl Record {
     /// Nothing is validated: non-finite values are written as `NaN`/`inf` (which
     /// [`Record::read`] rejects). Output is buffered internally and flushed before returning.
     pub fn write<W: Write>(&self, w: W) -> Result<(), RecordError> {
-        self.write_inner(w)
+        write_rows(w, self.layout, self.rows.iter().copied())
             .map_err(|source| RecordError::Write { file: None, source })
     }
 
-    /// Writes the record to a new file at `path` (created or truncated), as [`Record::write`].
+    /// Writes the record to the file at `path`, as [`Record::write`], atomically
+    /// ([`crate::output`]).
     pub fn write_path(&self, path: &Path) -> Result<(), RecordError> {
-        let err = |source| RecordError::Write {
-            file: Some(path.display().to_string()),
-            source,
-        };
-        let f = File::create(path).map_err(err)?;
-        self.write_inner(f).map_err(err)
+        write_rows_path(path, self.layout, self.rows.iter().copied())
     }
+}
 
-    fn write_inner<W: Write>(&self, w: W) -> io::Result<()> {
-        let mut w = BufWriter::new(w);
-        let gyro = self.layout.gyro;
-        match self.layout.channels {
-            Channels::Pair => {
-                writeln!(w, "{}", gyro.columns().join(","))?;
-                for r in &self.rows {
-                    writeln!(w, "{},{},{},{}", r.time, r.encoder, r.gyro[0], r.accel[0])?;
-                }
-            }
-            Channels::Triad => {
-                let g = |k| triad_gyro_column(gyro, k);
-                let a = triad_accel_column;
-                writeln!(
-                    w,
-                    "{TIME_COLUMN},{ENCODER_COLUMN},{},{},{},{},{},{}",
-                    g(1),
-                    g(2),
-                    g(3),
-                    a(1),
-                    a(2),
-                    a(3)
-                )?;
-                for r in &self.rows {
-                    let ([g1, g2, g3], [a1, a2, a3]) = (r.gyro, r.accel);
-                    writeln!(w, "{},{},{g1},{g2},{g3},{a1},{a2},{a3}", r.time, r.encoder)?;
-                }
+/// Writes rows laid out as `layout` to `w`, as [`Record::write`] does, one at a time (a record
+/// of any length in bounded memory).
+pub fn write_rows<W: Write>(
+    w: W,
+    layout: Layout,
+    rows: impl IntoIterator<Item = Row>,
+) -> io::Result<()> {
+    let mut w = BufWriter::new(w);
+    let gyro = layout.gyro;
+    match layout.channels {
+        Channels::Pair => {
+            writeln!(w, "{}", gyro.columns().join(","))?;
+            for r in rows {
+                writeln!(w, "{},{},{},{}", r.time, r.encoder, r.gyro[0], r.accel[0])?;
             }
         }
-        w.flush()
+        Channels::Triad => {
+            let g = |k| triad_gyro_column(gyro, k);
+            let a = triad_accel_column;
+            writeln!(
+                w,
+                "{TIME_COLUMN},{ENCODER_COLUMN},{},{},{},{},{},{}",
+                g(1),
+                g(2),
+                g(3),
+                a(1),
+                a(2),
+                a(3)
+            )?;
+            for r in rows {
+                let ([g1, g2, g3], [a1, a2, a3]) = (r.gyro, r.accel);
+                writeln!(w, "{},{},{g1},{g2},{g3},{a1},{a2},{a3}", r.time, r.encoder)?;
+            }
+        }
     }
+    w.flush()
+}
+
+/// [`write_rows`] into the file at `path`, atomically ([`crate::output`]).
+pub fn write_rows_path(
+    path: &Path,
+    layout: Layout,
+    rows: impl IntoIterator<Item = Row>,
+) -> Result<(), RecordError> {
+    crate::output::write_atomic(path, |w| write_rows(w, layout, rows)).map_err(|source| {
+        RecordError::Write {
+            file: Some(path.display().to_string()),
+            source,
+        }
+    })
 }
