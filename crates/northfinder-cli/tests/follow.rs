@@ -88,3 +88,106 @@ fn follow_names_a_bad_row() {
     args.extend(["--follow".into(), "--idle-s".into(), "0".into()]);
     fails(args, &["bad.csv", "line 100", "gyro_rad_s"]);
 }
+
+/// The methods `--follow` runs are the batch solve's: a triad record followed combines its three
+/// channels and ends as the batch solve to the bit; the band-pass and the static baseline, which
+/// need the whole record, are refused by name before anything is read.
+#[test]
+fn follow_runs_the_method_asked_for_or_refuses_it() {
+    let dir = tmp();
+    let record = dir.path().join("triad.csv");
+    ok(paper_cmd(
+        "simulate",
+        &["--set", "triad.enabled=true", "--out", p(&record)],
+    ));
+    let options = ["--json", "--latitude-deg", "30", "--height-m", "50"];
+    let mut follow = vec!["solve", p(&record), "--follow", "--idle-s", "0"];
+    follow.extend(options);
+    let followed = ok(&follow);
+    let last: Value = serde_json::from_str(followed.stdout.lines().last().unwrap()).unwrap();
+    let mut batch = vec!["solve", p(&record)];
+    batch.extend(options);
+    let batch = ok(batch).json();
+    for key in [
+        "azimuth_deg",
+        "pitch_deg",
+        "roll_deg",
+        "azimuth_sigma_deg",
+        "gyro_bias_deg_h",
+        "accel_bias_ug",
+    ] {
+        assert_eq!(num(&last, key), num(&batch, key), "{key}");
+    }
+    assert_eq!(last["channels"].as_u64(), Some(3));
+    for (method, why) in [
+        ("paper-bandpass", "band-passes the whole record"),
+        ("indexed", "fits the dwells of the whole record"),
+    ] {
+        let mut args = follow.clone();
+        args.extend(["--method", method]);
+        fails(
+            &args,
+            &[
+                method,
+                "cannot follow a record as it grows",
+                why,
+                "without --follow",
+            ],
+        );
+    }
+}
+
+/// A file that shrinks while it is followed is refused, naming what happened; a last line
+/// without its line feed is taken, and warned of.
+#[test]
+fn follow_says_so_when_the_file_is_cut() {
+    let dir = tmp();
+    let (record, _) = paper_record(dir.path(), 3);
+    let text = fs::read_to_string(&record).unwrap();
+    // The last line without its line feed.
+    let cut = dir.path().join("cut.csv");
+    fs::write(&cut, text.trim_end()).unwrap();
+    let r = ok([
+        "solve",
+        p(&cut),
+        "--follow",
+        "--idle-s",
+        "0",
+        "--latitude-deg",
+        "30",
+        "--height-m",
+        "50",
+    ]);
+    assert!(
+        r.stderr
+            .contains("warning: last line: line 7201 ends without a line feed"),
+        "{}",
+        r.describe()
+    );
+    // Truncated while followed: a writer that shrinks the file after the reader has read it.
+    let shrinking = dir.path().join("shrinking.csv");
+    fs::write(&shrinking, &text[..text.len() / 2]).unwrap();
+    let mut child = std::process::Command::new(BIN)
+        .args([
+            "solve",
+            p(&shrinking),
+            "--follow",
+            "--idle-s",
+            "5",
+            "--latitude-deg",
+            "30",
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(800));
+    fs::write(&shrinking, &text[..1000]).unwrap();
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_ne!(out.status.code(), Some(0), "{stderr}");
+    assert!(
+        stderr.contains("was truncated while it was being followed"),
+        "{stderr}"
+    );
+}

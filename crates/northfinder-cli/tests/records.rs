@@ -125,3 +125,35 @@ fn encoder_error_names_the_file_line_despite_blank_lines() {
     );
     solve_fails(&path, &["back-blank.csv", "line 3002", "turned back"]);
 }
+
+/// A file that is no record (a device that never ends a line, a binary file) is refused at its
+/// first line without being read whole or echoed: `solve /dev/zero` ends at once.
+#[test]
+fn endless_line_is_refused_without_reading_it_whole() {
+    let r = solve_fails(
+        std::path::Path::new("/dev/zero"),
+        &["/dev/zero", "line 1", "longer than 65536 bytes"],
+    );
+    assert!(r.stderr.len() < 400, "{}", r.describe());
+}
+
+/// `solve -` reads the record from standard input, in batch: the same answer as the file's.
+#[test]
+fn solve_reads_standard_input() {
+    let dir = tmp();
+    let (csv, _) = paper_record(dir.path(), 5);
+    let args = ["--json", "--latitude-deg", "30", "--height-m", "50"];
+    let mut from_file = vec!["solve", p(&csv)];
+    from_file.extend(args);
+    let mut from_stdin = vec!["solve", "-"];
+    from_stdin.extend(args);
+    let file = fs::File::open(&csv).unwrap();
+    let r = run_with(&from_stdin, |c| {
+        c.stdin(std::process::Stdio::from(file));
+    });
+    assert_eq!(r.code, Some(0), "{}", r.describe());
+    assert_eq!(
+        num(&r.json(), "azimuth_deg"),
+        num(&ok(from_file).json(), "azimuth_deg")
+    );
+}
