@@ -167,7 +167,7 @@ fn follow_says_so_when_the_file_is_cut() {
     // Truncated while followed: a writer that shrinks the file after the reader has read it.
     let shrinking = dir.path().join("shrinking.csv");
     fs::write(&shrinking, &text[..text.len() / 2]).unwrap();
-    let mut child = std::process::Command::new(BIN)
+    let child = std::process::Command::new(BIN)
         .args([
             "solve",
             p(&shrinking),
