@@ -1,8 +1,8 @@
 //! `northfinder solve --follow`: a record read as it grows, an estimate after every revolution.
 //!
-//! The rows go through the same streaming session as the batch solve ([`Session`]), so the
-//! final answer is the batch answer to the bit; a method that cannot run row by row is refused
-//! by name before anything is read.
+//! The rows go through the same streaming loop as the batch solve
+//! ([`northfinder_solve::solve_stream`]), so the final answer is the batch answer to the bit; a
+//! method that cannot run row by row is refused by name before anything is read.
 
 use std::io::{BufRead, BufReader};
 use std::path::Path;
@@ -11,17 +11,18 @@ use std::time::{Duration, Instant};
 use anyhow::Result;
 use northfinder_core::units::{ARCMIN, DEG};
 use northfinder_core::Solution;
-use northfinder_solve::record::{Reader, RecentLines, RecordError};
-use northfinder_solve::{Error, Method, Pairing, Session, Setup, SolveError, Solved, Warning};
+use northfinder_solve::record::{Reader, RecordError};
+use northfinder_solve::{solve_stream, Assessed, Method, Pairing, Row, Setup, SolveError, Solved};
 
 use crate::emit;
 
 /// How often a file that has stopped growing is looked at again.
 const POLL: Duration = Duration::from_millis(100);
 
-/// Reads `path` (`-` for standard input) line by line as it grows, feeds the session, and
-/// prints each whole revolution's estimate (a line of text, or a JSON object a line). A file is
-/// waited on until it has not grown for `idle`; standard input is read to its end.
+/// Reads `path` (`-` for standard input) line by line as it grows, solves it, and prints each
+/// whole revolution's estimate (a line of text, or a JSON object a line). A file is waited on
+/// until it has not grown for `idle`, and refused if it shrinks; standard input is read to its
+/// end.
 pub fn follow(
     path: &Path,
     setup: &Setup,
@@ -32,7 +33,9 @@ pub fn follow(
 ) -> Result<Solved> {
     let name = path.display().to_string();
     if !method.streams() {
-        return Err(Error::solve(&name, |_| 0, SolveError::CannotStream { method }).into());
+        // Refused by name before anything is opened or read.
+        let refusal = SolveError::CannotStream { method };
+        return Err(northfinder_solve::Error::solve(&name, |_| 0, refusal).into());
     }
     let stdin = path.as_os_str() == "-";
     let source: Box<dyn BufRead> = if stdin {
@@ -45,58 +48,34 @@ pub fn follow(
             },
         )?))
     };
-    let mut reader = Reader::new(source, &name);
-    let mut session: Option<Session> = None;
-    let mut lines = RecentLines::default();
-    let fail = |lines: &RecentLines, e: SolveError| Error::solve(&name, |i| lines.line(i), e);
-    let mut last_data = Instant::now();
-    let mut ended = false;
-    loop {
-        let next = match reader.next_row()? {
-            Some(row) => Some(row),
-            None if ended => reader.finish()?,
-            None if stdin || last_data.elapsed() >= idle => {
-                ended = true;
-                reader.finish()?
-            }
-            None => {
-                if !stdin {
-                    truncated(path, &name, reader.bytes())?;
-                }
-                std::thread::sleep(POLL);
-                continue;
-            }
-        };
-        let Some((line, row)) = next else {
-            break;
-        };
-        last_data = Instant::now();
-        let session = match &mut session {
-            Some(s) => s,
-            None => {
-                let layout = reader.layout().expect("a row comes after the header");
-                session.insert(
-                    Session::new(setup, method, layout, pairing).map_err(|e| fail(&lines, e))?,
-                )
-            }
-        };
-        lines.push(line);
-        let done = session.push_line(row, line).map_err(|e| fail(&lines, e))?;
-        if let Some(revolution) = done {
-            match session.estimate() {
-                Ok(s) => emit(&progress(revolution, row.time, &s.solution, json))?,
-                Err(e) => emit(&format!("revolution {revolution}: no estimate yet: {e}\n"))?,
-            }
+    let mut last = (0u64, Instant::now());
+    let wait = |reader: &Reader<Box<dyn BufRead>>| -> Result<bool> {
+        if stdin {
+            return Ok(false);
         }
-    }
-    let session = session.ok_or_else(|| reader.empty())?;
-    let (layout, rows) = (session.layout(), session.rows());
-    let assessed = session.finish().map_err(|e| fail(&lines, e))?;
-    let mut solved = Solved::new(assessed, layout, rows);
-    if let Some(line) = reader.unterminated() {
-        solved.warnings.push(Warning::Unterminated { line });
-    }
-    Ok(solved)
+        let bytes = reader.bytes();
+        if bytes > last.0 {
+            last = (bytes, Instant::now());
+        }
+        if last.1.elapsed() >= idle {
+            return Ok(false);
+        }
+        truncated(path, &name, bytes)?;
+        std::thread::sleep(POLL);
+        Ok(true)
+    };
+    let revolution = |n: u32, row: &Row, estimate: Result<Assessed, SolveError>| match estimate {
+        Ok(a) => emit(&progress(n, row.time, &a.solution, json)),
+        Err(e) => emit(&format!("revolution {n}: no estimate yet: {e}\n")),
+    };
+    solve_stream(
+        Reader::new(source, &name),
+        setup,
+        method,
+        pairing,
+        wait,
+        revolution,
+    )
 }
 
 /// One revolution's line.

@@ -259,6 +259,20 @@ fn square_average(lo: f64, hi: f64, phase: f64) -> (f64, f64) {
 /// The inverse of the leading `n`×`n` block of `m` by Gauss–Jordan elimination with partial
 /// pivoting; None if it is singular or not finite.
 pub fn invert<const N: usize>(m: &[[f64; N]; N], n: usize) -> Option<[[f64; N]; N]> {
+    invert_within(m, n, 0.0)
+}
+
+/// [`invert`], None also when a pivot is at most `tolerance` times the block's largest entry
+/// (for matrices whose entries share one scale, where that means singular to round-off).
+pub fn invert_within<const N: usize>(
+    m: &[[f64; N]; N],
+    n: usize,
+    tolerance: f64,
+) -> Option<[[f64; N]; N]> {
+    let scale = (0..n)
+        .flat_map(|i| (0..n).map(move |j| (i, j)))
+        .map(|(i, j)| libm::fabs(m[i][j]))
+        .fold(0.0, f64::max);
     let mut a = *m;
     let mut inv = [[0.0; N]; N];
     for (i, row) in inv.iter_mut().enumerate().take(n) {
@@ -271,7 +285,7 @@ pub fn invert<const N: usize>(m: &[[f64; N]; N], n: usize) -> Option<[[f64; N]; 
                 pivot = row;
             }
         }
-        if a[pivot][col] == 0.0 || !a[pivot][col].is_finite() {
+        if libm::fabs(a[pivot][col]) <= tolerance * scale || !a[pivot][col].is_finite() {
             return None;
         }
         a.swap(col, pivot);

@@ -236,7 +236,8 @@ fn fit(
             dof += d.n - 1.0;
         }
     }
-    let inverse = invert(&normal, u)?;
+    // Singular relative to its largest entry: too few distinct positions.
+    let inverse = northfinder_core::lockin::invert_within(&normal, u, 1e-9)?;
     let p = |i: usize| (0..u).map(|j| inverse[i][j] * rhs[j]).sum::<f64>();
     let variance = if dof > 0.0 { scatter / dof } else { 0.0 };
     let mean = (0..c).map(p).sum::<f64>() / c as f64;
@@ -251,41 +252,4 @@ fn fit(
             quadrature: (variance * inverse[c + 1][c + 1]).sqrt(),
         },
     ))
-}
-
-/// The inverse of the leading `n`×`n` block of `m` by Gauss–Jordan elimination with partial
-/// pivoting; None if it is singular (relative to its largest entry).
-fn invert(m: &[[f64; 5]; 5], n: usize) -> Option<[[f64; 5]; 5]> {
-    let mut a = *m;
-    let mut inv = [[0.0; 5]; 5];
-    for (i, row) in inv.iter_mut().enumerate().take(n) {
-        row[i] = 1.0;
-    }
-    let scale = (0..n)
-        .flat_map(|i| (0..n).map(move |j| (i, j)))
-        .map(|(i, j)| m[i][j].abs())
-        .fold(0.0, f64::max);
-    for col in 0..n {
-        let pivot = (col..n).max_by(|&x, &y| a[x][col].abs().total_cmp(&a[y][col].abs()))?;
-        if a[pivot][col].abs() <= 1e-9 * scale {
-            return None;
-        }
-        a.swap(col, pivot);
-        inv.swap(col, pivot);
-        let d = a[col][col];
-        for j in 0..n {
-            a[col][j] /= d;
-            inv[col][j] /= d;
-        }
-        for r in 0..n {
-            if r != col {
-                let f = a[r][col];
-                for j in 0..n {
-                    a[r][j] -= f * a[col][j];
-                    inv[r][j] -= f * inv[col][j];
-                }
-            }
-        }
-    }
-    Some(inv)
 }

@@ -200,19 +200,52 @@ pub fn solve_path(
 
 /// [`solve_path`] of a record being read (a file, standard input); a lock-in method only.
 fn solve_reader<R: std::io::BufRead>(
-    mut reader: Reader<R>,
+    reader: Reader<R>,
     setup: &Setup,
     method: Method,
     pairing: Pairing,
 ) -> Result<Solved, Error> {
+    solve_stream(
+        reader,
+        setup,
+        method,
+        pairing,
+        |_| Ok(false),
+        |_, _, _| Ok(()),
+    )
+}
+
+/// A record solved as it is read, by a lock-in method, through the streaming [`Session`]: the
+/// one loop that the batch solve of a file and `solve --follow` share.
+///
+/// At the source's current end, `wait(&reader)` says whether to read on (a file still being
+/// written: it may sleep first, and refuse a file cut under it) or to take the record as
+/// ended. After each revolution, `revolution(n, row, estimate)` is told the estimate so far
+/// (or why there is none yet) and the row that completed it.
+pub fn solve_stream<R: std::io::BufRead, E: From<Error>>(
+    mut reader: Reader<R>,
+    setup: &Setup,
+    method: Method,
+    pairing: Pairing,
+    mut wait: impl FnMut(&Reader<R>) -> Result<bool, E>,
+    mut revolution: impl FnMut(u32, &Row, Result<Assessed, SolveError>) -> Result<(), E>,
+) -> Result<Solved, E> {
     let name = reader.name().to_owned();
+    if !method.streams() {
+        return Err(Error::solve(&name, |_| 0, SolveError::CannotStream { method }).into());
+    }
     let mut session: Option<Session> = None;
     let mut lines = RecentLines::default();
     let fail = |lines: &RecentLines, e: SolveError| Error::solve(&name, |i| lines.line(i), e);
+    let mut ended = false;
     loop {
-        let next = match reader.next_row()? {
+        let next = match reader.next_row().map_err(Error::from)? {
             Some(row) => Some(row),
-            None => reader.finish()?,
+            None if !ended && wait(&reader)? => continue,
+            None => {
+                ended = true;
+                reader.finish().map_err(Error::from)?
+            }
         };
         let Some((line, row)) = next else { break };
         let session = match &mut session {
@@ -225,9 +258,12 @@ fn solve_reader<R: std::io::BufRead>(
             }
         };
         lines.push(line);
-        session.push_line(row, line).map_err(|e| fail(&lines, e))?;
+        let done = session.push_line(row, line).map_err(|e| fail(&lines, e))?;
+        if let Some(n) = done {
+            revolution(n, &row, session.estimate())?;
+        }
     }
-    let session = session.ok_or_else(|| reader.empty())?;
+    let session = session.ok_or_else(|| Error::from(reader.empty()))?;
     let (layout, rows) = (session.layout(), session.rows());
     let mut assessed = session.finish().map_err(|e| fail(&lines, e))?;
     if let Some(line) = reader.unterminated() {

@@ -326,9 +326,11 @@ impl fmt::Display for Warning {
                 write!(
                     f,
                     "gaps: {} in the time column (longest {longest:.3} s before line {line}, \
-                     {:.3} s in all, at a sampling interval of {interval} s); the answer and \
-                     its σ count only the samples there are",
-                    gaps.count, gaps.total
+                     {:.3} s in all, at a sampling interval of {:.3} ms); the answer and its σ \
+                     count only the samples there are",
+                    gaps.count,
+                    gaps.total,
+                    interval * 1e3
                 )
             }
             Warning::Outliers(o) => {
