@@ -78,13 +78,19 @@ pub struct Screened {
 }
 
 /// A histogram of |e| on a log₂ scale, four bins an octave from 2⁻¹⁰⁰ to 2¹⁰⁰: quantiles to
-/// ±9%, in bounded memory whatever the record's length.
+/// ±9%, in bounded memory whatever the record's length. Its σ̂ is taken again every
+/// [`RESCALE`] readings (a scan of the bins), not at every reading.
 #[derive(Clone, Debug)]
 struct Scale {
     bins: Vec<u64>,
     zeros: u64,
     count: u64,
+    /// σ̂ as last taken, and the count it was taken at.
+    cached: (f64, u64),
 }
+
+/// Readings between two takes of a scale's σ̂.
+const RESCALE: u64 = 256;
 
 const OCTAVES: f64 = 100.0;
 const PER_OCTAVE: f64 = 4.0;
@@ -95,6 +101,7 @@ impl Scale {
             bins: vec![0; (2.0 * OCTAVES * PER_OCTAVE) as usize],
             zeros: 0,
             count: 0,
+            cached: (0.0, 0),
         }
     }
 
@@ -125,11 +132,15 @@ impl Scale {
         f64::INFINITY
     }
 
-    /// σ̂ (see the module docs).
-    fn sigma(&self) -> f64 {
-        (self.quantile(0.5) / 0.674)
-            .max(self.quantile(0.9) / 1.645)
-            .max(self.quantile(0.99) / 2.576)
+    /// σ̂ (see the module docs), taken again when [`RESCALE`] readings have come since.
+    fn sigma(&mut self) -> f64 {
+        if self.cached.1 == 0 || self.count >= self.cached.1 + RESCALE {
+            let sigma = (self.quantile(0.5) / 0.674)
+                .max(self.quantile(0.9) / 1.645)
+                .max(self.quantile(0.99) / 2.576);
+            self.cached = (sigma, self.count.max(1));
+        }
+        self.cached.0
     }
 }
 
