@@ -5,7 +5,8 @@ use std::path::{Path, PathBuf};
 use anyhow::{anyhow, Context, Result};
 use northfinder_core::units::{ARCMIN, ARCSEC};
 use northfinder_sim::scenario::keys;
-use northfinder_sim::study::sweep::{self, Point, Source, Spread, Sweep, SweepOutcome};
+use northfinder_sim::study::stats::Stats;
+use northfinder_sim::study::sweep::{self, Point, Source, Sweep, SweepOutcome};
 use northfinder_solve::Method;
 use serde_json::json;
 
@@ -67,17 +68,11 @@ pub fn run(args: Args) -> Result<()> {
         (None, Some(range)) => sweep::parse_range(range, args.log)?,
         (None, None) => unreachable!("clap requires --values or --range"),
     };
-    let mut methods: Vec<Method> = Vec::new();
-    for m in args.method.iter().map(|&m| Method::from(m)) {
-        if !methods.contains(&m) {
-            methods.push(m);
-        }
-    }
     let source = Source::read_path(&args.input.scenario, args.input.set.clone())?;
     let sweep = Sweep {
         key: args.param.trim().to_owned(),
         values,
-        methods,
+        methods: methods(&args.method),
         trials: args.trials,
         seed: args.seed,
     };
@@ -209,7 +204,18 @@ pub fn key_label(path: &str) -> String {
     }
 }
 
-fn spread_json(s: &Spread) -> serde_json::Value {
+/// The methods asked for, each once, in the order first given.
+pub fn methods(args: &[MethodArg]) -> Vec<Method> {
+    let mut methods: Vec<Method> = Vec::new();
+    for m in args.iter().map(|&m| Method::from(m)) {
+        if !methods.contains(&m) {
+            methods.push(m);
+        }
+    }
+    methods
+}
+
+fn stats_json(s: &Stats) -> serde_json::Value {
     json!({
         "mean": s.mean,
         "std": s.std,
@@ -223,9 +229,9 @@ fn point_json(p: &Point) -> serde_json::Value {
     json!({
         "value": p.value,
         "method": p.method.name(),
-        "azimuth_error_arcmin": spread_json(&p.azimuth.in_unit(ARCMIN)),
-        "pitch_error_arcsec": spread_json(&p.pitch.in_unit(ARCSEC)),
-        "roll_error_arcsec": spread_json(&p.roll.in_unit(ARCSEC)),
+        "azimuth_error_arcmin": stats_json(&p.azimuth.in_unit(ARCMIN)),
+        "pitch_error_arcsec": stats_json(&p.pitch.in_unit(ARCSEC)),
+        "roll_error_arcsec": stats_json(&p.roll.in_unit(ARCSEC)),
         "predicted_azimuth_sigma_arcmin": p.predicted.sigma / ARCMIN,
         "predicted_source": p.predicted.source.name(),
         "predicted_azimuth_bias_arcmin": p.predicted.bias.map(|b| b / ARCMIN + 0.0),
@@ -374,7 +380,7 @@ fn table_notes(out: &mut String, o: &SweepOutcome) {
         out,
         "  a sample σ of {} trials is uncertain by ±{:.1}% (1σ); wall time {:.3} s on {} threads",
         o.trials,
-        100.0 / (2.0 * (o.trials.max(2) as f64 - 1.0)).sqrt(),
+        text::sigma_uncertainty_percent(o.trials),
         o.wall_s,
         rayon::current_num_threads()
     );

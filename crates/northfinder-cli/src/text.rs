@@ -1,6 +1,6 @@
 //! What the commands that print tables of trials (`montecarlo`, `sweep`, `table3`, and the
 //! `report` page) share: writing text into a String (`outln!`), the truth line, the statistics of
-//! the trials' estimates, and the progress bar on stderr.
+//! the trials' estimates, the uncertainty of a sample σ, and the progress bar on stderr.
 
 use std::io::IsTerminal;
 
@@ -35,6 +35,12 @@ pub fn truth_line(scenario: &Scenario) -> String {
 /// The statistics of one figure of the trials (`f`, SI) in `unit`, in trial order.
 pub fn stats_of(trials: &[Trial], f: impl Fn(&Trial) -> f64, unit: f64) -> Stats {
     Stats::of(trials.iter().map(|t| f(t) / unit)).expect("at least one trial")
+}
+
+/// How uncertain a sample σ of `trials` trials is, relative, in % (1σ): 100/√(2(n − 1)), with n
+/// at least 2.
+pub fn sigma_uncertainty_percent(trials: u64) -> f64 {
+    100.0 / (2.0 * (trials.max(2) as f64 - 1.0)).sqrt()
 }
 
 /// A progress bar on stderr counting trials: drawn only when stderr is a terminal and the

@@ -28,7 +28,7 @@ use northfinder_sim::study::sweep::Source;
 use northfinder_sim::Scenario;
 use northfinder_solve::Method;
 
-use crate::{emit, text, MethodArg};
+use crate::{emit, sweep, text, MethodArg};
 use page::Page;
 
 /// Write one self-contained HTML page about a scenario: its parameters in data-sheet units, the
@@ -156,12 +156,7 @@ fn check_output(path: &Path) -> Result<()> {
 
 /// The methods asked for, each once, or the default for the scenario's platform.
 fn methods(args: &Args, scenario: &Scenario) -> Vec<Method> {
-    let mut methods: Vec<Method> = Vec::new();
-    for m in args.method.iter().map(|&m| Method::from(m)) {
-        if !methods.contains(&m) {
-            methods.push(m);
-        }
-    }
+    let mut methods = sweep::methods(&args.method);
     if methods.is_empty() {
         methods = if scenario.platform.index.is_some() {
             vec![Method::Indexed]

@@ -3,9 +3,9 @@
 use northfinder_core::units::{ARCMIN, ARCSEC, DEG_PER_HOUR, MICRO_G};
 use northfinder_sim::study::budget::Budget;
 use northfinder_sim::study::montecarlo::Outcome;
-use northfinder_sim::study::stats::quantile;
 
 use super::page::{num, Page};
+use crate::text;
 
 impl Page<'_> {
     pub(super) fn montecarlo_section(&self, out: &mut String) {
@@ -49,7 +49,6 @@ impl Page<'_> {
             }
             out.push_str("</tr>\n");
         };
-        let p95 = |o: &Outcome| quantile(o.trials.iter().map(|t| t.azimuth_error.abs()), 0.95);
         row("azimuth σ", "′", 4, &|o, _| Some(o.azimuth.std / ARCMIN));
         row("azimuth RMS", "′", 4, &|o, _| {
             Some(o.azimuth.rms / ARCMIN)
@@ -58,7 +57,7 @@ impl Page<'_> {
             Some(o.azimuth.mean / ARCMIN)
         });
         row("azimuth p95 of |error|", "′", 4, &|o, _| {
-            p95(o).map(|p| p / ARCMIN)
+            Some(o.azimuth.p95_abs / ARCMIN)
         });
         row("azimuth max |error|", "′", 4, &|o, _| {
             Some(o.azimuth.max_abs / ARCMIN)
@@ -114,12 +113,11 @@ impl Page<'_> {
             row("wall time", "s", 3, &|o, _| Some(o.wall_s));
         }
         out.push_str("</table>\n");
-        let n = self.args.trials.max(2) as f64;
         outln!(
             out,
             "<p>A sample σ of {} trials is itself uncertain by ±{:.1}% (1σ), a bias by ±σ/√{}.{}</p>",
             self.args.trials,
-            100.0 / (2.0 * (n - 1.0)).sqrt(),
+            text::sigma_uncertainty_percent(self.args.trials),
             self.args.trials,
             if self.args.timings {
                 format!(" Wall times on {} threads.", rayon::current_num_threads())

@@ -9,7 +9,7 @@ use northfinder_solve::Method;
 
 use super::page::{esc, fmt_value, inline_svg, list, num, Page};
 use super::Args;
-use crate::sweep;
+use crate::{sweep, text};
 
 /// Whole revolutions at the points of the duration sweep.
 const REVOLUTIONS: [u32; 4] = [1, 2, 4, 8];
@@ -123,7 +123,7 @@ impl Page<'_> {
                  random terms, or the Cramér–Rao bound; the legend says which). Every point uses \
                  the same seed, so the curve's shape is the parameter's, while its level shares \
                  one draw's luck (±{:.0}% for {} trials). {}</p>",
-                100.0 / (2.0 * (o.trials.max(2) as f64 - 1.0)).sqrt(),
+                text::sigma_uncertainty_percent(o.trials),
                 o.trials,
                 s.how
             );

@@ -144,7 +144,7 @@ fn random_terms(sc: &Scenario, method: Method) -> Vec<Term> {
             skew,
         )
     };
-    let (g, a, p) = (&sc.gyro, &sc.accelerometer, &sc.platform);
+    let (g, p) = (&sc.gyro, &sc.platform);
     let mut terms = Vec::new();
     let mut add = |name, azimuth: f64| {
         if azimuth > 0.0 {
@@ -155,10 +155,7 @@ fn random_terms(sc: &Scenario, method: Method) -> Vec<Term> {
             });
         }
     };
-    // White gyro noise: a per-sample σ at f_s is an ARW of σ/√f_s.
-    let arw = ((g.white_noise_deg_h * DEG_PER_HOUR).powi(2) / fs
-        + (g.angle_random_walk_deg_rt_h * DEG / 60.0).powi(2))
-    .sqrt();
+    let (arw, vrw) = white_densities(sc);
     if arw > 0.0 {
         add("gyro white noise (ARW)", white(arw, skew));
     }
@@ -192,9 +189,6 @@ fn random_terms(sc: &Scenario, method: Method) -> Vec<Term> {
     // The accelerometer's white noise, through the tilt: σ_θ = σ_γ = σ_I/(g sin β) with σ_I the
     // lock-in's white-noise σ of the accelerometer channel (the gyro's formula with g sin β for
     // Ω cos φ sin β), then δA = tan φ·(sin ψ·δθ + cos ψ·δγ) → σ_A = tan φ·σ_θ.
-    let vrw = ((a.white_noise_ug * MICRO_G).powi(2) / fs
-        + (a.velocity_random_walk_ug_rt_hz * MICRO_G).powi(2))
-    .sqrt();
     if vrw > 0.0 {
         let accel_skew = truth.geometry.accel.skew;
         let lockin = white(vrw, accel_skew) * site.horizontal_earth_rate() * accel_skew.sin();
@@ -207,21 +201,11 @@ fn random_terms(sc: &Scenario, method: Method) -> Vec<Term> {
     terms
 }
 
-/// The static method's white-noise terms: N positions' dwell means fit I and Q from the samples
-/// at rest, so the gyro's white noise gives the Cramér–Rao form with T the time at rest used,
-/// `√(2/T)·N/(Ω cos φ sin β)`, and the accelerometer's likewise through the tilt. (Its coloured
-/// terms are not predicted.)
-fn static_terms(sc: &Scenario) -> Vec<Term> {
-    let truth = sc.truth();
-    let (site, skew) = (truth.site, truth.geometry.gyro.skew);
+/// The white-noise densities of the gyro (rad/√s, its ARW) and the accelerometer (m/s²/√Hz):
+/// each sensor's per-sample white noise σ at f_s (a density of σ/√f_s) and its random walk, in
+/// quadrature.
+fn white_densities(sc: &Scenario) -> (f64, f64) {
     let fs = sc.sampling.rate_hz;
-    let Some(index) = &sc.platform.index else {
-        return Vec::new();
-    };
-    let period = index.dwell_s + index.move_s;
-    let cycles = (sc.sampling.duration_s / period).floor().max(1.0);
-    let used = cycles * (index.dwell_s - northfinder_solve::indexed::SETTLE).max(0.0)
-        + northfinder_solve::indexed::SETTLE;
     let (g, a) = (&sc.gyro, &sc.accelerometer);
     let arw = ((g.white_noise_deg_h * DEG_PER_HOUR).powi(2) / fs
         + (g.angle_random_walk_deg_rt_h * DEG / 60.0).powi(2))
@@ -229,6 +213,24 @@ fn static_terms(sc: &Scenario) -> Vec<Term> {
     let vrw = ((a.white_noise_ug * MICRO_G).powi(2) / fs
         + (a.velocity_random_walk_ug_rt_hz * MICRO_G).powi(2))
     .sqrt();
+    (arw, vrw)
+}
+
+/// The static method's white-noise terms: N positions' dwell means fit I and Q from the samples
+/// at rest, so the gyro's white noise gives the Cramér–Rao form with T the time at rest used,
+/// `√(2/T)·N/(Ω cos φ sin β)`, and the accelerometer's likewise through the tilt. (Its coloured
+/// terms are not predicted.)
+fn static_terms(sc: &Scenario) -> Vec<Term> {
+    let truth = sc.truth();
+    let (site, skew) = (truth.site, truth.geometry.gyro.skew);
+    let Some(index) = &sc.platform.index else {
+        return Vec::new();
+    };
+    let period = index.dwell_s + index.move_s;
+    let cycles = (sc.sampling.duration_s / period).floor().max(1.0);
+    let used = cycles * (index.dwell_s - northfinder_solve::indexed::SETTLE).max(0.0)
+        + northfinder_solve::indexed::SETTLE;
+    let (arw, vrw) = white_densities(sc);
     let channels = sc.channels() as f64;
     let bound =
         |density: f64| northfinder_core::bound::azimuth_crlb(density, used * channels, &site, skew);

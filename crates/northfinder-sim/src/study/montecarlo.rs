@@ -136,7 +136,9 @@ pub fn run_with(
         .into_iter()
         .collect::<Result<_, _>>()?;
     let wall_s = start.elapsed().as_secs_f64();
-    let stats = |f: fn(&Trial) -> f64| Stats::of(results.iter().map(f)).unwrap_or(ZERO);
+    let stats = |f: fn(&Trial) -> f64| Stats::of(results.iter().map(f)).unwrap_or_default();
+    // A total over the trials as a mean per trial (0 without trials).
+    let per_trial = |total: f64| total / results.len().max(1) as f64;
     let arw = sim.gyro_noise() / scenario.sampling.rate_hz.sqrt();
     Ok(Outcome {
         method,
@@ -146,26 +148,23 @@ pub fn run_with(
         roll: stats(|t| t.roll_error),
         gyro_drift: stats(|t| t.gyro_drift_error),
         accel_bias: stats(|t| t.accel_bias_error),
-        azimuth_reported_sigma: results
-            .iter()
-            .map(|t| t.solution.sigma.azimuth)
-            .sum::<f64>()
-            / results.len().max(1) as f64,
-        azimuth_within_2sigma: results
-            .iter()
-            .filter(|t| t.azimuth_error.abs() < 2.0 * t.solution.sigma.azimuth)
-            .count() as f64
-            / results.len().max(1) as f64,
+        azimuth_reported_sigma: per_trial(results.iter().map(|t| t.solution.sigma.azimuth).sum()),
+        azimuth_within_2sigma: per_trial(
+            results
+                .iter()
+                .filter(|t| t.azimuth_error.abs() < 2.0 * t.solution.sigma.azimuth)
+                .count() as f64,
+        ),
         azimuth_crlb: azimuth_crlb(
             arw,
             if method == Method::Indexed {
                 // At rest only the dwells' samples count.
-                results
-                    .iter()
-                    .map(|t| t.solution.demodulation.samples_used as f64)
-                    .sum::<f64>()
-                    / results.len().max(1) as f64
-                    / scenario.sampling.rate_hz
+                per_trial(
+                    results
+                        .iter()
+                        .map(|t| t.solution.demodulation.samples_used as f64)
+                        .sum(),
+                ) / scenario.sampling.rate_hz
             } else {
                 sim.whole_revolution_time()
             },
@@ -176,10 +175,3 @@ pub fn run_with(
         wall_s,
     })
 }
-
-const ZERO: Stats = Stats {
-    mean: 0.0,
-    std: 0.0,
-    rms: 0.0,
-    max_abs: 0.0,
-};

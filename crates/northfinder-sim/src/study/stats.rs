@@ -1,11 +1,15 @@
-//! Summary statistics of a set of errors.
+//! Summary statistics of a set of errors, shared by the Monte Carlo, the sweeps and the reports.
 
 use serde::Serialize;
 
-/// Mean, standard deviation (with n − 1), root mean square and largest magnitude.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+/// Mean, standard deviation (with n − 1), root mean square, largest magnitude and the 95th
+/// percentile of the magnitudes.
+///
+/// Serialized as `{mean, std, rms, max_abs}` (the `montecarlo --json` objects); `p95_abs` is left
+/// out of that form, and written by name where an output has it (`sweep`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct Stats {
-    /// Arithmetic mean.
+    /// Arithmetic mean: for errors, the bias.
     pub mean: f64,
     /// Sample standard deviation, √(Σ(x − mean)²/(n − 1)); 0 for a single value.
     pub std: f64,
@@ -13,6 +17,9 @@ pub struct Stats {
     pub rms: f64,
     /// max |x|.
     pub max_abs: f64,
+    /// The 95th percentile of |x| ([`quantile`], linear interpolation).
+    #[serde(skip)]
+    pub p95_abs: f64,
 }
 
 impl Stats {
@@ -30,7 +37,11 @@ impl Stats {
             return None;
         }
         let mean = sum / n as f64;
-        let dev: f64 = values.into_iter().map(|x| (x - mean) * (x - mean)).sum();
+        let dev: f64 = values
+            .clone()
+            .into_iter()
+            .map(|x| (x - mean) * (x - mean))
+            .sum();
         Some(Self {
             mean,
             std: if n > 1 {
@@ -40,6 +51,7 @@ impl Stats {
             },
             rms: (sum_sq / n as f64).sqrt(),
             max_abs,
+            p95_abs: quantile(values.into_iter().map(f64::abs), 0.95)?,
         })
     }
 
@@ -50,6 +62,7 @@ impl Stats {
             std: self.std / unit,
             rms: self.rms / unit,
             max_abs: self.max_abs / unit,
+            p95_abs: self.p95_abs / unit,
         }
     }
 }
@@ -72,7 +85,7 @@ pub fn quantile(values: impl IntoIterator<Item = f64>, p: f64) -> Option<f64> {
 
 #[cfg(test)]
 mod tests {
-    use super::quantile;
+    use super::{quantile, Stats};
 
     #[test]
     fn quantile_interpolates_between_order_statistics() {
@@ -85,5 +98,25 @@ mod tests {
         assert_eq!(quantile([7.0], 0.95), Some(7.0));
         assert_eq!(quantile([], 0.5), None);
         assert_eq!(quantile(v, 1.5), None);
+    }
+
+    #[test]
+    fn stats_of_errors() {
+        let v = [-3.0, 1.0, -4.0, 2.0, 5.0];
+        let s = Stats::of(v).unwrap();
+        assert_eq!(s.mean, 0.2);
+        assert_eq!(s.max_abs, 5.0);
+        assert_eq!(s.p95_abs, quantile(v.map(f64::abs), 0.95).unwrap());
+        assert!((s.rms - 11f64.sqrt()).abs() < 1e-12);
+        assert!((s.std - (54.8f64 / 4.0).sqrt()).abs() < 1e-12);
+        let half = s.in_unit(2.0);
+        assert_eq!((half.mean, half.p95_abs), (0.1, s.p95_abs / 2.0));
+        assert_eq!(Stats::of([7.0]).unwrap().std, 0.0);
+        assert_eq!(Stats::of([]), None);
+        // The serialized form is the Monte Carlo JSON's: no p95.
+        let json = serde_json::to_value(s).unwrap();
+        let mut keys: Vec<&String> = json.as_object().unwrap().keys().collect();
+        keys.sort();
+        assert_eq!(keys, ["max_abs", "mean", "rms", "std"]);
     }
 }

@@ -47,7 +47,7 @@ use crate::scenario::keys::{self, Key, Kind, Value};
 use crate::scenario::{OverrideError, Scenario, ScenarioError};
 use crate::study::budget::budget;
 use crate::study::montecarlo::{self, TrialError};
-use crate::study::stats::{quantile, Stats};
+use crate::study::stats::Stats;
 use northfinder_solve::Method;
 
 /// Where a sweep's scenario comes from: its TOML text, the name used for it in messages, and
@@ -253,50 +253,6 @@ pub fn parse_range(text: &str, log: bool) -> Result<Vec<f64>, SweepError> {
     })
 }
 
-/// Summary of one angle's errors over the trials of one (value, method), rad.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
-pub struct Spread {
-    /// The mean error: the bias.
-    pub mean: f64,
-    /// The sample standard deviation (n − 1): the σ.
-    pub std: f64,
-    /// Root mean square.
-    pub rms: f64,
-    /// The 95th percentile of |error| ([`quantile`], linear interpolation).
-    pub p95_abs: f64,
-    /// The largest |error|.
-    pub max_abs: f64,
-}
-
-impl Spread {
-    fn of(errors: &[f64]) -> Self {
-        let s = Stats::of(errors.iter().copied()).unwrap_or(Stats {
-            mean: 0.0,
-            std: 0.0,
-            rms: 0.0,
-            max_abs: 0.0,
-        });
-        Self {
-            mean: s.mean,
-            std: s.std,
-            rms: s.rms,
-            p95_abs: quantile(errors.iter().map(|e| e.abs()), 0.95).unwrap_or(0.0),
-            max_abs: s.max_abs,
-        }
-    }
-
-    /// The same figures in another unit: each divided by `unit`.
-    pub fn in_unit(&self, unit: f64) -> Self {
-        Self {
-            mean: self.mean / unit,
-            std: self.std / unit,
-            rms: self.rms / unit,
-            p95_abs: self.p95_abs / unit,
-            max_abs: self.max_abs / unit,
-        }
-    }
-}
-
 /// Where a predicted azimuth σ comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PredictionSource {
@@ -336,12 +292,12 @@ pub struct Point {
     pub value: f64,
     /// The method.
     pub method: Method,
-    /// Azimuth errors (wrapped to (−π, π]), rad.
-    pub azimuth: Spread,
-    /// Pitch errors, rad.
-    pub pitch: Spread,
-    /// Roll errors, rad.
-    pub roll: Spread,
+    /// Statistics of the azimuth errors (wrapped to (−π, π]), rad: σ, RMS, bias, p95, max.
+    pub azimuth: Stats,
+    /// Statistics of the pitch errors, rad.
+    pub pitch: Stats,
+    /// Statistics of the roll errors, rad.
+    pub roll: Stats,
     /// The predicted azimuth σ: the budget's where it can be made for this method, else the
     /// Cramér–Rao bound.
     pub predicted: Prediction,
@@ -518,9 +474,6 @@ impl Sweep {
                         continue;
                     }
                 };
-                let errors = |f: fn(&montecarlo::Trial) -> f64| -> Vec<f64> {
-                    o.trials.iter().map(f).collect()
-                };
                 let predicted = match budget(scenario, method) {
                     Ok(b) => Prediction {
                         sigma: b.sigma(),
@@ -536,9 +489,9 @@ impl Sweep {
                 points.push(Point {
                     value,
                     method,
-                    azimuth: Spread::of(&errors(|t| t.azimuth_error)),
-                    pitch: Spread::of(&errors(|t| t.pitch_error)),
-                    roll: Spread::of(&errors(|t| t.roll_error)),
+                    azimuth: o.azimuth,
+                    pitch: o.pitch,
+                    roll: o.roll,
                     predicted,
                     crlb: o.azimuth_crlb,
                     reported_sigma: o.azimuth_reported_sigma,
