@@ -271,17 +271,28 @@ pub(crate) fn to_png(item: &impl Render) -> Result<Vec<u8>, Error> {
     Ok(bytes)
 }
 
-/// Writes to `path` in the format its extension names.
+/// Writes to `path` in the format its extension names, whole or not at all: into a temporary
+/// file beside it, renamed over it (a reader never sees a part, a failure leaves the old file).
 pub(crate) fn write(item: &impl Render, path: &Path) -> Result<(), Error> {
+    use std::io::Write;
     let bytes = match Format::of_path(path)? {
         Format::Svg => to_svg(item).map(String::into_bytes),
         Format::Png => to_png(item),
     }
     .map_err(|e| e.at(path))?;
-    std::fs::write(path, bytes).map_err(|source| Error::Io {
+    let io = |source| Error::Io {
         path: path.to_owned(),
         source,
-    })
+    };
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let mut file = tempfile::NamedTempFile::new_in(dir).map_err(io)?;
+    file.write_all(&bytes).map_err(io)?;
+    file.as_file().sync_all().map_err(io)?;
+    file.persist(path).map_err(|e| io(e.error))?;
+    Ok(())
 }
 
 /// A plotters drawing error as ours.
