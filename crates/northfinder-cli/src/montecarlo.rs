@@ -246,11 +246,10 @@ pub fn histogram(o: &Outcome, scenario: &std::path::Path) -> northfinder_plot::H
 fn write_trials(path: &std::path::Path, o: &Outcome, scenario: &Scenario) -> Result<()> {
     use anyhow::Context;
     use std::io::Write;
-    let file = std::fs::File::create(path)
-        .with_context(|| format!("cannot create per-trial file `{}`", path.display()))?;
-    let mut w = std::io::BufWriter::new(file);
-    let v = &scenario.vehicle;
-    let mut write = || -> std::io::Result<()> {
+    // Whole or not at all: a temporary file beside it, renamed over it.
+    northfinder_solve::output::write_atomic(path, |w| {
+        let v = &scenario.vehicle;
+
         writeln!(
             w,
             "trial,truth_azimuth_deg,truth_pitch_deg,truth_roll_deg,azimuth_deg,pitch_deg,roll_deg,\
@@ -284,6 +283,6 @@ fn write_trials(path: &std::path::Path, o: &Outcome, scenario: &Scenario) -> Res
             )?;
         }
         w.flush()
-    };
-    write().with_context(|| format!("cannot write per-trial file `{}`", path.display()))
+    })
+    .with_context(|| format!("cannot write per-trial file `{}`", path.display()))
 }

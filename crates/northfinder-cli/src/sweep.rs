@@ -398,10 +398,8 @@ fn table_notes(out: &mut String, o: &SweepOutcome) {
 /// The `--csv` file: one row per (value, method), in sweep order.
 fn write_csv(path: &Path, o: &SweepOutcome) -> Result<()> {
     use std::io::Write;
-    let file = std::fs::File::create(path)
-        .with_context(|| format!("cannot create CSV file `{}`", path.display()))?;
-    let mut w = std::io::BufWriter::new(file);
-    let mut write = || -> std::io::Result<()> {
+    // Whole or not at all: a temporary file beside it, renamed over it.
+    northfinder_solve::output::write_atomic(path, |w| {
         write!(w, "parameter,value,method,trials,seed")?;
         for (angle, unit) in [
             ("azimuth", "arcmin"),
@@ -454,6 +452,6 @@ fn write_csv(path: &Path, o: &SweepOutcome) -> Result<()> {
             )?;
         }
         w.flush()
-    };
-    write().with_context(|| format!("cannot write CSV file `{}`", path.display()))
+    })
+    .with_context(|| format!("cannot write CSV file `{}`", path.display()))
 }

@@ -119,8 +119,11 @@ pub fn run(args: Args) -> Result<()> {
         swept: &swept,
     }
     .render()?;
-    std::fs::write(&args.out, page)
-        .with_context(|| format!("cannot write report `{}`", args.out.display()))?;
+    // Whole or not at all: a temporary file beside it, renamed over it.
+    northfinder_solve::output::write_atomic(&args.out, |w| {
+        std::io::Write::write_all(w, page.as_bytes())
+    })
+    .with_context(|| format!("cannot write report `{}`", args.out.display()))?;
     emit(&format!(
         "northfinder report: {} → {} (Monte Carlo {:.2} s, sweeps {:.2} s on {} threads)\n",
         args.input.scenario.display(),
