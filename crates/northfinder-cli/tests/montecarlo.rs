@@ -228,6 +228,29 @@ fn zero_trials_is_refused() {
     fails(paper_cmd("montecarlo", &["--trials", "0"]), &["--trials"]);
 }
 
+/// A trial count no run can hold (each trial's solution is kept, ~250 bytes) is refused at once
+/// by every command that runs trials, naming the limit: not an abort for memory, not a panic.
+#[test]
+fn trial_counts_beyond_the_limit_are_refused() {
+    for (command, flag) in [
+        ("montecarlo", "--trials"),
+        ("table3", "--groups"),
+        ("sweep", "--trials"),
+        ("report", "--trials"),
+    ] {
+        for count in ["1048577", "1000000000", "18446744073709551615"] {
+            let mut args = vec![flag, count];
+            if command == "sweep" {
+                args.extend(["--param", "gyro.white_noise_deg_h", "--values", "0.01,0.02"]);
+            }
+            if command == "report" {
+                args.extend(["-o", "report.html"]);
+            }
+            fails(paper_cmd(command, &args), &[count, "at most 1048576"]);
+        }
+    }
+}
+
 /// `montecarlo --per-trial`: one row a trial, whose errors agree with the summary (the mean of
 /// the azimuth errors column is the JSON's mean, to the CSV's printing precision).
 #[test]

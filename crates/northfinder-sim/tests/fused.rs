@@ -42,6 +42,19 @@ fn assert_close(a: &Solution, b: &Solution, what: &str) {
     close(d.mean_rate, e.mean_rate, 1e-16, "mean rate");
 }
 
+/// A record longer than the fused limit is not fused (its plan would hold ~100 bytes a sample):
+/// its trials run unfused, streamed in bounded memory.
+#[test]
+fn records_beyond_the_limit_are_not_fused() {
+    use northfinder_sim::study::fused::MAX_SAMPLES;
+    let mut scenario = paper(&[]);
+    let rate = scenario.sampling.rate_hz;
+    scenario.sampling.duration_s = (MAX_SAMPLES + 1) as f64 / rate;
+    let sim = Simulator::new(&scenario);
+    assert_eq!(sim.len(), MAX_SAMPLES + 1);
+    assert!(Plan::new(&sim, Method::Sine).is_none());
+}
+
 fn check(scenario: &Scenario, what: &str) {
     let sim = Simulator::new(scenario);
     for method in Method::DYNAMIC {

@@ -69,6 +69,8 @@ pub fn run(args: Args) -> Result<()> {
         return Err(anyhow!("--sweep-trials must be at least 1"));
     }
     check_output(&args.out)?;
+    study::montecarlo::check_trials(args.trials)?;
+    study::montecarlo::check_trials(args.sweep_trials)?;
     let scenario = args.input.read()?;
     let methods = methods(&args, &scenario);
     let source = Source::read_path(&args.input.scenario, args.input.set.clone())?;
@@ -77,8 +79,10 @@ pub fn run(args: Args) -> Result<()> {
     for s in &sweeps {
         s.sweep.scenarios(&source)?;
     }
-    let total = args.trials * methods.len() as u64
-        + sweeps.iter().map(|s| s.sweep.total_trials()).sum::<u64>();
+    let total = sweeps
+        .iter()
+        .map(|s| s.sweep.total_trials())
+        .fold(args.trials * methods.len() as u64, u64::saturating_add);
     let bar = text::Progress::new(total, false);
     let result = (|| -> Result<_> {
         let start = Instant::now();

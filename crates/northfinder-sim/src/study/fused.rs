@@ -249,6 +249,12 @@ fn mul(a: Pair, b: Pair) -> Pair {
 /// instruments (gyro, accelerometer): its reading's weights in the value sums.
 type Traced = (Revolution, usize, Vec<([f64; FIELDS], [f64; FIELDS])>);
 
+/// The longest record fused: 2²¹ samples (≈ 5.8 h at 100 Hz). A plan holds about 100 bytes a
+/// sample (the noise-free readings, each revolution's weights, the second differences) and each
+/// thread 16 bytes a sample of draws, ≈ 270 MB at the limit on two threads; longer records run
+/// unfused, each trial streamed through the finder in bounded memory.
+pub const MAX_SAMPLES: usize = 1 << 21;
+
 /// The plan of a fused Monte Carlo: one scenario, one method.
 #[derive(Clone, Debug)]
 pub struct Plan {
@@ -313,9 +319,10 @@ impl Plan {
     /// The plan for `method` on `sim`, or None when the trials cannot be fused: the scenario has
     /// randomness other than white noise ([`Simulator::white_only`]), or the method is not one
     /// of the north finder's lock-ins (the band-pass and the static methods run unfused), or the
-    /// noise-free record cannot be solved (the unfused trials then report why).
+    /// record is longer than [`MAX_SAMPLES`], or the noise-free record cannot be solved (the
+    /// unfused trials then report why).
     pub fn new(sim: &Simulator, method: Method) -> Option<Self> {
-        if !sim.white_only() || !Method::DYNAMIC.contains(&method) {
+        if !sim.white_only() || !Method::DYNAMIC.contains(&method) || sim.len() > MAX_SAMPLES {
             return None;
         }
         let config = sim.setup().ok()?.config(method).ok()?;

@@ -63,6 +63,37 @@ pub struct TrialError {
     pub error: SolveError,
 }
 
+/// The most trials one run holds: 2²⁰ (1 048 576). Every trial's solution is kept (the per-trial
+/// output, the percentiles), about 250 bytes each, so a run at the limit holds about 260 MB; a
+/// larger study is several runs with different seeds, pooled. At this many trials a σ is known to
+/// 0.07 %.
+pub const MAX_TRIALS: u64 = 1 << 20;
+
+/// Why a run gave no outcome.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum Error {
+    /// More trials asked for than a run holds ([`MAX_TRIALS`]).
+    #[error(
+        "{trials} trials are more than one run holds (at most {MAX_TRIALS}, every trial's \
+         solution being kept); run several seeds and pool them"
+    )]
+    TooManyTrials {
+        /// The trials asked for.
+        trials: u64,
+    },
+    /// A trial could not be solved.
+    #[error(transparent)]
+    Trial(#[from] TrialError),
+}
+
+/// Refuses a trial count a run cannot hold ([`MAX_TRIALS`]).
+pub fn check_trials(trials: u64) -> Result<(), Error> {
+    if trials > MAX_TRIALS {
+        return Err(Error::TooManyTrials { trials });
+    }
+    Ok(())
+}
+
 /// A whole run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Outcome {
@@ -93,13 +124,9 @@ pub struct Outcome {
     pub wall_s: f64,
 }
 
-/// Runs `trials` trials of `scenario` with `method`, seeded by `seed`.
-pub fn run(
-    scenario: &Scenario,
-    method: Method,
-    trials: u64,
-    seed: u64,
-) -> Result<Outcome, TrialError> {
+/// Runs `trials` trials of `scenario` with `method`, seeded by `seed`; refuses more than
+/// [`MAX_TRIALS`], and gives the first failed trial in index order.
+pub fn run(scenario: &Scenario, method: Method, trials: u64, seed: u64) -> Result<Outcome, Error> {
     run_with(scenario, method, trials, seed, &|| {})
 }
 
@@ -111,7 +138,8 @@ pub fn run_with(
     trials: u64,
     seed: u64,
     progress: &(dyn Fn() + Sync),
-) -> Result<Outcome, TrialError> {
+) -> Result<Outcome, Error> {
+    check_trials(trials)?;
     let start = Instant::now();
     let sim = Simulator::new(scenario);
     let truth = *sim.truth();

@@ -46,7 +46,7 @@ use std::time::Instant;
 use crate::scenario::keys::{self, Key, Kind, Value};
 use crate::scenario::{OverrideError, Scenario, ScenarioError};
 use crate::study::budget::budget;
-use crate::study::montecarlo::{self, TrialError};
+use crate::study::montecarlo;
 use crate::study::stats::Stats;
 use northfinder_solve::Method;
 
@@ -142,6 +142,9 @@ pub enum SweepError {
         /// The scenario's refusal, which names the key and its rule.
         source: ScenarioError,
     },
+    /// More trials a point than a run holds.
+    #[error(transparent)]
+    Trials(#[from] montecarlo::Error),
     /// A trial at one of the values could not be solved.
     #[error("sweep parameter `{key}` = {value}, {method} method: {source}")]
     Trial {
@@ -152,7 +155,7 @@ pub enum SweepError {
         /// The method's name.
         method: &'static str,
         /// The failed trial.
-        source: TrialError,
+        source: montecarlo::Error,
     },
 }
 
@@ -408,9 +411,11 @@ impl SweepOutcome {
 
 impl Sweep {
     /// The number of trials the whole sweep runs: values × methods × trials (a progress bar's
-    /// length).
+    /// length), saturating at `u64::MAX`.
     pub fn total_trials(&self) -> u64 {
-        self.values.len() as u64 * self.methods.len() as u64 * self.trials
+        (self.values.len() as u64)
+            .saturating_mul(self.methods.len() as u64)
+            .saturating_mul(self.trials)
     }
 
     /// The scenario at each value, in order, each checked (without running anything).
@@ -444,6 +449,7 @@ impl Sweep {
         if self.trials == 0 {
             return Err(SweepError::Empty("no trials to run (at least 1)"));
         }
+        montecarlo::check_trials(self.trials)?;
         let start = Instant::now();
         let scenarios = self.scenarios(source)?;
         let mut points = Vec::with_capacity(scenarios.len() * self.methods.len());
