@@ -168,6 +168,8 @@ fn the_fields_usual_mistakes() {
     for (name, text, latitude, expect) in cases {
         for method in [Method::Paper, Method::Optimal] {
             let got = solve(&text, latitude, method);
+            // The table of outcomes, for `-- --nocapture`.
+            println!("{name:<42} {:<8} {}", method.name(), outcome(&got));
             let problem = match (&expect, &got) {
                 (Expect::Refused(needles), Err(e)) => needles
                     .iter()
@@ -205,6 +207,22 @@ fn the_fields_usual_mistakes() {
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// One line: the refusal, or the answer's error in σ and arcmin with its warnings.
+fn outcome(got: &Result<Solved, String>) -> String {
+    match got {
+        Err(e) => format!("refused: {e}"),
+        Ok(s) => {
+            let sigma = s.solution.sigma.azimuth / ARCMIN;
+            let error = azimuth_error(s);
+            format!(
+                "{error:+.2}′ (σ {sigma:.2}′, {:+.1}σ); {}",
+                error / sigma,
+                warning_text(s)
+            )
+        }
+    }
 }
 
 fn warning_text(s: &Solved) -> String {
