@@ -24,7 +24,7 @@
 //! same record on every machine. Every sample draws two standard normals from the trial's stream,
 //! gyro first, for the sensors' white noise, whether or not the noise is on, so that the streams of
 //! one seed stay aligned as a scenario changes. Everything else random (the ripple's and the
-//! base motion's phases, the drift processes, the encoder's random error, the jitter) draws from a
+//! base motion's phases, the drift processes, the encoder's random error and where its counts fall, the jitter) draws from a
 //! second stream, the trial's stream jumped ahead by 2¹²⁸ steps: turning an error model on does not
 //! change the white noise of the others.
 
@@ -312,8 +312,9 @@ impl Simulator {
     }
 
     /// Whether a trial's readings are a fixed record plus white noise and nothing else random:
-    /// one channel, a rate output, no quantization of the accelerometer, the clock, the encoder
-    /// and the platform deterministic, a still base and constant drifts. Then every trial shares
+    /// one channel, a rate output, no quantization of the accelerometer or the encoder (whose
+    /// counts fall differently each record), the clock, the encoder and the platform
+    /// deterministic, a still base and constant drifts. Then every trial shares
     /// its clock, encoder and noise-free readings ([`Simulator::noise_free`]), and its sample k
     /// reads `gyro_k + σ_g·w_g,k`, `accel_k + σ_a·w_a,k`, the w drawn from the trial's stream in
     /// the order gyro, accelerometer, sample by sample ([`crate::study::fused`]).
@@ -323,6 +324,7 @@ impl Simulator {
             && self.accel.lsb == 0.0
             && self.jitter == 0.0
             && self.encoder.noise == 0.0
+            && self.encoder.bits == 0
             && self.platform.random_sigma == 0.0
             && self.sway.is_empty()
             && self.gyro_drift.is_none()
@@ -380,6 +382,8 @@ pub struct Stream<'a, R> {
     white: R,
     other: R,
     spin: Spin,
+    /// Where the record's start falls between the encoder's counts ([`Encoder::grid`]).
+    grid: f64,
     base: Base,
     channels: Vec<Channel<R>>,
     /// The start of the next gyro interval (increment mode).
@@ -442,11 +446,14 @@ impl<'a, R: Rng + Clone + Jump> Stream<'a, R> {
                 own: Some((white, noise)),
             });
         }
+        // Drawn last, so that a quantizing encoder leaves the other draws as they were.
+        let grid = sim.encoder.grid(&mut other);
         Self {
             sim,
             white: rng,
             other,
             spin,
+            grid,
             base,
             channels,
             edge: None,
@@ -525,7 +532,7 @@ impl<'a, R: Rng + Clone + Jump> Stream<'a, R> {
         };
         // Everything the channels sampled at the instant share (the gyro too when undelayed).
         let now = self.at(instant);
-        let encoder = sim.encoder.read(now.alpha, &mut self.other);
+        let encoder = sim.encoder.read(now.alpha, self.grid, &mut self.other);
         let end = instant - sim.gyro_delay;
         let end_at = if sim.gyro_delay == 0.0 {
             now

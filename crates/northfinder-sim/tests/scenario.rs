@@ -174,6 +174,11 @@ fn error_model_ranges_are_named() {
         ),
         ("sampling.jitter_s=0.01", "sampling.jitter_s"),
         ("encoder.bits=4", "encoder.bits"),
+        // 4096 counts a revolution, 7200 samples: coarser than a sample's turn.
+        (
+            "encoder.bits=12",
+            "finer than the platform's turn between two samples",
+        ),
         (
             "encoder.eccentricity_arcsec=-1.0",
             "encoder.eccentricity_arcsec",

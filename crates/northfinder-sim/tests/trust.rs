@@ -152,6 +152,15 @@ fn the_fields_usual_mistakes() {
             Expect::Answered(&["outliers: 1", "line 10002"]),
         ),
         (
+            "an 8-bit encoder (28 rows a count)",
+            edit_rows(&one, |_, v| {
+                let q = std::f64::consts::TAU / 256.0;
+                v[1] = q * (v[1] / q).round()
+            }),
+            30.0,
+            Expect::Warned(&["encoder:", "repeat the reading before them"]),
+        ),
+        (
             "gyro and accelerometer all zero",
             edit_rows(&one, |_, v| (v[2], v[3]) = (0.0, 0.0)),
             30.0,

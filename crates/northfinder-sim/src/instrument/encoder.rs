@@ -2,12 +2,15 @@
 //!
 //! A reading of the true angle α is
 //!
-//! `α_read = q · round((α + e·sin(α + p) + n) / q)`,
+//! `α_read = q · round((α + e·sin(α + p) + n + g) / q) − g`,
 //!
 //! with `e` the once-per-revolution eccentricity error (the code disc's centre off the axis),
-//! `p` its phase, `n` a white random error (1σ per reading) and `q = 2π / 2^bits` one count
-//! (no quantization when `bits` is 0); then wrapped to [0, 2π) if the encoder reports wrapped
-//! angles. Rounding to the nearest count keeps the quantization unbiased.
+//! `p` its phase, `n` a white random error (1σ per reading), `q = 2π / 2^bits` one count
+//! (no quantization when `bits` is 0) and `g` where the platform's start falls between two counts,
+//! uniform in [0, q) and drawn once a record ([`Encoder::grid`]): a platform stops anywhere, so
+//! the pattern the rounding leaves moves from run to run and is an error of each run, not a
+//! bias shared by all. Then wrapped to [0, 2π) if the encoder reports wrapped angles. Rounding
+//! to the nearest count keeps the quantization unbiased.
 
 use std::f64::consts::TAU;
 
@@ -49,9 +52,20 @@ impl Encoder {
         }
     }
 
-    /// The reading of true angle `alpha` (rad, unwrapped); draws one normal from `rng` only if the
-    /// random error is on.
-    pub fn read<R: Rng>(&self, alpha: f64, rng: &mut R) -> f64 {
+    /// Where a record's start falls between two counts, `g` uniform in [0, q) (rad), drawn from
+    /// `rng` only when the encoder quantizes (0 otherwise, with nothing drawn).
+    pub fn grid<R: Rng>(&self, rng: &mut R) -> f64 {
+        let q = self.count();
+        if q > 0.0 {
+            q * rng.random::<f64>()
+        } else {
+            0.0
+        }
+    }
+
+    /// The reading of true angle `alpha` (rad, unwrapped) on a record whose counts are shifted
+    /// by `grid` ([`Encoder::grid`]); draws one normal from `rng` only if the random error is on.
+    pub fn read<R: Rng>(&self, alpha: f64, grid: f64, rng: &mut R) -> f64 {
         let mut a = alpha;
         if self.eccentricity != 0.0 {
             a += self.eccentricity * (alpha + self.eccentricity_phase).sin();
@@ -62,7 +76,7 @@ impl Encoder {
         }
         let q = self.count();
         if q > 0.0 {
-            a = q * (a / q).round();
+            a = q * ((a + grid) / q).round() - grid;
         }
         if self.wrapped {
             wrap_two_pi(a)

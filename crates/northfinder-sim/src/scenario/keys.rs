@@ -674,6 +674,10 @@ const INSTALLATION: Range = Range::closed(
 const DURATION: &str = "duration must be positive and the record at most 10⁸ samples";
 const SPIN_UP: &str = "the spin-up must be zero or positive and shorter than the record";
 const JITTER: &str = "jitter must be within 0…0.1 of the sample interval";
+const COUNT: &str =
+    "the encoder's count must be finer than the platform's turn between two samples \
+                     (2^bits > 360°·rate_hz/|rate_deg_s|): a coarser encoder repeats its readings, \
+                     and its rounding, which then does not average out, biases the gyro drift";
 const DELAY: &str = "delay must be within 0…one sample interval";
 const TRUE_SKEW: &str = "the true skew must stay in (0°, 90°]";
 
@@ -1307,6 +1311,17 @@ pub static RULES: &[Rule] = &[
         rule: SPIN_UP,
         value: |s| s.platform.spin_up_s,
         holds: |s| s.platform.spin_up_s < s.sampling.duration_s,
+    },
+    Rule {
+        key: "encoder.bits",
+        rule: COUNT,
+        value: |s| f64::from(s.encoder.bits),
+        holds: |s| {
+            s.encoder.bits == 0
+                || s.platform.rate_deg_s == 0.0
+                || 2f64.powi(s.encoder.bits as i32)
+                    > 360.0 * s.sampling.rate_hz / s.platform.rate_deg_s.abs()
+        },
     },
     Rule {
         key: "sampling.jitter_s",

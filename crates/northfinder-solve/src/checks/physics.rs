@@ -46,6 +46,14 @@ pub const EARTH_RATE_SIGMAS: f64 = 5.0;
 /// the skew's; a latitude off by δφ moves the ratio by tan φ·δφ (0.2% for 0.2° at 30°) and the
 /// heading by about δφ times the tilt.
 pub const EARTH_RATE_WARN: f64 = 0.002;
+/// The fraction of rows repeating the encoder reading before them ([`Screened::repeats`])
+/// beyond which a coarse encoder is warned of. An encoder finer than the platform's turn in a
+/// sample repeats none; one with half as many counts a revolution as there are samples repeats
+/// half its rows. Measured on the paper instrument (`montecarlo --set encoder.bits=…`, the
+/// simulator's counts falling anew each record): at 8–12 bits (28 to 1.8 rows a count) the
+/// drift is biased by +0.6 to +0.002 °/h over one revolution, and at 8 bits the heading's σ is
+/// 20% low; from 13 bits (no repeats) the drift is unbiased within its standard error.
+pub const REPEATS_WARN: f64 = 0.01;
 /// The fraction of rows left out as outliers beyond which a record is refused.
 pub const OUTLIERS_REFUSE: f64 = 0.01;
 
@@ -111,6 +119,14 @@ pub enum Warning {
     /// The accelerometer's signal slips in phase against the encoder's angle
     /// ([`super::phase`]).
     PhaseSlip(Slip),
+    /// The encoder repeats its reading in more than [`REPEATS_WARN`] of the rows: its count is
+    /// coarser than the platform's turn in a sample.
+    CoarseEncoder {
+        /// Rows repeating the reading before them.
+        repeats: usize,
+        /// Rows in all.
+        rows: usize,
+    },
     /// The record's last line ended without a line feed: it may have been cut short.
     Unterminated {
         /// Its line.
@@ -193,6 +209,12 @@ pub fn check(
         if slip.scale.abs() > SCALE_WARN && slip.scale.abs() > SIGMAS * slip.sigma {
             warnings.push(Warning::PhaseSlip(slip));
         }
+    }
+    if spinning && screened.repeats as f64 > REPEATS_WARN * screened.rows as f64 {
+        warnings.push(Warning::CoarseEncoder {
+            repeats: screened.repeats,
+            rows: screened.rows,
+        });
     }
     if screened.gaps.count > 0 {
         warnings.push(Warning::Gaps {
@@ -321,6 +343,15 @@ impl fmt::Display for Implausible {
 impl fmt::Display for Warning {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
+            Warning::CoarseEncoder { repeats, rows } => write!(
+                f,
+                "encoder: {repeats} of {rows} rows ({:.0}%) repeat the reading before them: its \
+                 count is coarser than the platform's turn in a sample, and its rounding does \
+                 not average out: the gyro drift is biased and the heading carries an error its \
+                 σ leaves out; use an encoder with more counts a revolution than there are \
+                 samples a revolution",
+                100.0 * repeats as f64 / rows.max(1) as f64
+            ),
             Warning::Gaps { gaps, interval } => {
                 let (longest, line) = gaps.longest.unwrap_or((0.0, 0));
                 write!(

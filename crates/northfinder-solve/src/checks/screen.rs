@@ -75,6 +75,10 @@ pub struct Screened {
     pub outliers: Outliers,
     /// The rows seen.
     pub rows: usize,
+    /// The rows whose encoder reading is the row's before, to the bit, in runs of fewer than
+    /// [`REST_ROWS`] rows: an encoder whose count is coarser than the platform's turn in a
+    /// sample (a platform at rest repeats its reading for longer, and is not counted).
+    pub repeats: usize,
 }
 
 /// A histogram of |e| on a log₂ scale, four bins an octave from 2⁻¹⁰⁰ to 2¹⁰⁰: quantiles to
@@ -169,8 +173,15 @@ pub struct Screen {
     /// The first intervals and the lines they end at, until the sampling interval is known.
     first_intervals: Vec<(u64, f64)>,
     last_time: Option<f64>,
+    /// The last encoder reading, and how many rows in a row have read it.
+    run: Option<(f64, usize)>,
     screened: Screened,
 }
+
+/// A run of this many rows or more reading the same encoder angle is a platform at rest, not a
+/// coarse count ([`Screened::repeats`]): 2.56 s at 100 Hz, where an 8-bit encoder turning at
+/// 5 °/s repeats 28 rows.
+pub const REST_ROWS: usize = 256;
 
 impl Screen {
     /// A screen for rows of `channels` gyro–accelerometer channels, whose outlier rows are
@@ -184,6 +195,7 @@ impl Screen {
             warmed: false,
             first_intervals: Vec::new(),
             last_time: None,
+            run: None,
             screened: Screened::default(),
         }
     }
@@ -204,6 +216,7 @@ impl Screen {
     ) -> Result<(), E> {
         self.interval(line, row.time);
         self.screened.rows += 1;
+        self.count_repeats(Some(row.encoder));
         self.window.push_back(Entry {
             index,
             line,
@@ -238,6 +251,7 @@ impl Screen {
         &mut self,
         release: &mut impl FnMut(usize, Row) -> Result<(), E>,
     ) -> Result<(), E> {
+        self.count_repeats(None);
         let from = if self.warmed {
             self.window.len().saturating_sub(2)
         } else {
@@ -250,6 +264,20 @@ impl Screen {
             self.judge(self.pending(), release)?;
         }
         Ok(())
+    }
+
+    /// Counts the rows of a run of one encoder reading that has ended ([`Screened::repeats`]):
+    /// `reading` the next row's, None at the record's end.
+    fn count_repeats(&mut self, reading: Option<f64>) {
+        match (self.run, reading) {
+            (Some((last, rows)), Some(now)) if last == now => self.run = Some((last, rows + 1)),
+            (run, _) => {
+                if let Some((_, rows)) = run.filter(|&(_, rows)| rows < REST_ROWS) {
+                    self.screened.repeats += rows - 1;
+                }
+                self.run = reading.map(|r| (r, 1));
+            }
+        }
     }
 
     /// The position of the first row waiting.
@@ -475,5 +503,29 @@ impl<I: Iterator<Item = (Row, u64)>> Iterator for Screening<'_, I> {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// 300 rows at rest, then a coarse count: 100 counts of exactly 28 rows each. The rest is
+    /// not counted (a run of 300 ≥ [`REST_ROWS`]); each count's run repeats 27 times.
+    #[test]
+    fn repeats_count_a_coarse_count_not_a_rest() {
+        let q = core::f64::consts::TAU / 256.0;
+        let encoder = (0..300)
+            .map(|_| -q)
+            .chain((0..2800).map(|j| (j / 28) as f64 * q));
+        let mut screen = Screen::new(1, false);
+        let mut release = |_: usize, _: Row| Ok::<(), ()>(());
+        for (k, e) in encoder.enumerate() {
+            let row = Row::pair(k as f64 * 0.01, e, 0.05, 5.0);
+            screen.push(k, k as u64 + 2, row, &mut release).unwrap();
+        }
+        screen.finish(&mut release).unwrap();
+        let s = screen.screened();
+        assert_eq!((s.rows, s.repeats), (3100, 100 * 27));
     }
 }
