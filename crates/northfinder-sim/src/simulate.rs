@@ -446,8 +446,11 @@ impl<'a, R: Rng + Clone + Jump> Stream<'a, R> {
                 own: Some((white, noise)),
             });
         }
-        // Drawn last, so that a quantizing encoder leaves the other draws as they were.
+        // Drawn last, so that a quantizing encoder or gyro leaves the other draws as they were.
         let grid = sim.encoder.grid(&mut other);
+        for ch in &mut channels {
+            ch.counter = Counter::starting_at(Counter::phase(sim.rlg.pulse, &mut other));
+        }
         Self {
             sim,
             white: rng,

@@ -110,6 +110,15 @@ fn counter_carries_the_remainder() {
     assert!((c.angle() - 4.2).abs() < 1e-12);
 }
 
+/// A counter that starts half a pulse past an edge: increments of ¾ pulse put the running
+/// angle plus ½ at 1¼, 2, 2¾, 3½, 4¼, 5, so it reports 1, 1, 0, 1, 1, 1 (by hand).
+#[test]
+fn counter_starts_at_its_phase() {
+    let mut c = Counter::starting_at(0.5);
+    let got: Vec<f64> = (0..6).map(|_| c.count(0.75, 1.0)).collect();
+    assert_eq!(got, [1.0, 1.0, 0.0, 1.0, 1.0, 1.0]);
+}
+
 /// Quantized increments are whole pulses, and their running sum never strays from the running
 /// sum of the unquantized ones by a pulse or more (the counter loses no angle).
 #[test]
@@ -128,7 +137,8 @@ fn pulses_are_whole_and_lose_no_angle() {
         sum_exact += e.gyro;
         sum_counted += c.gyro;
         let lag = sum_exact - sum_counted;
-        assert!((0.0..pulse * (1.0 + 1e-9)).contains(&lag), "lag {lag}");
+        // The counter starts at a random phase φ of a pulse: the lag is within (−φq, (1 − φ)q].
+        assert!(lag.abs() < pulse * (1.0 + 1e-9), "lag {lag}");
     }
 }
 

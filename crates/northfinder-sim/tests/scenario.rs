@@ -218,6 +218,32 @@ fn error_model_ranges_are_named() {
     )
     .unwrap();
     assert_eq!(ok.gyro.pulse_arcsec, 1.0);
+    // 5 °/s · cos 54.7356° at 100 Hz is 103.92″ a sample: 8 pulses of 12.99″ fit, 7.8 of 13.3″
+    // do not; beyond 60″ is out of the key's range.
+    for (pulse, refused) in [
+        ("12.99", None),
+        ("13.3", Some("at least 8 pulses")),
+        ("61", Some("within 0…60″")),
+    ] {
+        let got = Scenario::from_toml_with(
+            MINIMAL,
+            "r.toml",
+            &[
+                "gyro.output=\"increments\"".into(),
+                format!("gyro.pulse_arcsec={pulse}"),
+            ],
+        );
+        match refused {
+            None => assert!(got.is_ok(), "{pulse}: {got:?}"),
+            Some(why) => {
+                let msg = got.unwrap_err().to_string();
+                assert!(
+                    msg.contains(why) && msg.contains("gyro.pulse_arcsec"),
+                    "{msg}"
+                );
+            }
+        }
+    }
 }
 
 /// Overrides set a key (adding it if the file leaves it out), and a bad one is named.

@@ -13,8 +13,11 @@
 //! In increment mode the output is the angle `∫ω_out dt` over each sample interval (Simpson's
 //! rule on two panels, with the drift held at the sample's value) plus the white noise's angle,
 //! counted in whole pulses of weight q: the counter keeps the running total θ and reports
-//! `q·(⌊θ_k/q⌋ − ⌊θ_{k−1}/q⌋)`, so no angle is lost — the increments sum to the total within one
-//! pulse.
+//! `q·(⌊θ_k/q + φ⌋ − ⌊θ_{k−1}/q + φ⌋)`, so no angle is lost — the increments sum to the total
+//! within one pulse. The counter's phase φ ∈ [0, 1), where the record's start falls between two
+//! pulses, is drawn anew for each record ([`Counter::starting_at`]): in the field it is whatever
+//! the counter held when logging began, so the rounding's pattern is an error of each run, not a
+//! bias shared by every trial.
 
 /// The gyro's output chain as configured (SI).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -66,9 +69,29 @@ pub struct Counter {
     angle: f64,
     /// Whole pulses reported so far.
     pulses: f64,
+    /// Where the start falls between two pulses, in pulses, [0, 1).
+    phase: f64,
 }
 
 impl Counter {
+    /// A counter whose start falls `phase` ∈ [0, 1) of a pulse past a pulse's edge.
+    pub fn starting_at(phase: f64) -> Self {
+        Self {
+            phase,
+            ..Self::default()
+        }
+    }
+
+    /// The phase of a new record's counter: uniform in [0, 1), drawn from `rng` only when the
+    /// gyro counts pulses (`pulse` > 0), so that unquantized records keep their draws.
+    pub fn phase<R: rand::Rng>(pulse: f64, rng: &mut R) -> f64 {
+        if pulse > 0.0 {
+            rng.random::<f64>()
+        } else {
+            0.0
+        }
+    }
+
     /// Adds `increment` (rad) of true angle; returns the angle reported for it: whole pulses of
     /// weight `pulse` (or the increment itself when `pulse` is 0).
     pub fn count(&mut self, increment: f64, pulse: f64) -> f64 {
@@ -76,7 +99,7 @@ impl Counter {
             return increment;
         }
         self.angle += increment;
-        let pulses = (self.angle / pulse).floor();
+        let pulses = (self.angle / pulse + self.phase).floor();
         let reported = (pulses - self.pulses) * pulse;
         self.pulses = pulses;
         reported

@@ -678,6 +678,10 @@ const COUNT: &str =
     "the encoder's count must be finer than the platform's turn between two samples \
                      (2^bits > 360°·rate_hz/|rate_deg_s|): a coarser encoder repeats its readings, \
                      and its rounding, which then does not average out, biases the gyro drift";
+const PULSES: &str =
+    "the gyro's turn in a sample must hold at least 8 pulses \
+                      (8·pulse_arcsec ≤ 3600·|rate_deg_s·cos skew_deg|/rate_hz): coarser pulses are \
+                      not told from a logger's spikes (northfinder_solve::checks::screen::FINE)";
 const DELAY: &str = "delay must be within 0…one sample interval";
 const TRUE_SKEW: &str = "the true skew must stay in (0°, 90°]";
 
@@ -1115,8 +1119,8 @@ pub static KEYS: &[Key] = &[
         .or(ZERO)
         .range(Range::closed(
             0.0,
-            3600.0,
-            "pulse weight must be within 0…3600″",
+            60.0,
+            "pulse weight must be within 0…60″",
         ))
         .error()
         .budget(BudgetGroup::GyroPulses)
@@ -1321,6 +1325,18 @@ pub static RULES: &[Rule] = &[
                 || s.platform.rate_deg_s == 0.0
                 || 2f64.powi(s.encoder.bits as i32)
                     > 360.0 * s.sampling.rate_hz / s.platform.rate_deg_s.abs()
+        },
+    },
+    Rule {
+        key: "gyro.pulse_arcsec",
+        rule: PULSES,
+        value: |s| s.gyro.pulse_arcsec,
+        holds: |s| {
+            let turn = 3600.0 * (s.platform.rate_deg_s * s.gyro.skew_deg.to_radians().cos()).abs()
+                / s.sampling.rate_hz;
+            s.gyro.pulse_arcsec == 0.0
+                || s.platform.rate_deg_s == 0.0
+                || 8.0 * s.gyro.pulse_arcsec <= turn
         },
     },
     Rule {

@@ -11,7 +11,9 @@
 //! - **Deterministic** ones (installation errors, harmonic ripple, encoder eccentricity, scale
 //!   factors, lock-in, delay, pulse quantization, the proof mass's radius): each is the error of
 //!   one noise-free simulation with only that error switched on, solved by the method — exact
-//!   for that error alone, and independent of any random draw. They are biases, not σ.
+//!   for that error alone, and independent of any random draw. They are biases, not σ. The
+//!   quantizations (the encoder's counts, the gyro's pulses) start at a phase drawn anew for
+//!   each record, so their error is random: the RMS over 16 noise-free records, a σ.
 //!
 //! Not predicted (the Monte Carlo measures them): the base's sway and vibration (random phases),
 //! the encoder's random error and the sampling jitter (small), spin-up. Terms are taken as
@@ -254,13 +256,19 @@ fn static_terms(sc: &Scenario) -> Vec<Term> {
     terms
 }
 
-/// Each deterministic error alone, in a noise-free simulation.
+/// Each deterministic error alone, in a noise-free simulation. An error that falls differently
+/// on each record (the quantizations, whose counts start at a random phase: trial 1 differs
+/// from trial 0) is a random term: its σ is the RMS of [`PHASE_TRIALS`] records' errors (±18%
+/// for 16: the relative standard error of an RMS of n draws, 1/√(2n)).
 fn deterministic_terms(sc: &Scenario, method: Method) -> Result<Vec<Term>, BudgetError> {
     let clean = noise_free(sc);
-    let reference = solve(&clean, method).map_err(|error| BudgetError {
-        term: "nothing (the error-free instrument)",
-        error,
-    })?;
+    let reference = |trial: u64| {
+        solve(&clean, method, trial).map_err(|error| BudgetError {
+            term: "nothing (the error-free instrument)",
+            error,
+        })
+    };
+    let references = [reference(0)?, reference(1)?];
     // Each group's keys are copied from the scenario into the error-free one; a group whose copy
     // changes nothing is off.
     let mut terms = Vec::new();
@@ -271,18 +279,38 @@ fn deterministic_terms(sc: &Scenario, method: Method) -> Result<Vec<Term>, Budge
             continue;
         }
         let name = group.name();
-        let solution = solve(&s, method).map_err(|error| BudgetError { term: name, error })?;
-        let azimuth = northfinder_core::angle::wrap_pi(
-            solution.attitude.azimuth - reference.attitude.azimuth,
-        );
+        let error = |trial: u64, reference: &Solution| {
+            let solution =
+                solve(&s, method, trial).map_err(|error| BudgetError { term: name, error })?;
+            Ok(northfinder_core::angle::wrap_pi(
+                solution.attitude.azimuth - reference.attitude.azimuth,
+            ))
+        };
+        let first = [error(0, &references[0])?, error(1, &references[1])?];
+        if first[0] == first[1] {
+            terms.push(Term {
+                name,
+                azimuth: first[0],
+                bias: true,
+            });
+            continue;
+        }
+        let mut squares = first[0] * first[0] + first[1] * first[1];
+        for trial in 2..PHASE_TRIALS {
+            let e = error(trial, &reference(trial)?)?;
+            squares += e * e;
+        }
         terms.push(Term {
             name,
-            azimuth,
-            bias: true,
+            azimuth: (squares / PHASE_TRIALS as f64).sqrt(),
+            bias: false,
         });
     }
     Ok(terms)
 }
+
+/// Records whose errors' RMS is a random deterministic term's σ.
+pub const PHASE_TRIALS: u64 = 16;
 
 /// The scenario with every error off ([`keys::errors_off`]: each error term of the key table at
 /// its default): same site, attitude, spin, sampling and axes, the constant drift and bias kept
@@ -293,7 +321,7 @@ pub fn noise_free(sc: &Scenario) -> Scenario {
     s
 }
 
-/// The noise-free record of `sc` (trial 0 of seed 0) solved by `method`.
-fn solve(sc: &Scenario, method: Method) -> Result<Solution, SolveError> {
-    Simulator::new(sc).solve(method, crate::simulate::rng(0, 0))
+/// The noise-free record `trial` of seed 0 of `sc` solved by `method`.
+fn solve(sc: &Scenario, method: Method, trial: u64) -> Result<Solution, SolveError> {
+    Simulator::new(sc).solve(method, crate::simulate::rng(0, trial))
 }

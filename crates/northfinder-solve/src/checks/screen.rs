@@ -13,12 +13,29 @@
 //! slow drift or a corner (the end of a spin-up) moves that median with it, a single bad reading
 //! does not. The readings' scale comes from every reading's deviation from its neighbours'
 //! mean, `e_k = x_k − (x_{k−1} + x_{k+1})/2` (its noise, √1.5 σ for white noise, and its
-//! curvature), robust and with no model: `σ̂ = max(q₅₀/0.674, q₉₀/1.645, q₉₉/2.576)` of the
-//! |e| of every reading so far (the quantiles of |z| for Gaussian e; the larger quantiles keep σ̂
-//! above zero when a pulse counter's quantization makes most e exactly 0). A reading whose
+//! curvature), robust and with no model: `σ̂ = max(q₅₀/0.674, q₉₀/1.645)` of the |e| of every
+//! reading so far (the quantiles of |z| for Gaussian e; the 90% quantile keeps σ̂ above zero
+//! when a coarse quantization makes most e exactly 0; no higher quantile is taken, for a
+//! spike's three e among the 64 warm-up rows are 4.7% of them, and would hide it behind a
+//! scale of its own making). A reading whose
 //! median deviation exceeds `SPIKE · σ̂` is an outlier: for Gaussian noise (whose median deviation
 //! has about σ, against σ̂ ≈ 1.22σ) that happens with probability below 2·Φ(−12) ≈ 4·10⁻³³ a
-//! reading, never in any record; for a spike it is the rule. A row with an
+//! reading, never in any record; for a spike it is the rule.
+//!
+//! **Quantized readings.** A pulse counter's increments (or a converter's codes) are whole
+//! multiples of a step q, and a quiet channel can read one value to the bit for a hundred rows
+//! before the first reading one step off: against a σ̂ of zero that step would be an outlier,
+//! and leaving out every minority reading would bias the drift by a pulse each time. So each
+//! channel keeps the step of its lattice, the greatest common divisor of its accepted readings
+//! ([`common_step`], Euclid's algorithm in floating point), and a reading whose lattice (with
+//! it) is fine — a step at most 1/[`FINE`] of the reading, at least [`FINE`] pulses a sample — is
+//! an outlier only beyond `STEPS · q` too ([`STEPS`]): quantization alone moves a reading from
+//! its neighbours' median by at most one step, noise larger than a step is in σ̂. A spike
+//! is never on the lattice (1e300 shares no step with 104″) or is many steps off it; only a
+//! spike that is itself a whole divisor of a channel read to the bit, at most 1/[`FINE`] of the
+//! reading, can pass as a step. Unquantized readings share no step above 10⁻⁶ of themselves.
+//!
+//! A row with an
 //! outlier in any channel is left out (a gap of one sample, which costs only that sample), or,
 //! in an increment record, whose next increment's interval starts where it ends, its readings
 //! are replaced by their neighbours' mean; either way it is counted. The decision for row k
@@ -37,6 +54,14 @@ pub const GAP_FACTOR: f64 = 1.5;
 
 /// A reading this many robust standard deviations from its neighbours' median is an outlier.
 pub const SPIKE: f64 = 12.0;
+
+/// A quantized channel's lattice counts only when its step is at most this fraction of the
+/// reading judged: at least this many pulses (or codes) a sample.
+pub const FINE: f64 = 8.0;
+
+/// A reading on a fine lattice is an outlier only if it is also more than this many steps from
+/// its neighbours' median.
+pub const STEPS: f64 = 3.0;
 
 /// The readings' scale is at least this fraction of their median: on a noise-free record the
 /// deviations are round-off and the signal's curvature (≈ 10⁻¹², 10⁻⁸ at a sway's peak), which
@@ -91,6 +116,9 @@ struct Scale {
     count: u64,
     /// σ̂ as last taken, and the count it was taken at.
     cached: (f64, u64),
+    /// The step of the accepted readings' lattice: None before the first nonzero one, 0 when
+    /// they share none.
+    step: Option<f64>,
 }
 
 /// Readings between two takes of a scale's σ̂.
@@ -106,6 +134,24 @@ impl Scale {
             zeros: 0,
             count: 0,
             cached: (0.0, 0),
+            step: None,
+        }
+    }
+
+    /// The lattice's step were reading `x` accepted too (0: none).
+    fn step_with(&self, x: f64) -> f64 {
+        match self.step {
+            _ if !x.is_finite() => 0.0,
+            None => x.abs(),
+            Some(step) if x == 0.0 => step,
+            Some(step) => common_step(step, x),
+        }
+    }
+
+    /// Reading `x` was judged good: the lattice is its and the earlier readings'.
+    fn accept(&mut self, x: f64) {
+        if self.step.is_some() || (x != 0.0 && x.is_finite()) {
+            self.step = Some(self.step_with(x));
         }
     }
 
@@ -139,12 +185,38 @@ impl Scale {
     /// σ̂ (see the module docs), taken again when [`RESCALE`] readings have come since.
     fn sigma(&mut self) -> f64 {
         if self.cached.1 == 0 || self.count >= self.cached.1 + RESCALE {
-            let sigma = (self.quantile(0.5) / 0.674)
-                .max(self.quantile(0.9) / 1.645)
-                .max(self.quantile(0.99) / 2.576);
+            let sigma = (self.quantile(0.5) / 0.674).max(self.quantile(0.9) / 1.645);
             self.cached = (sigma, self.count.max(1));
         }
         self.cached.0
+    }
+}
+
+/// The greatest common step of `a` and `b`, by Euclid's algorithm in floating point: a
+/// remainder below 10⁻⁹ of the larger is round-off (readings written as n·q with n up to 10⁶
+/// are exact to 10⁻¹⁰ of themselves). 0 when they share no step above 10⁻⁶ of the larger
+/// (not on one lattice), or either is 0 or not finite.
+pub fn common_step(a: f64, b: f64) -> f64 {
+    let (a, b) = (a.abs(), b.abs());
+    if !(a.is_finite() && b.is_finite()) || a == 0.0 || b == 0.0 {
+        return 0.0;
+    }
+    let (mut big, mut small) = (a.max(b), a.min(b));
+    let tolerance = 1e-9 * big;
+    let least = 1e-6 * big;
+    if small < least {
+        return 0.0;
+    }
+    loop {
+        let rest = big % small;
+        // A remainder of round-off, or just short of the step it is a whole multiple of.
+        if rest <= tolerance || small - rest <= tolerance {
+            return small;
+        }
+        if rest < least {
+            return 0.0;
+        }
+        (big, small) = (small, rest);
     }
 }
 
@@ -349,7 +421,14 @@ impl Screen {
             // above 10⁻⁷ of the readings themselves.
             let sigma = self.scales[k].sigma().max(FLOOR * mean.abs());
             let e = self.median_deviation(p, k).abs();
-            if e > SPIKE * sigma && e > 0.0 {
+            let here = self.reading(&self.window[p].row, k);
+            let step = self.scales[k].step_with(here);
+            let steps = if step > 0.0 && FINE * step <= mean.abs() {
+                STEPS * step
+            } else {
+                0.0
+            };
+            if e > (SPIKE * sigma).max(steps) && e > 0.0 {
                 let z = if sigma > 0.0 {
                     e / sigma
                 } else {
@@ -382,6 +461,11 @@ impl Screen {
                 } else {
                     row.accel[k - self.channels] = mean;
                 }
+            }
+        } else {
+            for k in 0..2 * self.channels {
+                let here = self.reading(&self.window[p].row, k);
+                self.scales[k].accept(here);
             }
         }
         let entry = self.window[p];
@@ -527,5 +611,46 @@ mod tests {
         screen.finish(&mut release).unwrap();
         let s = screen.screened();
         assert_eq!((s.rows, s.repeats), (3100, 100 * 27));
+    }
+
+    /// Euclid's algorithm by hand: 106 and 104 pulses share 2 pulses; 1e300 shares no step with
+    /// 104″ above 10⁻⁶ of itself; unquantized readings share none; zero has none.
+    #[test]
+    fn common_step_by_hand() {
+        let q = 2.0 / 206_264.806;
+        assert!((common_step(53.0 * q, 52.0 * q) / q - 1.0).abs() < 1e-9);
+        assert!((common_step(104.0 * q, 106.0 * q) / (2.0 * q) - 1.0).abs() < 1e-9);
+        assert_eq!(common_step(1e300, 52.0 * q), 0.0);
+        assert_eq!(common_step(0.000504, 0.000504 * (1.0 + 1e-5 * 0.37)), 0.0);
+        assert_eq!(common_step(0.0, q), 0.0);
+    }
+
+    /// Increments of a 2″ pulse counter, 52 pulses a sample to the bit for 76 rows, then one
+    /// row in 25 of 53 pulses (no noise): no outlier. The same with one 1e300, and with one
+    /// reading tripled while the channel still reads one value: each is the one outlier.
+    #[test]
+    fn pulse_steps_are_not_outliers_spikes_are() {
+        let q = 2.0 / 206_264.806;
+        let gyro = |k: usize| if k > 76 && k % 25 == 3 { 53.0 } else { 52.0 } * q;
+        let outliers = |spike: Option<(usize, f64)>| {
+            let mut screen = Screen::new(1, true);
+            let mut release = |_: usize, _: Row| Ok::<(), ()>(());
+            for k in 0..3000 {
+                let mut g = gyro(k);
+                if let Some((at, value)) = spike.filter(|&(at, _)| at == k) {
+                    g = if value == 0.0 { 3.0 * g } else { value };
+                    let _ = at;
+                }
+                let row = Row::pair(k as f64 * 0.01, k as f64 * 8.7e-4, g, 5.86);
+                screen.push(k, k as u64 + 2, row, &mut release).unwrap();
+            }
+            screen.finish(&mut release).unwrap();
+            screen.screened().outliers
+        };
+        assert_eq!(outliers(None).count, 0);
+        let o = outliers(Some((1500, 1e300)));
+        assert_eq!((o.count, o.worst.map(|w| w.0)), (1, Some(1502)));
+        let o = outliers(Some((40, 0.0)));
+        assert_eq!((o.count, o.worst.map(|w| w.0)), (1, Some(42)));
     }
 }
