@@ -218,18 +218,20 @@ fn error_model_ranges_are_named() {
     )
     .unwrap();
     assert_eq!(ok.gyro.pulse_arcsec, 1.0);
-    // 5 °/s · cos 54.7356° at 100 Hz is 103.92″ a sample: 8 pulses of 12.99″ fit, 7.8 of 13.3″
-    // do not; beyond 60″ is out of the key's range.
+    // 0.5 °/s · cos 54.7356° at 100 Hz is 10.392″ a sample: 8 pulses of 1.29″ fit, 7.9 of 1.31″
+    // do not; beyond 2″ is out of the key's range.
     for (pulse, refused) in [
-        ("12.99", None),
-        ("13.3", Some("at least 8 pulses")),
-        ("61", Some("within 0…60″")),
+        ("1.29", None),
+        ("1.31", Some("at least 8 pulses")),
+        ("2.01", Some("within 0…2″")),
     ] {
         let got = Scenario::from_toml_with(
             MINIMAL,
             "r.toml",
             &[
                 "gyro.output=\"increments\"".into(),
+                "platform.rate_deg_s=0.5".into(),
+                "sampling.duration_s=720".into(),
                 format!("gyro.pulse_arcsec={pulse}"),
             ],
         );

@@ -13,7 +13,7 @@
 //!   and a wrong hemisphere turns the heading by 2·tan φ·tilt: no record alone can tell.
 
 use northfinder_core::angle::wrap_pi;
-use northfinder_core::units::{ARCMIN, DEG};
+use northfinder_core::units::{ARCMIN, ARCSEC, DEG};
 use northfinder_sim::simulate::Simulator;
 use northfinder_sim::Scenario;
 use northfinder_solve::{Method, Pairing, Record, Setup, Solved};
@@ -22,7 +22,12 @@ mod common;
 
 /// The paper scenario's record of `seed`, `duration` s long, as CSV text.
 fn csv_of(seed: u64, duration: f64) -> String {
-    let sc = common::paper(&[&format!("sampling.duration_s={duration}")]);
+    csv_with(seed, &[&format!("sampling.duration_s={duration}")])
+}
+
+/// The paper scenario's record of `seed` with `sets`, as CSV text.
+fn csv_with(seed: u64, sets: &[&str]) -> String {
+    let sc = common::paper(sets);
     let mut bytes = Vec::new();
     Simulator::new(&sc).record(seed).write(&mut bytes).unwrap();
     String::from_utf8(bytes).unwrap()
@@ -159,6 +164,21 @@ fn the_fields_usual_mistakes() {
             }),
             30.0,
             Expect::Warned(&["encoder:", "repeat the reading before them"]),
+        ),
+        (
+            "increments of an undithered 6″ pulse counter",
+            {
+                let q = 6.0 * ARCSEC;
+                let (mut angle, mut pulses) = (0.0, 0.0);
+                edit_rows(&csv_with(42, &["gyro.output=\"increments\""]), |_, v| {
+                    angle += v[2];
+                    let now = (angle / q + 0.37f64).floor();
+                    v[2] = (now - pulses) * q;
+                    pulses = now;
+                })
+            },
+            30.0,
+            Expect::Warned(&["gyro: its increments are whole pulses of 6.00″"]),
         ),
         (
             "gyro and accelerometer all zero",

@@ -1119,8 +1119,9 @@ pub static KEYS: &[Key] = &[
         .or(ZERO)
         .range(Range::closed(
             0.0,
-            60.0,
-            "pulse weight must be within 0…60″",
+            2.0,
+            "pulse weight must be within 0…2″ (coarser undithered pulses carry a patterned \
+             error the σ does not hold: northfinder_solve::checks::physics::PULSE_WARN)",
         ))
         .error()
         .budget(BudgetGroup::GyroPulses)

@@ -20,7 +20,7 @@
 
 use core::fmt;
 
-use northfinder_core::units::{DEG, MICRO_G};
+use northfinder_core::units::{ARCSEC, DEG, MICRO_G};
 use northfinder_core::Solution;
 
 use super::phase::{Slip, SCALE_WARN, SIGMAS};
@@ -54,6 +54,14 @@ pub const EARTH_RATE_WARN: f64 = 0.002;
 /// drift is biased by +0.6 to +0.002 °/h over one revolution, and at 8 bits the heading's σ is
 /// 20% low; from 13 bits (no repeats) the drift is unbiased within its standard error.
 pub const REPEATS_WARN: f64 = 0.01;
+/// Gyro increments in whole pulses coarser than this (rad) are warned of. The rounding of an
+/// undithered counter falls in a pattern set by the spin, not as noise, and the σ the
+/// revolutions' scatter gives does not hold it. Measured on the paper instrument, whose white
+/// noise is far below a pulse (`montecarlo --set 'gyro.output="increments"' --set
+/// gyro.pulse_arcsec=… --set sampling.duration_s=288 --trials 2000`): the heading is within 2σ
+/// in 98%, 100%, 95% of trials for 1, 1.6, 2″ pulses (paper, paper, optimal), in 87% and 70%
+/// at 3″, 56% and 48% at 4″.
+pub const PULSE_WARN: f64 = 2.0 * ARCSEC;
 /// The fraction of rows left out as outliers beyond which a record is refused.
 pub const OUTLIERS_REFUSE: f64 = 0.01;
 
@@ -126,6 +134,11 @@ pub enum Warning {
         repeats: usize,
         /// Rows in all.
         rows: usize,
+    },
+    /// The gyro's increments are whole pulses coarser than [`PULSE_WARN`].
+    CoarsePulses {
+        /// The pulse weight, rad.
+        pulse: f64,
     },
     /// The record's last line ended without a line feed: it may have been cut short.
     Unterminated {
@@ -214,6 +227,11 @@ pub fn check(
         warnings.push(Warning::CoarseEncoder {
             repeats: screened.repeats,
             rows: screened.rows,
+        });
+    }
+    if spinning && gyro == GyroOutput::Increment && screened.gyro_step > PULSE_WARN {
+        warnings.push(Warning::CoarsePulses {
+            pulse: screened.gyro_step,
         });
     }
     if screened.gaps.count > 0 {
@@ -351,6 +369,15 @@ impl fmt::Display for Warning {
                  σ leaves out; use an encoder with more counts a revolution than there are \
                  samples a revolution",
                 100.0 * repeats as f64 / rows.max(1) as f64
+            ),
+            Warning::CoarsePulses { pulse } => write!(
+                f,
+                "gyro: its increments are whole pulses of {:.2}″, coarser than the {:.0}″ whose \
+                 rounding the σ is known to hold: an undithered counter's rounding falls in a \
+                 pattern set by the spin, not as noise, and the heading may be off by more than \
+                 its σ; use a dithered gyro, or one with finer pulses",
+                pulse / ARCSEC,
+                PULSE_WARN / ARCSEC
             ),
             Warning::Gaps { gaps, interval } => {
                 let (longest, line) = gaps.longest.unwrap_or((0.0, 0));

@@ -104,6 +104,9 @@ pub struct Screened {
     /// [`REST_ROWS`] rows: an encoder whose count is coarser than the platform's turn in a
     /// sample (a platform at rest repeats its reading for longer, and is not counted).
     pub repeats: usize,
+    /// The coarsest step of the gyro channels' lattices ([`common_step`]), in the gyro column's
+    /// unit (rad for increments: the pulse weight); 0 when the readings are on none.
+    pub gyro_step: f64,
 }
 
 /// A histogram of |e| on a log₂ scale, four bins an octave from 2⁻¹⁰⁰ to 2¹⁰⁰: quantiles to
@@ -274,7 +277,14 @@ impl Screen {
 
     /// What the screen has seen so far.
     pub fn screened(&self) -> Screened {
-        self.screened
+        let gyro_step = self.scales[..self.channels]
+            .iter()
+            .map(|s| s.step.unwrap_or(0.0))
+            .fold(0.0, f64::max);
+        Screened {
+            gyro_step,
+            ..self.screened
+        }
     }
 
     /// Takes row `index` (read from `line` of its file); calls `release` with each row judged
@@ -648,6 +658,14 @@ mod tests {
             screen.screened().outliers
         };
         assert_eq!(outliers(None).count, 0);
+        let mut screen = Screen::new(1, true);
+        let mut release = |_: usize, _: Row| Ok::<(), ()>(());
+        for k in 0..3000 {
+            let row = Row::pair(k as f64 * 0.01, k as f64 * 8.7e-4, gyro(k), 5.86);
+            screen.push(k, k as u64 + 2, row, &mut release).unwrap();
+        }
+        screen.finish(&mut release).unwrap();
+        assert!((screen.screened().gyro_step / q - 1.0).abs() < 1e-9);
         let o = outliers(Some((1500, 1e300)));
         assert_eq!((o.count, o.worst.map(|w| w.0)), (1, Some(1502)));
         let o = outliers(Some((40, 0.0)));
