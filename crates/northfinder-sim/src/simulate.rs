@@ -24,7 +24,7 @@
 //! same record on every machine. Every sample draws two standard normals from the trial's stream,
 //! gyro first, for the sensors' white noise, whether or not the noise is on, so that the streams of
 //! one seed stay aligned as a scenario changes. Everything else random (the ripple's and the
-//! base motion's phases, the drift processes, the encoder's random error and where its counts fall, the jitter) draws from a
+//! base motion's phases and random terms, the drift processes, the encoder's random error and where its counts fall, the jitter) draws from a
 //! second stream, the trial's stream jumped ahead by 2¹²⁸ steps: turning an error model on does not
 //! change the white noise of the others.
 
@@ -37,7 +37,7 @@ use rand::{Rng, RngCore, SeedableRng};
 use rand_distr::StandardNormal;
 use rand_xoshiro::{SplitMix64, Xoshiro256PlusPlus};
 
-use crate::instrument::base::{Base, Sway};
+use crate::instrument::base::{Base, RandomSway, Sway, Vibration};
 use crate::instrument::drift::{Drift, DriftState};
 use crate::instrument::encoder::Encoder;
 use crate::instrument::pendulous::Pendulous;
@@ -100,6 +100,10 @@ pub struct Simulator {
     platform: Platform,
     encoder: Encoder,
     sway: Vec<Sway>,
+    /// Narrowband random sway, drawn per trial.
+    random_sway: Vec<RandomSway>,
+    /// Broadband random vibration, drawn per trial.
+    vibration: Vec<Vibration>,
     rlg: Rlg,
     output: GyroOutput,
     /// The gyro's white noise, rad/s, 1σ of a sample (a rate averaged over one interval).
@@ -198,6 +202,29 @@ impl Simulator {
                     axis: m.axis,
                     amplitude: m.amplitude_arcsec * ARCSEC,
                     frequency: m.frequency_hz,
+                })
+                .collect(),
+            random_sway: scenario
+                .base
+                .sway
+                .iter()
+                .map(|m| RandomSway {
+                    axis: m.axis,
+                    rms: m.rms_arcsec * ARCSEC,
+                    frequency: m.frequency_hz,
+                    damping: m.damping,
+                    f_max: scenario.sampling.rate_hz / 2.0,
+                })
+                .collect(),
+            vibration: scenario
+                .base
+                .vibration
+                .iter()
+                .map(|m| Vibration {
+                    axis: m.axis,
+                    rms: m.rms_arcsec * ARCSEC,
+                    low: m.low_hz,
+                    high: m.high_hz,
                 })
                 .collect(),
             rlg: Rlg {
@@ -327,6 +354,8 @@ impl Simulator {
             && self.encoder.bits == 0
             && self.platform.random_sigma == 0.0
             && self.sway.is_empty()
+            && self.random_sway.is_empty()
+            && self.vibration.is_empty()
             && self.gyro_drift.is_none()
             && self.accel_drift.is_none()
     }
@@ -421,7 +450,13 @@ impl<'a, R: Rng + Clone + Jump> Stream<'a, R> {
         let mut other = rng.clone();
         other.jump();
         let spin = sim.platform.spin(&mut other);
-        let base = Base::new(sim.truth.attitude, &sim.sway, &mut other);
+        let base = Base::with_random(
+            sim.truth.attitude,
+            &sim.sway,
+            &sim.random_sway,
+            &sim.vibration,
+            &mut other,
+        );
         let first = Channel {
             gyro_drift: sim.gyro_drift.start(&mut other),
             accel_drift: sim.accel_drift.start(&mut other),

@@ -13,13 +13,23 @@ mod common;
 /// An index table, for its keys.
 const INDEX: &str = "platform.index={positions=4,dwell_s=15.0,move_s=3.0}";
 
-/// Every required key, with an index table and one motion term.
+/// A random sway term and a random vibration band, for their keys.
+const RANDOM: [&str; 3] = [
+    INDEX,
+    "base.sway=[{axis=\"roll\",rms_arcsec=2.0,frequency_hz=0.6,damping=0.1}]",
+    "base.vibration=[{axis=\"yaw\",rms_arcsec=0.5,low_hz=10.0,high_hz=30.0}]",
+];
+
+/// Every required key, with an index table, one motion term, one random sway term and one
+/// random vibration band.
 const REQUIRED: &str = "[site]\nlatitude_deg = 45.0\n\
     [vehicle]\nazimuth_deg = 10.0\npitch_deg = 0.0\nroll_deg = 0.0\n\
     [platform]\nrate_deg_s = 5.0\n\
     [platform.index]\npositions = 4\ndwell_s = 15.0\nmove_s = 3.0\n\
     [sampling]\nrate_hz = 100.0\nduration_s = 72.0\n\
-    [[base.motion]]\naxis = \"pitch\"\namplitude_arcsec = 2.0\nfrequency_hz = 0.5\n";
+    [[base.motion]]\naxis = \"pitch\"\namplitude_arcsec = 2.0\nfrequency_hz = 0.5\n\
+    [[base.sway]]\naxis = \"roll\"\nrms_arcsec = 2.0\nfrequency_hz = 0.6\ndamping = 0.1\n\
+    [[base.vibration]]\naxis = \"yaw\"\nrms_arcsec = 0.5\nlow_hz = 10.0\nhigh_hz = 30.0\n";
 
 /// The dotted paths of every value in a TOML table, a list entry's index as `N`.
 fn paths(table: &toml::Table, prefix: &str, out: &mut BTreeSet<String>) {
@@ -84,7 +94,7 @@ fn defaults_and_required_keys_are_the_structs() {
 
 #[test]
 fn every_key_is_found_by_its_spelling_and_reads_back_what_it_sets() {
-    let mut s = common::scenario("navigation-grade", &[INDEX]);
+    let mut s = common::scenario("navigation-grade", &RANDOM);
     for key in KEYS {
         let entry = key.entries(&s) - 1;
         assert_eq!(
@@ -133,7 +143,7 @@ fn words_are_the_files() {
 /// entry's by its index) and the range's rule; the ends inside are accepted by the range.
 #[test]
 fn every_range_refuses_what_it_leaves_out() {
-    let base = common::scenario("navigation-grade", &[INDEX]);
+    let base = common::scenario("navigation-grade", &RANDOM);
     base.check("nav").unwrap();
     for key in KEYS {
         let Some(range) = key.range else { continue };

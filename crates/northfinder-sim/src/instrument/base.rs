@@ -1,7 +1,29 @@
 //! The vehicle under the instrument: small angular sway and vibration about its nominal attitude.
 //!
 //! Each term oscillates one Euler angle of DESIGN.md §2 — `azimuth` for yaw, `pitch`, `roll` —
-//! as `a·sin(2π f t + p)`, with a phase drawn per trial. The gyro feels the body's angular
+//! as `a·sin(2π f t + p)`, with a phase drawn per trial.
+//!
+//! Two random motions are sums of [`K`] such sinusoids, drawn anew each trial,
+//!
+//! `θ(t) = Σ_j A_j·sin(2π f_j t + φ_j)`, `θ̇(t) = Σ_j 2π f_j·A_j·cos(2π f_j t + φ_j)`,
+//!
+//! so that, like the tones, they are evaluable at any `t` with their exact rate; each `φ_j` is
+//! uniform in [0, 2π), and the term's variance `Σ_j A_j²/2` is exactly `rms²` in every trial:
+//!
+//! - narrowband random sway ([`RandomSway`], wind on a suspension): the angle of a second-order
+//!   resonance driven by white noise, of PSD `p(f) ∝ 1/((f0² − f²)² + (2ζ f0 f)²)`. The `f_j`
+//!   are drawn by importance sampling from a Cauchy (Lorentzian) proposal centred at `f0` with
+//!   half-width `γ = ζ·f0`, truncated to (0, f_max]: with `F(f) = 1/2 + atan((f − f0)/γ)/π`,
+//!   `f_j = f0 + γ·tan(π·(F(0) + u·(F(f_max) − F(0)) − 1/2))`, `u` uniform in [0, 1), of
+//!   density `q(f) = 1/(π γ (1 + ((f − f0)/γ)²)·(F(f_max) − F(0)))`. Each is weighted
+//!   `w_j = p(f_j)/q(f_j)` and `A_j² = 2·rms²·w_j/Σ_i w_i`, so that the power near `f` is
+//!   `rms²·p(f)/∫p` on average over trials;
+//! - broadband random vibration ([`Vibration`], an engine, a generator): a flat PSD between the
+//!   band edges, `f_j` uniform in [low, high] and `A_j = rms·√(2/K)`.
+//!
+//! [`Base::with_random`] draws, from its rng, the tones' phases, then each random sway term's
+//! `(u_j, φ_j)` for j = 1…K, then each vibration term's `(f_j, φ_j)` (nothing for a scenario
+//! without random terms). The gyro feels the body's angular
 //! rate, exact for Euler angles of the sequence `C_n^b = R_y(γ)·R_x(θ)·R_z(−A)`:
 //!
 //! `ω_nb^b = [0, γ̇, 0] + R_y(γ)·[θ̇, 0, 0] + R_y(γ)·R_x(θ)·[0, 0, −Ȧ]`,
@@ -9,7 +31,7 @@
 //! and both sensors feel gravity through the moving `C_n^b(t)`. The linear acceleration that an
 //! angular vibration gives a sensor away from the centre of rotation is not modelled.
 
-use std::f64::consts::TAU;
+use std::f64::consts::{PI, TAU};
 
 use northfinder_core::frame::{rot_x, rot_y, Body, Rotation, Vector};
 use northfinder_core::Attitude;
@@ -38,6 +60,110 @@ pub struct Sway {
     pub frequency: f64,
 }
 
+/// The number of sinusoids that make one random motion term.
+pub const K: usize = 32;
+
+/// One narrowband random sway term (SI): a resonance of natural frequency `frequency` and
+/// damping ratio `damping` driven by white noise, with rms angle `rms`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RandomSway {
+    /// The angle it moves.
+    pub axis: Axis,
+    /// RMS angle, rad.
+    pub rms: f64,
+    /// The natural frequency f0, Hz.
+    pub frequency: f64,
+    /// The damping ratio ζ, in (0, 1].
+    pub damping: f64,
+    /// The highest frequency drawn, Hz (the sampling's Nyquist frequency).
+    pub f_max: f64,
+}
+
+impl RandomSway {
+    /// The resonance's PSD up to a constant: `p(f) = 1/((f0² − f²)² + (2ζ f0 f)²)`.
+    pub fn psd(&self, f: f64) -> f64 {
+        let (f0, z) = (self.frequency, self.damping);
+        1.0 / ((f0 * f0 - f * f).powi(2) + (2.0 * z * f0 * f).powi(2))
+    }
+
+    /// The Cauchy proposal's half-width `γ = ζ·f0`, Hz.
+    fn gamma(&self) -> f64 {
+        self.damping * self.frequency
+    }
+
+    /// The Cauchy CDF `F(f) = 1/2 + atan((f − f0)/γ)/π`.
+    fn cdf(&self, f: f64) -> f64 {
+        0.5 + ((f - self.frequency) / self.gamma()).atan() / PI
+    }
+
+    /// The proposal truncated to (0, f_max] at `u` ∈ [0, 1): the inverse CDF
+    /// `f0 + γ·tan(π·(F(0) + u·(F(f_max) − F(0)) − 1/2))`.
+    pub fn proposal_at(&self, u: f64) -> f64 {
+        let (a, b) = (self.cdf(0.0), self.cdf(self.f_max));
+        self.frequency + self.gamma() * (PI * (a + u * (b - a) - 0.5)).tan()
+    }
+
+    /// The truncated proposal's density
+    /// `q(f) = 1/(π γ (1 + ((f − f0)/γ)²)·(F(f_max) − F(0)))`.
+    pub fn proposal_density(&self, f: f64) -> f64 {
+        let (g, x) = (self.gamma(), (f - self.frequency) / self.gamma());
+        1.0 / (PI * g * (1.0 + x * x) * (self.cdf(self.f_max) - self.cdf(0.0)))
+    }
+
+    /// One trial's K tones, drawing `(u_j, φ_j)` for each from `rng`:
+    /// `A_j² = 2·rms²·w_j/Σw`, `w_j = p(f_j)/q(f_j)`.
+    fn draw<R: Rng>(&self, rng: &mut R) -> Vec<(Sway, f64)> {
+        let drawn: Vec<(f64, f64)> = (0..K)
+            .map(|_| (self.proposal_at(rng.random()), TAU * rng.random::<f64>()))
+            .collect();
+        let weight = |f: f64| self.psd(f) / self.proposal_density(f);
+        let total: f64 = drawn.iter().map(|(f, _)| weight(*f)).sum();
+        drawn
+            .into_iter()
+            .map(|(f, phase)| {
+                let amplitude = (2.0 * self.rms * self.rms * weight(f) / total).sqrt();
+                (tone(self.axis, amplitude, f), phase)
+            })
+            .collect()
+    }
+}
+
+/// One broadband random vibration term (SI): a flat PSD between `low` and `high`, with rms
+/// angle `rms`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Vibration {
+    /// The angle it moves.
+    pub axis: Axis,
+    /// RMS angle, rad.
+    pub rms: f64,
+    /// The band's lower edge, Hz.
+    pub low: f64,
+    /// The band's upper edge, Hz.
+    pub high: f64,
+}
+
+impl Vibration {
+    /// One trial's K tones, drawing `(f_j, φ_j)` for each from `rng`: `f_j` uniform in
+    /// [low, high], `A_j = rms·√(2/K)`.
+    fn draw<R: Rng>(&self, rng: &mut R) -> Vec<(Sway, f64)> {
+        let amplitude = self.rms * (2.0 / K as f64).sqrt();
+        (0..K)
+            .map(|_| {
+                let f = self.low + (self.high - self.low) * rng.random::<f64>();
+                (tone(self.axis, amplitude, f), TAU * rng.random::<f64>())
+            })
+            .collect()
+    }
+}
+
+fn tone(axis: Axis, amplitude: f64, frequency: f64) -> Sway {
+    Sway {
+        axis,
+        amplitude,
+        frequency,
+    }
+}
+
 /// One trial's base motion: the terms with their phases drawn.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Base {
@@ -58,10 +184,29 @@ impl Base {
     /// The base at `nominal` attitude with `terms`, each given a uniform random phase from `rng`
     /// (nothing is drawn when there are no terms).
     pub fn new<R: Rng>(nominal: Attitude, terms: &[Sway], rng: &mut R) -> Self {
-        let terms = terms
+        Self::with_random(nominal, terms, &[], &[], rng)
+    }
+
+    /// The base at `nominal` attitude with the tones `terms` (each given a uniform random
+    /// phase), then the random `sway` and `vibration` terms, each drawn as [`K`] tones, from
+    /// `rng` in that order (see the module's doc).
+    pub fn with_random<R: Rng>(
+        nominal: Attitude,
+        terms: &[Sway],
+        sway: &[RandomSway],
+        vibration: &[Vibration],
+        rng: &mut R,
+    ) -> Self {
+        let mut terms: Vec<(Sway, f64)> = terms
             .iter()
             .map(|s| (*s, TAU * rng.random::<f64>()))
             .collect();
+        for s in sway {
+            terms.extend(s.draw(rng));
+        }
+        for v in vibration {
+            terms.extend(v.draw(rng));
+        }
         Self { nominal, terms }
     }
 

@@ -26,9 +26,16 @@ impl Scenario {
                 }
             }
         }
-        match RULES.iter().find(|r| !(r.holds)(self)) {
-            Some(r) => Err(fail(r.key.to_owned(), (r.value)(self), r.rule)),
-            None => Ok(()),
+        for rule in RULES {
+            // A rule on a list entry's key holds for each entry.
+            let row = KEYS.iter().find(|k| k.path == rule.key);
+            for entry in 0..row.map_or(1, |k| k.entries(self)) {
+                if !(rule.holds)(self, entry) {
+                    let key = row.map_or(rule.key.to_owned(), |k| k.spelled(entry));
+                    return Err(fail(key, (rule.value)(self, entry), rule.rule));
+                }
+            }
         }
+        Ok(())
     }
 }

@@ -210,17 +210,19 @@ impl Range {
 }
 
 /// A rule that ties a key to another, checked once every key is in its own range: refused as
-/// `key` = `value` breaking `rule`.
+/// `key` = `value` breaking `rule`. A rule on a list entry's key is checked for each entry, the
+/// `usize` of `value` and `holds` its index (ignored for the key of a table), and the refusal
+/// names the entry (`base.vibration.0.high_hz`).
 #[derive(Clone, Copy, Debug)]
 pub struct Rule {
-    /// The key the refusal names.
+    /// The key the refusal names: a row of [`KEYS`] (`base.vibration.N.high_hz`).
     pub key: &'static str,
     /// The rule, as the refusal states it.
     pub rule: &'static str,
     /// The value the refusal shows.
-    pub value: fn(&Scenario) -> f64,
+    pub value: fn(&Scenario, usize) -> f64,
     /// Whether the scenario keeps the rule.
-    pub holds: fn(&Scenario) -> bool,
+    pub holds: fn(&Scenario, usize) -> bool,
 }
 
 /// The part of the instrument (a scenario file's top-level table) a key belongs to.
@@ -395,8 +397,28 @@ pub static MOTION: List = List {
     clear: |s| s.base.motion.clear(),
 };
 
+/// `[[base.sway]]`: the vehicle's narrowband random sway, one table a resonance.
+pub static SWAY: List = List {
+    path: "base.sway",
+    label: "random sway",
+    empty: "none",
+    entry: "sway",
+    len: |s| s.base.sway.len(),
+    clear: |s| s.base.sway.clear(),
+};
+
+/// `[[base.vibration]]`: the vehicle's broadband random vibration, one table a band.
+pub static VIBRATION: List = List {
+    path: "base.vibration",
+    label: "random vibration",
+    empty: "none",
+    entry: "vibration",
+    len: |s| s.base.vibration.len(),
+    clear: |s| s.base.vibration.clear(),
+};
+
 /// Every list of tables.
-pub static LISTS: [&List; 1] = [&MOTION];
+pub static LISTS: [&List; 3] = [&MOTION, &SWAY, &VIBRATION];
 
 /// Where a value of type `T` is in a scenario; the `usize` is a list entry's index (ignored for
 /// the key of a table).
@@ -636,16 +658,42 @@ macro_rules! index {
     };
 }
 
-/// A number of a `[[base.motion]]` entry.
+/// A number of a `[[base.motion]]` entry (`[[base.sway]]`'s with `motion!(sway, …)`).
 macro_rules! motion {
     ($kind:ident, $key:ident) => {
+        motion!(motion, $kind, $key)
+    };
+    ($list:ident, $kind:ident, $key:ident) => {
         Key::at(
-            concat!("base.motion.N.", stringify!($key)),
+            concat!("base.", stringify!($list), ".N.", stringify!($key)),
             Access::$kind(Field {
-                get: |s, i| s.base.motion.get(i).map(|m| &m.$key),
-                get_mut: |s, i| s.base.motion.get_mut(i).map(|m| &mut m.$key),
+                get: |s, i| s.base.$list.get(i).map(|m| &m.$key),
+                get_mut: |s, i| s.base.$list.get_mut(i).map(|m| &mut m.$key),
             }),
         )
+    };
+}
+
+/// A `[[base.motion]]`-like entry's `axis` (`axis!(sway)` for `base.sway.N.axis`).
+macro_rules! axis {
+    ($list:ident) => {
+        Key::at(
+            concat!("base.", stringify!($list), ".N.axis"),
+            Access::Word {
+                words: AXES,
+                get: |s, i| s.base.$list.get(i).map(|m| axis_word(m.axis)),
+                set: |s, i, w| match (s.base.$list.get_mut(i), axis_of(w)) {
+                    (Some(m), Some(axis)) => {
+                        m.axis = axis;
+                        true
+                    }
+                    _ => false,
+                },
+            },
+        )
+        .label("axis")
+        .error()
+        .module("base")
     };
 }
 
@@ -682,6 +730,11 @@ const PULSES: &str =
     "the gyro's turn in a sample must hold at least 8 pulses \
                       (8·pulse_arcsec ≤ 3600·|rate_deg_s·cos skew_deg|/rate_hz): coarser pulses are \
                       not told from a logger's spikes (northfinder_solve::checks::screen::FINE)";
+const RMS: Range = Range::closed(0.0, 36_000.0, "rms must be within 0…36000″");
+const BAND: Range = Range::above(0.0, 1e4, "band edges must be in (0, 10000] Hz");
+const NYQUIST: &str =
+    "the frequency must be at most the Nyquist frequency, `sampling.rate_hz`/2 (faster motion \
+     would alias in the record)";
 const DELAY: &str = "delay must be within 0…one sample interval";
 const TRUE_SKEW: &str = "the true skew must stay in (0°, 90°]";
 
@@ -1247,27 +1300,10 @@ pub static KEYS: &[Key] = &[
         )
         .module("simulate"),
     // [[base.motion]]
-    Key::at(
-        "base.motion.N.axis",
-        Access::Word {
-            words: AXES,
-            get: |s, i| s.base.motion.get(i).map(|m| axis_word(m.axis)),
-            set: |s, i, w| match (s.base.motion.get_mut(i), axis_of(w)) {
-                (Some(m), Some(axis)) => {
-                    m.axis = axis;
-                    true
-                }
-                _ => false,
-            },
-        },
-    )
-    .label("axis")
-    .error()
-    .doc(
+    axis!(motion).doc(
         "`\"yaw\"` (the azimuth), `\"pitch\"` or `\"roll\"`; a sinusoidal term, one \
          `[[base.motion]]` table a term",
-    )
-    .module("base"),
+    ),
     motion!(Number, amplitude_arcsec)
         .unit("″")
         .label("amplitude")
@@ -1286,6 +1322,63 @@ pub static KEYS: &[Key] = &[
         .error()
         .doc("its frequency f")
         .module("base"),
+    // [[base.sway]]
+    axis!(sway).doc(
+        "the angle it moves, as for `[[base.motion]]`; narrowband random sway (wind on a \
+         suspension), one `[[base.sway]]` table a resonance",
+    ),
+    motion!(sway, Number, rms_arcsec)
+        .unit("″")
+        .label("rms")
+        .range(RMS)
+        .error()
+        .doc(
+            "rms angle of a second-order resonance driven by white noise (exactly, in every \
+             trial): a sum of 32 sinusoids drawn per trial",
+        )
+        .module("base"),
+    motion!(sway, Number, frequency_hz)
+        .unit("Hz")
+        .label("natural frequency")
+        .range(Range::above(0.0, 1e4, "frequency must be in (0, 10000] Hz"))
+        .error()
+        .doc("natural frequency f0 of the resonance, PSD ∝ 1/((f0² − f²)² + (2ζ f0 f)²)")
+        .module("base"),
+    motion!(sway, Number, damping)
+        .label("damping ratio")
+        .range(Range::above(0.0, 1.0, "damping must be in (0, 1]"))
+        .error()
+        .doc("damping ratio ζ: the half-power width is ≈ 2ζ·f0 for small ζ")
+        .module("base"),
+    // [[base.vibration]]
+    axis!(vibration).doc(
+        "the angle it moves, as for `[[base.motion]]`; broadband random vibration (an engine, \
+         a generator), one `[[base.vibration]]` table a band",
+    ),
+    motion!(vibration, Number, rms_arcsec)
+        .unit("″")
+        .label("rms")
+        .range(RMS)
+        .error()
+        .doc(
+            "rms angle of a flat PSD between the band edges (exactly, in every trial): a sum of \
+             32 sinusoids drawn per trial",
+        )
+        .module("base"),
+    motion!(vibration, Number, low_hz)
+        .unit("Hz")
+        .label("low edge")
+        .range(BAND)
+        .error()
+        .doc("the band's lower edge")
+        .module("base"),
+    motion!(vibration, Number, high_hz)
+        .unit("Hz")
+        .label("high edge")
+        .range(BAND)
+        .error()
+        .doc("the band's upper edge, above `low_hz`")
+        .module("base"),
     // [triad]
     at!(Flag, triad.enabled)
         .label("enabled")
@@ -1302,26 +1395,26 @@ pub static RULES: &[Rule] = &[
     Rule {
         key: "sampling.rate_hz",
         rule: "the platform may turn at most 45° between samples",
-        value: |s| s.sampling.rate_hz,
-        holds: |s| s.platform.rate_deg_s.abs() / s.sampling.rate_hz <= 45.0,
+        value: |s, _| s.sampling.rate_hz,
+        holds: |s, _| s.platform.rate_deg_s.abs() / s.sampling.rate_hz <= 45.0,
     },
     Rule {
         key: "sampling.duration_s",
         rule: DURATION,
-        value: |s| s.sampling.duration_s,
-        holds: |s| s.sampling.duration_s <= MAX_SAMPLES / s.sampling.rate_hz,
+        value: |s, _| s.sampling.duration_s,
+        holds: |s, _| s.sampling.duration_s <= MAX_SAMPLES / s.sampling.rate_hz,
     },
     Rule {
         key: "platform.spin_up_s",
         rule: SPIN_UP,
-        value: |s| s.platform.spin_up_s,
-        holds: |s| s.platform.spin_up_s < s.sampling.duration_s,
+        value: |s, _| s.platform.spin_up_s,
+        holds: |s, _| s.platform.spin_up_s < s.sampling.duration_s,
     },
     Rule {
         key: "encoder.bits",
         rule: COUNT,
-        value: |s| f64::from(s.encoder.bits),
-        holds: |s| {
+        value: |s, _| f64::from(s.encoder.bits),
+        holds: |s, _| {
             s.encoder.bits == 0
                 || s.platform.rate_deg_s == 0.0
                 || 2f64.powi(s.encoder.bits as i32)
@@ -1331,8 +1424,8 @@ pub static RULES: &[Rule] = &[
     Rule {
         key: "gyro.pulse_arcsec",
         rule: PULSES,
-        value: |s| s.gyro.pulse_arcsec,
-        holds: |s| {
+        value: |s, _| s.gyro.pulse_arcsec,
+        holds: |s, _| {
             let turn = 3600.0 * (s.platform.rate_deg_s * s.gyro.skew_deg.to_radians().cos()).abs()
                 / s.sampling.rate_hz;
             s.gyro.pulse_arcsec == 0.0
@@ -1343,14 +1436,14 @@ pub static RULES: &[Rule] = &[
     Rule {
         key: "sampling.jitter_s",
         rule: JITTER,
-        value: |s| s.sampling.jitter_s,
-        holds: |s| s.sampling.jitter_s <= 0.1 * (1.0 / s.sampling.rate_hz),
+        value: |s, _| s.sampling.jitter_s,
+        holds: |s, _| s.sampling.jitter_s <= 0.1 * (1.0 / s.sampling.rate_hz),
     },
     Rule {
         key: "gyro.skew_error_arcsec",
         rule: TRUE_SKEW,
-        value: |s| s.gyro.skew_deg + s.gyro.skew_error_arcsec / 3600.0,
-        holds: |s| {
+        value: |s, _| s.gyro.skew_deg + s.gyro.skew_error_arcsec / 3600.0,
+        holds: |s, _| {
             let skew = s.gyro.skew_deg + s.gyro.skew_error_arcsec / 3600.0;
             skew > 0.0 && skew <= 90.0
         },
@@ -1358,8 +1451,8 @@ pub static RULES: &[Rule] = &[
     Rule {
         key: "accelerometer.skew_error_arcsec",
         rule: TRUE_SKEW,
-        value: |s| s.accelerometer.skew_deg + s.accelerometer.skew_error_arcsec / 3600.0,
-        holds: |s| {
+        value: |s, _| s.accelerometer.skew_deg + s.accelerometer.skew_error_arcsec / 3600.0,
+        holds: |s, _| {
             let skew = s.accelerometer.skew_deg + s.accelerometer.skew_error_arcsec / 3600.0;
             skew > 0.0 && skew <= 90.0
         },
@@ -1367,13 +1460,31 @@ pub static RULES: &[Rule] = &[
     Rule {
         key: "gyro.pulse_arcsec",
         rule: "pulses need `output = \"increments\"`",
-        value: |s| s.gyro.pulse_arcsec,
-        holds: |s| s.gyro.pulse_arcsec == 0.0 || s.gyro.output == GyroOutput::Increment,
+        value: |s, _| s.gyro.pulse_arcsec,
+        holds: |s, _| s.gyro.pulse_arcsec == 0.0 || s.gyro.output == GyroOutput::Increment,
     },
     Rule {
         key: "gyro.delay_s",
         rule: DELAY,
-        value: |s| s.gyro.delay_s,
-        holds: |s| s.gyro.delay_s <= 1.0 / s.sampling.rate_hz,
+        value: |s, _| s.gyro.delay_s,
+        holds: |s, _| s.gyro.delay_s <= 1.0 / s.sampling.rate_hz,
+    },
+    Rule {
+        key: "base.sway.N.frequency_hz",
+        rule: NYQUIST,
+        value: |s, i| s.base.sway[i].frequency_hz,
+        holds: |s, i| s.base.sway[i].frequency_hz <= s.sampling.rate_hz / 2.0,
+    },
+    Rule {
+        key: "base.vibration.N.high_hz",
+        rule: "the band's upper edge must be above its lower edge (`high_hz` > `low_hz`)",
+        value: |s, i| s.base.vibration[i].high_hz,
+        holds: |s, i| s.base.vibration[i].high_hz > s.base.vibration[i].low_hz,
+    },
+    Rule {
+        key: "base.vibration.N.high_hz",
+        rule: NYQUIST,
+        value: |s, i| s.base.vibration[i].high_hz,
+        holds: |s, i| s.base.vibration[i].high_hz <= s.sampling.rate_hz / 2.0,
     },
 ];

@@ -2,9 +2,9 @@
 //!
 //! A scenario is one file of tables — `[site]`, `[vehicle]`, `[platform]` (with an optional
 //! `[platform.index]`), `[sampling]`, `[encoder]`, `[gyro]`, `[accelerometer]`, `[[base.motion]]`
-//! terms and `[triad]` — read into [`Scenario`]. Every key, with its unit, default, range and
-//! meaning, is a row of the one table in [`keys`] (and of `scenarios/README.md`, generated from
-//! it). Unknown keys are rejected, and so is every value out of its range, with a message that
+//! terms (and random `[[base.sway]]` and `[[base.vibration]]`) and `[triad]` — read into
+//! [`Scenario`]. Every key, with its unit, default, range and meaning, is a row of the one table
+//! in [`keys`] (and of `scenarios/README.md`, generated from it). Unknown keys are rejected, and so is every value out of its range, with a message that
 //! names the key ([`Scenario::check`]). Angles are degrees, rates °/s or °/h, accelerometer errors
 //! µg (1 µg = 10⁻⁶ × 9.80665 m/s²).
 //!
@@ -37,6 +37,18 @@
 //! axis = "pitch"
 //! amplitude_arcsec = 2.0
 //! frequency_hz = 0.5
+//!
+//! [[base.sway]]                # narrowband random sway (a resonance driven by white noise)
+//! axis = "roll"
+//! rms_arcsec = 3.0
+//! frequency_hz = 0.6           # natural frequency f0, at most rate_hz/2
+//! damping = 0.05               # damping ratio ζ, (0, 1]
+//!
+//! [[base.vibration]]           # broadband random vibration (flat between the band edges)
+//! axis = "yaw"
+//! rms_arcsec = 0.5
+//! low_hz = 10.0
+//! high_hz = 30.0               # above low_hz, at most rate_hz/2
 //! ```
 //!
 //! Every error model is off by default. A file's keys can be overridden before it is checked
@@ -109,13 +121,50 @@ impl Scenario {
     }
 }
 
-/// `[base]`: the vehicle's angular sway and vibration, `[[base.motion]]` terms.
+/// `[base]`: the vehicle's angular sway and vibration: sinusoidal `[[base.motion]]` terms,
+/// narrowband random `[[base.sway]]` and broadband random `[[base.vibration]]`.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BaseSpec {
     /// Sinusoidal terms, each with its own axis, amplitude and frequency (phase random per trial).
     #[serde(default)]
     pub motion: Vec<MotionSpec>,
+    /// Narrowband random sway: resonances driven by white noise.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub sway: Vec<SwaySpec>,
+    /// Broadband random vibration: flat spectra between band edges.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub vibration: Vec<VibrationSpec>,
+}
+
+/// `[[base.sway]]`: narrowband random sway, the angle of a second-order resonance driven by
+/// white noise (PSD ∝ 1/((f0² − f²)² + (2ζ f0 f)²)).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SwaySpec {
+    /// `yaw` (the azimuth), `pitch` or `roll`.
+    pub axis: crate::instrument::base::Axis,
+    /// RMS angle, arcsec (0…36 000).
+    pub rms_arcsec: f64,
+    /// The natural frequency f0, Hz, in (0, Nyquist].
+    pub frequency_hz: f64,
+    /// The damping ratio ζ, in (0, 1].
+    pub damping: f64,
+}
+
+/// `[[base.vibration]]`: broadband random vibration, a flat angle PSD between `low_hz` and
+/// `high_hz`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VibrationSpec {
+    /// `yaw` (the azimuth), `pitch` or `roll`.
+    pub axis: crate::instrument::base::Axis,
+    /// RMS angle, arcsec (0…36 000).
+    pub rms_arcsec: f64,
+    /// The band's lower edge, Hz, above 0.
+    pub low_hz: f64,
+    /// The band's upper edge, Hz, above `low_hz` and at most the Nyquist frequency.
+    pub high_hz: f64,
 }
 
 /// `[[base.motion]]`: one sinusoidal sway or vibration term.
