@@ -52,7 +52,8 @@ pub struct ScenarioArgs {
     pub scenario: std::path::PathBuf,
     /// Override a scenario key, `table.key=value` (value in TOML syntax, strings quoted:
     /// `--set gyro.angle_random_walk_deg_rt_h=0.004 --set 'gyro.output="rate"'`; a
-    /// `[[base.motion]]` term's key by its index, `base.motion.0.frequency_hz=0.7`); repeatable.
+    /// `[[base.motion]]`, `[[base.sway]]` or `[[base.vibration]]` entry's key by its index,
+    /// `base.motion.0.frequency_hz=0.7`, `base.sway.0.frequency_hz=0.6`); repeatable.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
 }

@@ -25,8 +25,9 @@ pub struct Args {
     #[command(flatten)]
     input: crate::ScenarioArgs,
     /// The numeric scenario key to sweep, `table.key` in the file's units
-    /// (`sampling.duration_s`, `platform.rate_deg_s`, `site.latitude_deg`, …; a `[[base.motion]]`
-    /// term's by its index, `base.motion.0.frequency_hz`).
+    /// (`sampling.duration_s`, `platform.rate_deg_s`, `site.latitude_deg`, …; a `[[base.motion]]`,
+    /// `[[base.sway]]` or `[[base.vibration]]` entry's by its index, `base.motion.0.frequency_hz`,
+    /// `base.sway.0.rms_arcsec`).
     #[arg(long, value_name = "KEY")]
     param: String,
     /// The values, comma-separated.
