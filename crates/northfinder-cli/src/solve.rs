@@ -191,6 +191,7 @@ fn to_json(solved: &Solved, method: Method, pairing: Pairing, args: &Args) -> se
         "method": method.name(),
         "mean_rate_deg_s": d.mean_rate / DEG,
         "earth_rate_ratio": s.earth_rate_ratio,
+        "beside_ratio": northfinder_solve::checks::physics::beside_ratio(s),
         "latitude_deg": args.solver.latitude_deg,
         "height_m": args.solver.height_m,
         "gyro_column": gyro.column(),

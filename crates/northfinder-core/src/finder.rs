@@ -128,6 +128,10 @@ struct Sums {
     gyro_d2: f64,
     accel_d2: f64,
     d2_count: f64,
+    /// Σ x·(y − y_o) of the gyro over the encoder fit's basis x (1, cos, sin, τ and the
+    /// harmonics 2…4): with the encoder fit's own `Σ x·xᵀ`, the gyro's fit with the harmonics
+    /// ([`Run::beside`]).
+    beside: [f64; 10],
     samples: usize,
 }
 
@@ -141,6 +145,9 @@ impl Sums {
         self.gyro_d2 += other.gyro_d2;
         self.accel_d2 += other.accel_d2;
         self.d2_count += other.d2_count;
+        for (b, o) in self.beside.iter_mut().zip(&other.beside) {
+            *b += o;
+        }
         self.samples += other.samples;
     }
 
@@ -348,6 +355,9 @@ impl Closed {
         let done = &mut run.done;
         (done.gyro, done.accel) = Default::default();
         (done.gyro_d2, done.accel_d2) = second_differences;
+        // The gyro's harmonics are not in a trace: what is beside the rotation frequency in the
+        // other readings is not known (NaN, which [`Run::beside`] gives as None).
+        done.beside = [f64::NAN; 10];
         for r in revolutions.iter().take(run.revolutions as usize) {
             run.scatter_revolution(r);
             run.done.gyro.add(&r.gyro);
@@ -617,8 +627,36 @@ impl Run {
             start_time: self.first_time,
             gyro_noise,
             accel_noise: noise(&self.accel, accel_normal, &a, d.accel_d2, &self.scatter[1]),
+            gyro_beside: self.beside(d).map(|sigma| {
+                let (i, q) = self.gyro.noise(&d.gyro_normal, &g, sigma);
+                libm::sqrt(0.5 * (i * i + q * q))
+            }),
         };
         solve(&config.problem, &demodulation)
+    }
+
+    /// The white-equivalent noise of the gyro beside the rotation frequency, per sample.
+    ///
+    /// The gyro is fitted over the encoder fit's basis, `y = D + I·cos + Q·sin + E·τ +
+    /// Σ_{k=2}^{4} (c_k·cos kα + s_k·sin kα)` (its `A = Σ x·xᵀ` is the encoder fit's, its
+    /// `b = Σ x·y` [`Sums::beside`]): the six harmonic coefficients hold no signal, only the
+    /// noise at 2, 3 and 4 times the rotation frequency, whatever its colour (a vehicle's sway
+    /// leaking through the window, vibration, pulse quantization). Each, over its white-noise
+    /// variance factor `(A⁻¹)_kk`, estimates the variance a white noise would need to give it:
+    /// `σ_b² = (1/6)·Σ θ_k²/(A⁻¹)_kk` (6 degrees of freedom), which the lock-in's own noise
+    /// formula then carries to I and Q. None if the samples do not determine the fit.
+    fn beside(&self, d: &Sums) -> Option<f64> {
+        let inverse = d.encoder.solve()?.inverse;
+        let theta: [f64; 10] =
+            core::array::from_fn(|i| (0..10).map(|j| inverse[i][j] * d.beside[j]).sum::<f64>());
+        let mut variance = 0.0;
+        for k in 4..10 {
+            if inverse[k][k] <= 0.0 {
+                return None;
+            }
+            variance += theta[k] * theta[k] / inverse[k][k] / 6.0;
+        }
+        variance.is_finite().then(|| libm::sqrt(variance))
     }
 
     /// The encoder fit over the sums ([`EncoderFit`]). The rate's once-per-revolution part is
@@ -749,6 +787,10 @@ impl Run {
         let (s4, c4) = (2.0 * s2 * c2, c2 * c2 - s2 * s2);
         let x = [1.0, c1, s1, tau, c2, s2, c3, s3, c4, s4];
         p.encoder.add(&x, u - self.offset.2 * tau);
+        let y = cur.gyro - self.offset.0;
+        for (b, xi) in p.beside.iter_mut().zip(&x) {
+            *b += xi * y;
+        }
         if prev.is_none() {
             self.ends.0 = x;
         }

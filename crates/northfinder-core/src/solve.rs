@@ -176,6 +176,12 @@ pub struct Demodulation {
     pub gyro_noise: Noise,
     /// The noise on the accelerometer channel's I and Q (1σ).
     pub accel_noise: Noise,
+    /// The noise beside the rotation frequency on the gyro's I and Q (1σ, the RMS of the two):
+    /// the gyro's residual power at 2, 3 and 4 times the rotation frequency, whatever its
+    /// colour, as the lock-in would carry it were it white; set against [`Demodulation::gyro_noise`] it shows noise the σ leaves out (a
+    /// swaying vehicle). None where it is not measured (a static record, another's readings
+    /// solved on a traced run).
+    pub gyro_beside: Option<f64>,
 }
 
 /// The 1σ noise on a channel's in-phase and quadrature parts (the channel's unit).

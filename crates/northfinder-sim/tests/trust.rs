@@ -181,6 +181,15 @@ fn the_fields_usual_mistakes() {
             Expect::Warned(&["gyro: its increments are whole pulses of 6.00″"]),
         ),
         (
+            "5″ rms of roll sway at 0.6 Hz (one revolution)",
+            csv_with(
+                42,
+                &["base.sway=[{axis=\"roll\",rms_arcsec=5.0,frequency_hz=0.6,damping=0.1}]"],
+            ),
+            30.0,
+            Expect::Warned(&["base motion: the gyro's noise beside the rotation frequency"]),
+        ),
+        (
             "gyro and accelerometer all zero",
             edit_rows(&one, |_, v| (v[2], v[3]) = (0.0, 0.0)),
             30.0,
@@ -410,5 +419,34 @@ proptest::proptest! {
                 method.name()
             );
         }
+    }
+}
+
+/// The noise beside the rotation frequency is calibrated: on the paper instrument (white noise,
+/// one revolution, the σ from many degrees of freedom) the square of its ratio to the noise the
+/// σ counts is χ²₆/6 (six harmonic coefficients), of mean 1 and standard deviation √(2/6) =
+/// 0.577, so the mean over 40 records lies within 1 ± 4·0.577/√40 = 1 ± 0.365. With 5″ rms of
+/// roll sway at 0.6 Hz every record's ratio is beyond the warning's 5.
+#[test]
+fn the_noise_beside_the_rotation_frequency_is_calibrated() {
+    let ratio = |text: &str| {
+        let solved = solve(text, 30.0, Method::Optimal).unwrap();
+        northfinder_solve::checks::physics::beside_ratio(&solved.solution).unwrap()
+    };
+    let n = 40;
+    let mean_square = (1..=n)
+        .map(|seed| ratio(&csv_of(seed, 72.0)).powi(2))
+        .sum::<f64>()
+        / n as f64;
+    println!("beside ratio², mean over {n} white-noise records: {mean_square:.3}");
+    assert!((mean_square - 1.0).abs() < 0.365, "{mean_square}");
+    let sway = "base.sway=[{axis=\"roll\",rms_arcsec=5.0,frequency_hz=0.6,damping=0.1}]";
+    for seed in 1..=5 {
+        let r = ratio(&csv_with(seed, &[sway]));
+        println!("beside ratio with 5″ of roll sway, seed {seed}: {r:.1}");
+        assert!(
+            r > northfinder_solve::checks::physics::BESIDE_WARN,
+            "seed {seed}: {r}"
+        );
     }
 }

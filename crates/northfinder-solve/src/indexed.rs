@@ -118,6 +118,8 @@ pub fn solve_channels(
         start_time: 0.0,
         gyro_noise,
         accel_noise,
+        // No rotation frequency to be beside.
+        gyro_beside: None,
     };
     let problem = Problem {
         geometry: channels[0],

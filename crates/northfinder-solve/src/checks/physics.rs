@@ -62,6 +62,15 @@ pub const REPEATS_WARN: f64 = 0.01;
 /// in 98%, 100%, 95% of trials for 1, 1.6, 2″ pulses (paper, paper, optimal), in 87% and 70%
 /// at 3″, 56% and 48% at 4″.
 pub const PULSE_WARN: f64 = 2.0 * ARCSEC;
+/// The gyro's noise beside the rotation frequency ([`northfinder_core::Demodulation::gyro_beside`]) this many
+/// times the noise its σ counts on I and Q is warned of: noise the σ leaves out reaches the
+/// heading (a vehicle swaying or vibrating through the lock-in's window, a rippling platform).
+/// On white noise the ratio's square is F-distributed with 6 and the σ's degrees of freedom
+/// (many below four revolutions, 2(m − 1) from four): P(F(6, 6) > 25) = I_{1/26}(3, 3) ≈ 5·10⁻⁴ at four
+/// revolutions, less beyond and far less below. Measured on the paper instrument with 5″ rms of
+/// roll sway at 0.6 Hz (`montecarlo --set 'base.sway=[…]'`): a heading σ of 51′ printed as
+/// 0.9′.
+pub const BESIDE_WARN: f64 = 5.0;
 /// The fraction of rows left out as outliers beyond which a record is refused.
 pub const OUTLIERS_REFUSE: f64 = 0.01;
 
@@ -134,6 +143,12 @@ pub enum Warning {
         repeats: usize,
         /// Rows in all.
         rows: usize,
+    },
+    /// The gyro's noise beside the rotation frequency is more than [`BESIDE_WARN`] times the
+    /// noise its σ counts.
+    BaseMotion {
+        /// Their ratio.
+        ratio: f64,
     },
     /// The gyro's increments are whole pulses coarser than [`PULSE_WARN`].
     CoarsePulses {
@@ -229,6 +244,11 @@ pub fn check(
             rows: screened.rows,
         });
     }
+    if let Some(ratio) = beside_ratio(solution).filter(|_| spinning) {
+        if ratio > BESIDE_WARN {
+            warnings.push(Warning::BaseMotion { ratio });
+        }
+    }
     if spinning && gyro == GyroOutput::Increment && screened.gyro_step > PULSE_WARN {
         warnings.push(Warning::CoarsePulses {
             pulse: screened.gyro_step,
@@ -244,6 +264,16 @@ pub fn check(
         warnings.push(Warning::Outliers(*o));
     }
     Ok(warnings)
+}
+
+/// The gyro's noise beside the rotation frequency over the noise its σ counts on I and Q (their
+/// RMS), `σ_b/√((σ_I² + σ_Q²)/2)` ([`BESIDE_WARN`]); None where it is not measured.
+pub fn beside_ratio(solution: &Solution) -> Option<f64> {
+    let d = &solution.demodulation;
+    let counted = d.gyro_noise.in_phase.hypot(d.gyro_noise.quadrature) / core::f64::consts::SQRT_2;
+    d.gyro_beside
+        .filter(|_| counted > 0.0)
+        .map(|beside| beside / counted)
 }
 
 /// The common mistake a spin ratio points at, if any (within 3%).
@@ -370,6 +400,13 @@ impl fmt::Display for Warning {
                  samples a revolution",
                 100.0 * repeats as f64 / rows.max(1) as f64
             ),
+            Warning::BaseMotion { ratio } => write!(
+                f,
+                "base motion: the gyro's noise beside the rotation frequency is {ratio:.1} × \
+                 what its σ counts: the vehicle sways or vibrates (or the platform's rate \
+                 ripples) into the lock-in's window, and the heading may be off by that many \
+                 times its σ; solve on a steadier base, or record longer"
+            ),
             Warning::CoarsePulses { pulse } => write!(
                 f,
                 "gyro: its increments are whole pulses of {:.2}″, coarser than the {:.0}″ whose \
@@ -474,6 +511,17 @@ mod tests {
         earth: f64,
         sigma: f64,
     ) -> Result<Vec<Warning>, Implausible> {
+        assessed_beside(spin, gravity, earth, sigma, None)
+    }
+
+    /// [`assessed`] with the gyro's noise beside the rotation frequency `beside`.
+    fn assessed_beside(
+        spin: f64,
+        gravity: f64,
+        earth: f64,
+        sigma: f64,
+        beside: Option<f64>,
+    ) -> Result<Vec<Warning>, Implausible> {
         let site = Site {
             latitude: 30f64.to_radians(),
             height: 0.0,
@@ -502,6 +550,7 @@ mod tests {
                 in_phase: sigma,
                 quadrature: sigma,
             },
+            gyro_beside: beside,
             ..Demodulation::default()
         };
         let problem = Problem {
@@ -528,6 +577,27 @@ mod tests {
     #[test]
     fn a_true_record_stands_without_warning() {
         assert_eq!(assessed(1.0, 1.0, 1.0, 1e-9).unwrap(), vec![]);
+    }
+
+    /// The noise beside the rotation frequency against the σ's (both 10⁻⁹ rad/s on I and Q
+    /// here): 4.9× silent, 5.1× warned with its ratio; not measured, silent.
+    #[test]
+    fn beside_thresholds() {
+        let sigma = 1e-9;
+        assert_eq!(
+            assessed_beside(1.0, 1.0, 1.0, sigma, Some(4.9 * sigma)).unwrap(),
+            vec![]
+        );
+        let w = assessed_beside(1.0, 1.0, 1.0, sigma, Some(5.1 * sigma)).unwrap();
+        assert!(
+            matches!(w[..], [Warning::BaseMotion { ratio }] if (ratio - 5.1).abs() < 1e-9),
+            "{w:?}"
+        );
+        assert!(w[0].to_string().contains(
+            "base motion: the gyro's noise beside the rotation \
+             frequency is 5.1 × what its σ counts"
+        ));
+        assert_eq!(assessed_beside(1.0, 1.0, 1.0, sigma, None).unwrap(), vec![]);
     }
 
     /// The spin ratio: within 1% silent, 1–5% warned, beyond refused, the usual mistakes named.
