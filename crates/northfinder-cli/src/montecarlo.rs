@@ -92,6 +92,7 @@ fn to_json(o: &Outcome, b: &Option<Budget>, args: &Args) -> serde_json::Value {
         "azimuth_budget_sigma_arcmin": b.as_ref().map(|b| b.sigma() / ARCMIN),
         "azimuth_budget_bias_arcmin": b.as_ref().map(|b| b.bias() / ARCMIN + 0.0),
         "azimuth_within_2sigma_fraction": o.azimuth_within_2sigma,
+        "base_motion_warned_fraction": o.base_motion_warned,
         "wall_s": o.wall_s,
         "threads": rayon::current_num_threads(),
     })
@@ -213,6 +214,14 @@ fn table(o: &Outcome, b: &Option<Budget>, args: &Args, scenario: &Scenario) -> S
         o.azimuth_reported_sigma / ARCMIN,
         100.0 * o.azimuth_within_2sigma
     );
+    if o.base_motion_warned > 0.0 {
+        outln!(
+            out,
+            "  base motion: {:.1}% of trials would be warned by `solve` (the gyro's noise beside \
+             the rotation frequency beyond 3–5× what their σ counts)",
+            100.0 * o.base_motion_warned
+        );
+    }
     outln!(
         out,
         "  max |azimuth error| {:.4}′; wall time {:.3} s on {} threads",

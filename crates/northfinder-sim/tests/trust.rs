@@ -426,7 +426,7 @@ proptest::proptest! {
 /// one revolution, the σ from many degrees of freedom) the square of its ratio to the noise the
 /// σ counts is χ²₆/6 (six harmonic coefficients), of mean 1 and standard deviation √(2/6) =
 /// 0.577, so the mean over 40 records lies within 1 ± 4·0.577/√40 = 1 ± 0.365. With 5″ rms of
-/// roll sway at 0.6 Hz every record's ratio is beyond the warning's 5.
+/// roll sway at 0.6 Hz every record's ratio is beyond the warning's 3 (one revolution).
 #[test]
 fn the_noise_beside_the_rotation_frequency_is_calibrated() {
     let ratio = |text: &str| {
@@ -445,7 +445,7 @@ fn the_noise_beside_the_rotation_frequency_is_calibrated() {
         let r = ratio(&csv_with(seed, &[sway]));
         println!("beside ratio with 5″ of roll sway, seed {seed}: {r:.1}");
         assert!(
-            r > northfinder_solve::checks::physics::BESIDE_WARN,
+            r > northfinder_solve::checks::physics::BESIDE_WARN_WHITE,
             "seed {seed}: {r}"
         );
     }

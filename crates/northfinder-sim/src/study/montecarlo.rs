@@ -17,6 +17,7 @@ use crate::scenario::{Scenario, Truth};
 use crate::simulate::{rng, Simulator};
 use crate::study::fused::{Plan, Scratch};
 use crate::study::stats::Stats;
+use northfinder_solve::checks::physics::{self, beside_ratio};
 use northfinder_solve::{Method, SolveError};
 
 /// One trial: its solution and its errors (estimate − truth, SI; azimuth wrapped to (−π, π]).
@@ -120,6 +121,10 @@ pub struct Outcome {
     /// The fraction of trials whose |azimuth error| is below twice their own reported σ (0.954
     /// for Gaussian errors and honest σ).
     pub azimuth_within_2sigma: f64,
+    /// The fraction of trials that `solve` would warn of base motion: the gyro's noise beside
+    /// the rotation frequency beyond [`northfinder_solve::checks::physics::beside_limit`] times
+    /// the noise their σ counts (0 on the fused path, which does not measure it).
+    pub base_motion_warned: f64,
     /// Wall-clock time of the trials, s.
     pub wall_s: f64,
 }
@@ -181,6 +186,17 @@ pub fn run_with(
             results
                 .iter()
                 .filter(|t| t.azimuth_error.abs() < 2.0 * t.solution.sigma.azimuth)
+                .count() as f64,
+        ),
+        base_motion_warned: per_trial(
+            results
+                .iter()
+                .filter(|t| {
+                    let d = &t.solution.demodulation;
+                    // Trials are solved with the default options: no linear drift.
+                    let limit = physics::beside_limit(d.revolutions, false);
+                    beside_ratio(&t.solution).is_some_and(|r| r > limit)
+                })
                 .count() as f64,
         ),
         azimuth_crlb: azimuth_crlb(

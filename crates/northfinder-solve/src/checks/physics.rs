@@ -20,6 +20,7 @@
 
 use core::fmt;
 
+use northfinder_core::finder::SCATTER_REVOLUTIONS;
 use northfinder_core::units::{ARCSEC, DEG, MICRO_G};
 use northfinder_core::Solution;
 
@@ -63,14 +64,28 @@ pub const REPEATS_WARN: f64 = 0.01;
 /// at 3″, 56% and 48% at 4″.
 pub const PULSE_WARN: f64 = 2.0 * ARCSEC;
 /// The gyro's noise beside the rotation frequency ([`northfinder_core::Demodulation::gyro_beside`]) this many
-/// times the noise its σ counts on I and Q is warned of: noise the σ leaves out reaches the
+/// times the noise its σ counts on I and Q is warned of, when the σ is the revolutions' scatter
+/// (from [`SCATTER_REVOLUTIONS`], without a linear drift): noise the σ leaves out reaches the
 /// heading (a vehicle swaying or vibrating through the lock-in's window, a rippling platform).
-/// On white noise the ratio's square is F-distributed with 6 and the σ's degrees of freedom
-/// (many below four revolutions, 2(m − 1) from four): P(F(6, 6) > 25) = I_{1/26}(3, 3) ≈ 5·10⁻⁴ at four
-/// revolutions, less beyond and far less below. Measured on the paper instrument with 5″ rms of
-/// roll sway at 0.6 Hz (`montecarlo --set 'base.sway=[…]'`): a heading σ of 51′ printed as
-/// 0.9′.
+/// On white noise the ratio's square is then F-distributed with 6 and 2(m − 1) degrees of
+/// freedom: P(F(6, 6) > 25) = I_{1/26}(3, 3) ≈ 5·10⁻⁴ at four revolutions, less beyond.
 pub const BESIDE_WARN: f64 = 5.0;
+/// … and this many times when the σ is the record's white-noise estimate (fewer revolutions, or
+/// a linear drift), whose thousands of degrees of freedom leave the ratio's square χ²₆/6 on
+/// white noise: P(χ²₆ > 54) ≈ 7·10⁻¹⁰. Measured on the paper instrument with 5″ rms of roll sway
+/// at 0.6 Hz over one revolution (`bench/beside.sh`, 200 records): a heading σ of 51′ printed
+/// as 0.9′; 198 of the 200 warned, the two below 3 within 1.1σ.
+pub const BESIDE_WARN_WHITE: f64 = 3.0;
+
+/// The beside ratio beyond which an answer of `revolutions` is warned of ([`BESIDE_WARN`],
+/// [`BESIDE_WARN_WHITE`]).
+pub fn beside_limit(revolutions: u32, linear_drift: bool) -> f64 {
+    if revolutions >= SCATTER_REVOLUTIONS && !linear_drift {
+        BESIDE_WARN
+    } else {
+        BESIDE_WARN_WHITE
+    }
+}
 /// The fraction of rows left out as outliers beyond which a record is refused.
 pub const OUTLIERS_REFUSE: f64 = 0.01;
 
@@ -144,7 +159,7 @@ pub enum Warning {
         /// Rows in all.
         rows: usize,
     },
-    /// The gyro's noise beside the rotation frequency is more than [`BESIDE_WARN`] times the
+    /// The gyro's noise beside the rotation frequency is more than [`beside_limit`] times the
     /// noise its σ counts.
     BaseMotion {
         /// Their ratio.
@@ -245,7 +260,7 @@ pub fn check(
         });
     }
     if let Some(ratio) = beside_ratio(solution).filter(|_| spinning) {
-        if ratio > BESIDE_WARN {
+        if ratio > beside_limit(d.revolutions, setup.linear_drift) {
             warnings.push(Warning::BaseMotion { ratio });
         }
     }
@@ -267,7 +282,7 @@ pub fn check(
 }
 
 /// The gyro's noise beside the rotation frequency over the noise its σ counts on I and Q (their
-/// RMS), `σ_b/√((σ_I² + σ_Q²)/2)` ([`BESIDE_WARN`]); None where it is not measured.
+/// RMS), `σ_b/√((σ_I² + σ_Q²)/2)` ([`beside_limit`]); None where it is not measured.
 pub fn beside_ratio(solution: &Solution) -> Option<f64> {
     let d = &solution.demodulation;
     let counted = d.gyro_noise.in_phase.hypot(d.gyro_noise.quadrature) / core::f64::consts::SQRT_2;
@@ -580,22 +595,32 @@ mod tests {
     }
 
     /// The noise beside the rotation frequency against the σ's (both 10⁻⁹ rad/s on I and Q
-    /// here): 4.9× silent, 5.1× warned with its ratio; not measured, silent.
+    /// here, one revolution: a white-noise σ): 2.9× silent, 3.1× warned with its ratio; not
+    /// measured, silent. From four revolutions (a scatter σ) the limit is 5, with a linear drift
+    /// (a white σ again) 3.
     #[test]
     fn beside_thresholds() {
         let sigma = 1e-9;
         assert_eq!(
-            assessed_beside(1.0, 1.0, 1.0, sigma, Some(4.9 * sigma)).unwrap(),
+            assessed_beside(1.0, 1.0, 1.0, sigma, Some(2.9 * sigma)).unwrap(),
             vec![]
         );
-        let w = assessed_beside(1.0, 1.0, 1.0, sigma, Some(5.1 * sigma)).unwrap();
+        let w = assessed_beside(1.0, 1.0, 1.0, sigma, Some(3.1 * sigma)).unwrap();
         assert!(
-            matches!(w[..], [Warning::BaseMotion { ratio }] if (ratio - 5.1).abs() < 1e-9),
+            matches!(w[..], [Warning::BaseMotion { ratio }] if (ratio - 3.1).abs() < 1e-9),
             "{w:?}"
+        );
+        assert_eq!(
+            (
+                beside_limit(3, false),
+                beside_limit(4, false),
+                beside_limit(4, true)
+            ),
+            (3.0, 5.0, 3.0)
         );
         assert!(w[0].to_string().contains(
             "base motion: the gyro's noise beside the rotation \
-             frequency is 5.1 × what its σ counts"
+             frequency is 3.1 × what its σ counts"
         ));
         assert_eq!(assessed_beside(1.0, 1.0, 1.0, sigma, None).unwrap(), vec![]);
     }
