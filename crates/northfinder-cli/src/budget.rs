@@ -11,8 +11,9 @@ use crate::emit;
 /// Predict a scenario's azimuth error, term by term, for each method, without a Monte Carlo.
 ///
 /// Random terms (σ) come from each noise's spectrum through the lock-in's exact window; the
-/// deterministic ones (biases) from one noise-free simulation with only that error on. Sway,
-/// encoder noise, jitter and spin-up are not predicted (run `montecarlo`).
+/// deterministic ones (biases) from one noise-free simulation with only that error on (the
+/// quantizations and the vehicle's motion, whose phases fall anew each record, from 32: a σ).
+/// Encoder noise, jitter and spin-up are not predicted (run `montecarlo`).
 #[derive(clap::Args, Debug)]
 pub struct Args {
     #[command(flatten)]
@@ -149,8 +150,7 @@ pub fn rows(budgets: &[Budget]) -> Vec<Row> {
 }
 
 /// What the budget leaves out (the table's last line).
-pub const NOT_PREDICTED: &str =
-    "base sway and vibration, encoder noise, jitter, spin-up (see montecarlo)";
+pub const NOT_PREDICTED: &str = "encoder noise, jitter, spin-up (see montecarlo)";
 
 fn table(budgets: &[Budget], args: &Args) -> String {
     let mut out = format!(

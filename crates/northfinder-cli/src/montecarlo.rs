@@ -202,8 +202,8 @@ fn table(o: &Outcome, b: &Option<Budget>, args: &Args, scenario: &Scenario) -> S
     if let Some(b) = b {
         outln!(
             out,
-            "  budget (`northfinder budget`): σ {:.4}′, bias {:+.4}′ (sway, encoder noise, jitter \
-             and spin-up not in it)",
+            "  budget (`northfinder budget`): σ {:.4}′, bias {:+.4}′ (encoder noise, jitter and \
+             spin-up not in it)",
             b.sigma() / ARCMIN,
             b.bias() / ARCMIN + 0.0
         );

@@ -22,7 +22,7 @@ impl Page<'_> {
              calibration could remove; the RMS holds both, p95 is the |error| 95% of trials stay \
              within. The predicted σ is the budget's (or the Cramér–Rao bound's where no budget \
              can be made): the Monte Carlo σ well above it means an error the budget leaves out \
-             (sway, encoder noise, jitter). The bound is the white gyro noise's floor; no method \
+             (encoder noise, jitter, spin-up). The bound is the white gyro noise's floor; no method \
              beats it on white noise. The reported σ is each trial's own estimate from its \
              record: if it is honest, 95.4% of trials fall within twice it.</p>"
         );

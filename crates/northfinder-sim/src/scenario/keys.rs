@@ -313,11 +313,13 @@ pub enum BudgetGroup {
     GyroPulses,
     /// The accelerometer's scale factor, LSB and radius.
     AccelScaleLsbRadius,
+    /// The vehicle's motion: `[[base.motion]]`, `[[base.sway]]`, `[[base.vibration]]`.
+    BaseMotion,
 }
 
 impl BudgetGroup {
     /// Every group, in the budget's order.
-    pub const ALL: [BudgetGroup; 8] = [
+    pub const ALL: [BudgetGroup; 9] = [
         BudgetGroup::GyroInstallation,
         BudgetGroup::AccelInstallation,
         BudgetGroup::HarmonicRipple,
@@ -326,6 +328,7 @@ impl BudgetGroup {
         BudgetGroup::GyroDelay,
         BudgetGroup::GyroPulses,
         BudgetGroup::AccelScaleLsbRadius,
+        BudgetGroup::BaseMotion,
     ];
 
     /// The budget term's name.
@@ -339,11 +342,17 @@ impl BudgetGroup {
             BudgetGroup::GyroDelay => "gyro delay",
             BudgetGroup::GyroPulses => "gyro pulse quantization (undithered)",
             BudgetGroup::AccelScaleLsbRadius => "accelerometer scale, LSB, radius",
+            BudgetGroup::BaseMotion => "base sway and vibration",
         }
     }
 
     /// Copies this group's keys from `from` into `to`.
     pub fn copy(self, to: &mut Scenario, from: &Scenario) {
+        if self == BudgetGroup::BaseMotion {
+            // Lists of tables: their entries, not keys of entries an error-free scenario lacks.
+            to.base = from.base.clone();
+            return;
+        }
         for key in KEYS.iter().filter(|k| k.budget == Some(self)) {
             for entry in 0..key.entries(from) {
                 if let Some(v) = key.get(from, entry) {

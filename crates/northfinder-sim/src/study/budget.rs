@@ -13,10 +13,12 @@
 //!   one noise-free simulation with only that error switched on, solved by the method — exact
 //!   for that error alone, and independent of any random draw. They are biases, not σ. The
 //!   quantizations (the encoder's counts, the gyro's pulses) start at a phase drawn anew for
-//!   each record, so their error is random: the RMS over 16 noise-free records, a σ.
+//!   each record, and the vehicle's sway and vibration at random phases, so their error is
+//!   random: the RMS over [`PHASE_TRIALS`] noise-free records, a σ (the sway's leakage through
+//!   the method's window is linear in it, so it adds to the noise's in quadrature).
 //!
-//! Not predicted (the Monte Carlo measures them): the base's sway and vibration (random phases),
-//! the encoder's random error and the sampling jitter (small), spin-up. Terms are taken as
+//! Not predicted (the Monte Carlo measures them): the encoder's random error and the sampling
+//! jitter (small), spin-up. Terms are taken as
 //! independent: the random ones add in quadrature, the biases add.
 //!
 //! The tilt coupling and the windows are the level-vehicle, steady-spin linearisations; for the
@@ -258,8 +260,8 @@ fn static_terms(sc: &Scenario) -> Vec<Term> {
 
 /// Each deterministic error alone, in a noise-free simulation. An error that falls differently
 /// on each record (the quantizations, whose counts start at a random phase: trial 1 differs
-/// from trial 0) is a random term: its σ is the RMS of [`PHASE_TRIALS`] records' errors (±18%
-/// for 16: the relative standard error of an RMS of n draws, 1/√(2n)).
+/// from trial 0) is a random term: its σ is the RMS of [`PHASE_TRIALS`] records' errors (±12.5%
+/// for 32: the relative standard error of an RMS of n draws, 1/√(2n)).
 fn deterministic_terms(sc: &Scenario, method: Method) -> Result<Vec<Term>, BudgetError> {
     let clean = noise_free(sc);
     let reference = |trial: u64| {
@@ -310,7 +312,7 @@ fn deterministic_terms(sc: &Scenario, method: Method) -> Result<Vec<Term>, Budge
 }
 
 /// Records whose errors' RMS is a random deterministic term's σ.
-pub const PHASE_TRIALS: u64 = 16;
+pub const PHASE_TRIALS: u64 = 32;
 
 /// The scenario with every error off ([`keys::errors_off`]: each error term of the key table at
 /// its default): same site, attitude, spin, sampling and axes, the constant drift and bias kept
