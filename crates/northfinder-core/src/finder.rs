@@ -24,7 +24,9 @@ use core::f64::consts::TAU;
 
 use crate::earth::Site;
 use crate::error::Error;
-use crate::lockin::{Basis, Demodulated, Fitted, LeastSquares, Lockin, Normal, Reference, Values};
+use crate::lockin::{
+    Basis, Demodulated, Fitted, LeastSquares, Lockin, Normal, Reference, Solved, Values,
+};
 use crate::sample::{Checks, Sample, DIRECTION_ROWS};
 use crate::solve::{
     check_setup, solve, Demodulation, Geometry, Noise, Problem, Solution, DEFAULT_MAX_TILT,
@@ -586,7 +588,8 @@ impl Run {
         };
         let g = fit(&self.gyro, &d.gyro_normal, &d.gyro)?;
         let a = fit(&self.accel, accel_normal, &d.accel)?;
-        let spin = self.spin(&d.encoder).ok_or(Error::Undetermined)?;
+        let encoder = d.encoder.solve().ok_or(Error::Undetermined)?;
+        let spin = self.spin_of(&encoder);
         let mut gyro = self.without_spin(&g.demodulated, &spin.rate);
         let mut accel = a.demodulated;
         gyro.mean += self.offset.0;
@@ -627,7 +630,7 @@ impl Run {
             start_time: self.first_time,
             gyro_noise,
             accel_noise: noise(&self.accel, accel_normal, &a, d.accel_d2, &self.scatter[1]),
-            gyro_beside: self.beside(d).map(|sigma| {
+            gyro_beside: self.beside(d, &encoder.inverse).map(|sigma| {
                 let (i, q) = self.gyro.noise(&d.gyro_normal, &g, sigma);
                 libm::sqrt(0.5 * (i * i + q * q))
             }),
@@ -644,9 +647,9 @@ impl Run {
     /// leaking through the window, vibration, pulse quantization). Each, over its white-noise
     /// variance factor `(A⁻¹)_kk`, estimates the variance a white noise would need to give it:
     /// `σ_b² = (1/6)·Σ θ_k²/(A⁻¹)_kk` (6 degrees of freedom), which the lock-in's own noise
-    /// formula then carries to I and Q. None if the samples do not determine the fit.
-    fn beside(&self, d: &Sums) -> Option<f64> {
-        let inverse = d.encoder.solve()?.inverse;
+    /// formula then carries to I and Q; `inverse` is the encoder fit's `A⁻¹`. None if the
+    /// samples do not determine the fit.
+    fn beside(&self, d: &Sums, inverse: &[[f64; 10]; 10]) -> Option<f64> {
         let theta: [f64; 10] =
             core::array::from_fn(|i| (0..10).map(|j| inverse[i][j] * d.beside[j]).sum::<f64>());
         let mut variance = 0.0;
@@ -664,13 +667,17 @@ impl Run {
     /// the fit's (`σ_u² = RSS/(n − 10)`, `Cov = σ_u²·A⁻¹`). None if the samples do not
     /// determine it.
     fn spin(&self, fit: &EncoderFit) -> Option<Spin> {
-        let solved = fit.solve()?;
+        Some(self.spin_of(&fit.solve()?))
+    }
+
+    /// [`Run::spin`] from the encoder fit solved.
+    fn spin_of(&self, solved: &Solved<10>) -> Spin {
         let theta = &solved.theta;
         let rate = self.offset.2 + theta[3];
         let sd = |i: usize| {
             libm::fabs(rate) * libm::sqrt(solved.variance * solved.inverse[i][i].max(0.0))
         };
-        Some(Spin {
+        Spin {
             rate: Demodulated {
                 in_phase: rate * theta[2],
                 quadrature: -rate * theta[1],
@@ -680,7 +687,7 @@ impl Run {
                 in_phase: sd(2),
                 quadrature: sd(1),
             },
-        })
+        }
     }
 
     /// The gyro channel's lock-in output with `cos β` times the encoder rate's I and Q removed
