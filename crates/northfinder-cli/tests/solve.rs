@@ -228,8 +228,10 @@ fn table_never_prints_an_azimuth_of_360() {
 }
 
 /// `solve --json` reports a σ with every answer, and `--method optimal` solves: on the paper
-/// record the σ estimated from the record is the bound's 0.2694′ within the ≈ 1% an estimate from
-/// 7200 samples allows (4 SE: 5%), and the optimal heading is within 4σ of the truth.
+/// record (white noise) the σ is the noise beside the rotation frequency, 12 degrees of freedom,
+/// times the coverage factor 1.1157: (σ/(1.1157 × the bound's 0.2694′))² is χ²₁₂/12, inside
+/// [3.074, 28.30]/12 (its 0.5% and 99.5% points) but for 1% of seeds; and the optimal heading is
+/// within 4σ of the truth.
 #[test]
 fn solve_reports_its_sigma() {
     let dir = tmp();
@@ -238,7 +240,11 @@ fn solve_reports_its_sigma() {
     args.extend(["--json".into(), "--method".into(), "optimal".into()]);
     let v = ok(args).json();
     let sigma = num(&v, "azimuth_sigma_deg") * 60.0;
-    assert!((sigma / 0.26936 - 1.0).abs() < 0.05, "σ {sigma}′");
+    let scaled = (sigma / (1.115_674 * 0.26936)).powi(2) * 12.0;
+    assert!(
+        (3.074..28.30).contains(&scaled),
+        "σ {sigma}′: χ²₁₂ {scaled}"
+    );
     assert!(num(&v, "pitch_sigma_deg") > 0.0 && num(&v, "roll_sigma_deg") > 0.0);
     let err = angle_diff_deg(num(&v, "azimuth_deg"), num(&truth, "azimuth_deg")) * 60.0;
     assert!(err.abs() < 4.0 * sigma, "error {err}′");

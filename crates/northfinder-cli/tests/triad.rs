@@ -7,8 +7,10 @@ mod common;
 use common::*;
 
 /// A triad record (columns gyro1…3, accel1…3): `simulate` writes it, `solve` combines the three
-/// channels (σ ≈ the single pair's /√3: 0.2694′/√3 = 0.156′, the estimate's scatter ±5% allowed)
-/// or solves one pairing with `--pair`, and refuses a bad pairing and `--pair` on a single pair.
+/// channels (σ ≈ the single pair's /√3: each channel's σ is its noise beside the rotation
+/// frequency, 12 degrees of freedom, times 1.1157, so (σ·√3/(1.1157 × 0.2694′))²·36 is χ²₃₆,
+/// inside its 0.5% and 99.5% points [17.89, 61.58] but for 1% of seeds) or solves one pairing
+/// with `--pair`, and refuses a bad pairing and `--pair` on a single pair.
 #[test]
 fn triad_records_solve_combined_or_by_pair() {
     let dir = tmp();
@@ -30,9 +32,10 @@ fn triad_records_solve_combined_or_by_pair() {
     args.extend(["--method", "optimal", "--json"]);
     let v = ok(&args).json();
     let sigma = num(&v, "azimuth_sigma_deg") * 60.0;
+    let scaled = (sigma * 3f64.sqrt() / (1.115_674 * 0.26936)).powi(2) * 36.0;
     assert!(
-        (sigma / (0.26936 / 3f64.sqrt()) - 1.0).abs() < 0.05,
-        "σ {sigma}′"
+        (17.89..61.58).contains(&scaled),
+        "σ {sigma}′: χ²₃₆ {scaled}"
     );
     assert!(angle_diff_deg(num(&v, "azimuth_deg"), 60.0).abs() * 60.0 < 4.0 * sigma);
     assert_eq!(v["channels"], 3);

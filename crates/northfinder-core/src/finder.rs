@@ -22,6 +22,7 @@
 
 use core::f64::consts::TAU;
 
+use crate::beside::{self, Side, FREE};
 use crate::earth::Site;
 use crate::error::Error;
 use crate::lockin::{
@@ -32,8 +33,9 @@ use crate::solve::{
     check_setup, solve, Demodulation, Geometry, Noise, Problem, Solution, DEFAULT_MAX_TILT,
 };
 use crate::steady::{Gate, Steady, Verdict};
-use crate::trace::{NoTrace, Revolution, Trace, Traced};
+use crate::trace::{NoTrace, Revolution, SideValues, Trace, Traced};
 use crate::units::DEG;
+use crate::window::{self, Window};
 
 /// The largest encoder step accepted between two samples: 45°. A coarser sampling cannot resolve
 /// the once-per-revolution signal that the lock-in measures.
@@ -71,6 +73,12 @@ pub struct Config {
     /// signal (the trend term of [`crate::lockin`]; sine reference only, else the estimate is
     /// refused with [`Error::DriftModelNeedsSine`]).
     pub linear_drift: bool,
+    /// The lock-ins' window ([`crate::window`]): one of them, or None to weigh both on every
+    /// estimate and keep the one with the smaller heading σ as the record shows it (the noise
+    /// beside the rotation frequency, [`crate::beside`]): the rectangular window where the base
+    /// is still (its white-noise bound kept), the tapered one where a sway or a vibration leaks
+    /// through the rectangular window's side lobes.
+    pub window: Option<Window>,
 }
 
 impl Config {
@@ -88,6 +96,7 @@ impl Config {
             steady: Steady::DEFAULT,
             spin_removal: false,
             linear_drift: false,
+            window: None,
         })
     }
 
@@ -130,10 +139,8 @@ struct Sums {
     gyro_d2: f64,
     accel_d2: f64,
     d2_count: f64,
-    /// Σ x·(y − y_o) of the gyro over the encoder fit's basis x (1, cos, sin, τ and the
-    /// harmonics 2…4): with the encoder fit's own `Σ x·xᵀ`, the gyro's fit with the harmonics
-    /// ([`Run::beside`]).
-    beside: [f64; 10],
+    /// The fit of both channels with the harmonics 2…7 ([`crate::beside`]), unweighted.
+    side: Side,
     samples: usize,
 }
 
@@ -147,9 +154,7 @@ impl Sums {
         self.gyro_d2 += other.gyro_d2;
         self.accel_d2 += other.accel_d2;
         self.d2_count += other.d2_count;
-        for (b, o) in self.beside.iter_mut().zip(&other.beside) {
-            *b += o;
-        }
+        self.side.merge(&other.side);
         self.samples += other.samples;
     }
 
@@ -166,6 +171,24 @@ impl Sums {
                 self.accel_normal
             },
         }
+    }
+}
+
+/// What the taper's weights w change in the side fit's unweighted sums ([`crate::window`]):
+/// `Σ (w − 1)·x·xᵀ` and `Σ (w − 1)·x·y`, and `Σ (w² − 1)·x·xᵀ`, over the samples of one ramp.
+#[derive(Clone, Copy, Debug, Default)]
+struct Taper {
+    side: Side,
+    /// Σ (w² − 1)·x·xᵀ.
+    squared: beside::Gram,
+}
+
+impl Taper {
+    /// Adds a sample of regressors `x`, readings `y` (less the run's first) and weight `w`.
+    #[inline]
+    fn add(&mut self, x: &beside::Terms, y: (f64, f64), w: f64) {
+        self.side.add(x, w - 1.0, y.0, y.1);
+        self.squared.add(x, w * w - 1.0);
     }
 }
 
@@ -342,12 +365,14 @@ impl Closed {
     /// and accelerometer readings y_o, and `second_differences` the sums of the squared second
     /// differences of the gyro's and the accelerometer's readings over the samples that
     /// [`Traced::second_difference`] marks in whole revolutions. Revolutions beyond the run's own
-    /// are ignored; the encoder fit's sums are the run's own.
+    /// are ignored; the encoder fit's sums are the run's own; `side` the side fit's value sums
+    /// of the other readings ([`SideValues`]).
     pub fn solve_with(
         &self,
         revolutions: &[Revolution],
         first: (f64, f64),
         second_differences: (f64, f64),
+        side: &SideValues,
     ) -> Result<Solution, Error> {
         let f = &self.finder;
         let mut run = f.run.clone();
@@ -357,9 +382,9 @@ impl Closed {
         let done = &mut run.done;
         (done.gyro, done.accel) = Default::default();
         (done.gyro_d2, done.accel_d2) = second_differences;
-        // The gyro's harmonics are not in a trace: what is beside the rotation frequency in the
-        // other readings is not known (NaN, which [`Run::beside`] gives as None).
-        done.beside = [f64::NAN; 10];
+        [done.side.gyro, done.side.accel] = side.whole;
+        [run.start.side.gyro, run.start.side.accel] = side.start;
+        [run.ended.side.gyro, run.ended.side.accel] = side.end;
         for r in revolutions.iter().take(run.revolutions as usize) {
             run.scatter_revolution(r);
             run.done.gyro.add(&r.gyro);
@@ -405,6 +430,13 @@ struct Run {
     scatter: [Scatter; 2],
     /// `cos β` of the gyro when the spin's rate is removed ([`Config::spin_removal`]).
     spin_cos: Option<f64>,
+    /// `cos β` of the gyro: how much of the platform's rate it reads.
+    cos_skew: f64,
+    /// The taper's start (the run's first [`window::RAMP`] of a revolution), its end in the
+    /// revolution in progress, and its end in the last revolution completed.
+    start: Taper,
+    ending: Taper,
+    ended: Taper,
 }
 
 /// The fit of the encoder angle turned, `u = dir·(α − α_o)`, less ω_o·τ (ω_o the first sample's
@@ -492,6 +524,10 @@ impl Run {
             spin_cos: config
                 .spin_removal
                 .then(|| libm::cos(config.problem.geometry.gyro.skew)),
+            cos_skew: libm::cos(config.problem.geometry.gyro.skew),
+            start: Taper::default(),
+            ending: Taper::default(),
+            ended: Taper::default(),
         }
     }
 
@@ -569,31 +605,64 @@ impl Run {
                 steady_from: (self.first_index > 0).then_some(self.first_time),
             });
         }
-        let d = &self.done;
-        let trend = config.linear_drift;
-        if trend
+        if config.linear_drift
             && (self.gyro.reference != Reference::Sine || self.accel.reference != Reference::Sine)
         {
             return Err(Error::DriftModelNeedsSine);
         }
-        let accel_normal = if self.shared {
-            &d.gyro_normal
-        } else {
-            &d.accel_normal
-        };
-        let fit = |lockin: &Lockin, normal: &Normal, values: &Values| {
-            lockin
-                .demodulate(normal, values, trend)
-                .ok_or(Error::Undetermined)
-        };
-        let g = fit(&self.gyro, &d.gyro_normal, &d.gyro)?;
-        let a = fit(&self.accel, accel_normal, &d.accel)?;
-        let encoder = d.encoder.solve().ok_or(Error::Undetermined)?;
+        let encoder = self.done.encoder.solve().ok_or(Error::Undetermined)?;
         let spin = self.spin_of(&encoder);
-        let mut gyro = self.without_spin(&g.demodulated, &spin.rate);
-        let mut accel = a.demodulated;
-        gyro.mean += self.offset.0;
-        accel.mean += self.offset.1;
+        let ripple = self.ripple(&encoder, spin.rate.mean);
+        let solve_in = |window: Window| {
+            let demodulation = self.demodulation(config, direction, window, &spin, &ripple)?;
+            solve(&config.problem, &demodulation)
+        };
+        let sine =
+            self.gyro.reference == Reference::Sine && self.accel.reference == Reference::Sine;
+        match config.window {
+            // The taper is a weighted least-squares fit: the square wave's instruments stay the
+            // paper's.
+            Some(window) if sine => solve_in(window),
+            Some(_) => solve_in(Window::Rectangular),
+            None => {
+                // Each window's σ is the record's own (the noise beside the rotation frequency
+                // through that window): keep the one that shows the smaller heading σ.
+                let rectangular = solve_in(Window::Rectangular)?;
+                if !sine {
+                    return Ok(rectangular);
+                }
+                match solve_in(Window::Tapered) {
+                    Ok(tapered)
+                        if window::PREFERENCE * tapered.sigma.azimuth
+                            < rectangular.sigma.azimuth =>
+                    {
+                        Ok(tapered)
+                    }
+                    _ => Ok(rectangular),
+                }
+            }
+        }
+    }
+
+    /// The lock-ins' outputs and their noise over the whole revolutions, in `window`.
+    ///
+    /// In the rectangular window the outputs are the lock-ins' ([`crate::lockin`]); in the
+    /// tapered one they are the side fit's ([`crate::beside`]), a weighted least-squares fit
+    /// that holds the harmonics 2…7 too, so that the weights cannot lean a platform's ripple at
+    /// those harmonics on the once-per-revolution terms (a taper's weights are not orthogonal to
+    /// them, as whole revolutions of equal weights are). Either window's σ is the side fit's
+    /// noise beside the rotation frequency, carried to I and Q by that window's own formula
+    /// (times [`beside::COVERAGE`]); the white noise's where it is not known.
+    fn demodulation(
+        &self,
+        config: &Config,
+        direction: f64,
+        window: Window,
+        spin: &Spin,
+        ripple: &[f64; FREE],
+    ) -> Result<Demodulation, Error> {
+        let d = &self.done;
+        let trend = config.linear_drift;
         let white = |d2: f64| {
             if d.d2_count > 0.0 {
                 libm::sqrt(d2 / (6.0 * d.d2_count))
@@ -601,26 +670,130 @@ impl Run {
                 0.0
             }
         };
+        let (mut side, mut squared) = (d.side, d.side.gram);
+        if window == Window::Tapered {
+            for t in [&self.start, &self.ended] {
+                side.merge(&t.side);
+                squared.merge(&t.squared);
+            }
+        }
+        let solved = beside::Solved::new(&side.gram.full(), &squared.full());
+        let fits = solved.map(|s| (s, s.theta(&side.gyro), s.theta(&side.accel)));
+        let gyro_side = fits.and_then(|(s, g, _)| s.white_equivalent(&g, ripple));
+        let accel_side = fits.and_then(|(s, _, a)| s.white_equivalent(&a, &[0.0; FREE]));
+        // σ from the noise beside the rotation frequency, else from the white noise.
+        let sigma = |side: Option<f64>, d2: f64| match side {
+            Some(sigma) => beside::COVERAGE * sigma,
+            None => white(d2),
+        };
         let m = self.revolutions;
-        let noise =
-            |lockin: &Lockin, normal: &Normal, fitted: &Fitted, d2: f64, scatter: &Scatter| {
-                if m >= SCATTER_REVOLUTIONS && !trend {
-                    return scatter.noise(f64::from(m));
+        let scattered = gyro_side.is_none() && m >= SCATTER_REVOLUTIONS && !trend;
+        let (mut gyro, mut accel, mut gyro_noise, accel_noise, white_iq) = match window {
+            Window::Tapered => {
+                // The estimate's model: the lock-ins', with the trend only where a linear
+                // drift is fitted (over one revolution τ leans on sin α: fitted, it would cost
+                // the quadrature 1.6 × its σ); the harmonics always.
+                let (a_side, b_side) = (side.gram.full(), squared.full());
+                let solved = if trend {
+                    beside::Solved::new(&a_side, &b_side)
+                } else {
+                    beside::Solved::without_trend(&a_side, &b_side)
                 }
-                let (in_phase, quadrature) = lockin.noise(normal, fitted, white(d2));
-                Noise {
-                    in_phase,
-                    quadrature,
-                }
-            };
-        let mut gyro_noise = noise(&self.gyro, &d.gyro_normal, &g, d.gyro_d2, &self.scatter[0]);
-        if let (Some(c), true) = (self.spin_cos, m < SCATTER_REVOLUTIONS || trend) {
+                .ok_or(Error::Undetermined)?;
+                let (g, a) = (solved.theta(&side.gyro), solved.theta(&side.accel));
+                let c = &solved.covariance;
+                // The fitted line's mean over the samples where a trend is fitted.
+                let mean_tau = if trend {
+                    side.gram.at(0, 3) / side.gram.at(0, 0)
+                } else {
+                    0.0
+                };
+                // The accelerometer's I and Q are of α + δ_a: the gyro's basis turned by
+                // Δ = δ_g − δ_a.
+                let turn = self.gyro.phase - self.accel.phase;
+                let (sn, cs) = libm::sincos(turn);
+                let var_i = cs * cs * c[1][1] + sn * sn * c[2][2] + 2.0 * sn * cs * c[1][2];
+                let var_q = sn * sn * c[1][1] + cs * cs * c[2][2] - 2.0 * sn * cs * c[1][2];
+                let demodulated = |t: &beside::Terms, (sn, cs): (f64, f64)| Demodulated {
+                    in_phase: t[1] * cs + t[2] * sn,
+                    quadrature: -t[1] * sn + t[2] * cs,
+                    mean: t[0] + t[3] * mean_tau,
+                };
+                let noise = |sigma: f64, (vi, vq): (f64, f64)| Noise {
+                    in_phase: sigma * libm::sqrt(vi.max(0.0)),
+                    quadrature: sigma * libm::sqrt(vq.max(0.0)),
+                };
+                let gyro_var = (c[1][1], c[2][2]);
+                (
+                    demodulated(&g, (0.0, 1.0)),
+                    demodulated(&a, (sn, cs)),
+                    noise(sigma(gyro_side, d.gyro_d2), gyro_var),
+                    noise(sigma(accel_side, d.accel_d2), (var_i, var_q)),
+                    white(d.gyro_d2) * libm::sqrt(0.5 * (c[1][1] + c[2][2])),
+                )
+            }
+            _ => {
+                let accel_normal = if self.shared {
+                    &d.gyro_normal
+                } else {
+                    &d.accel_normal
+                };
+                let fit = |lockin: &Lockin, normal: &Normal, values: &Values| {
+                    lockin
+                        .demodulate(normal, values, trend)
+                        .ok_or(Error::Undetermined)
+                };
+                let g = fit(&self.gyro, &d.gyro_normal, &d.gyro)?;
+                let a = fit(&self.accel, accel_normal, &d.accel)?;
+                let noise = |lockin: &Lockin,
+                             normal: &Normal,
+                             fitted: &Fitted,
+                             side: Option<f64>,
+                             d2: f64,
+                             scatter: &Scatter| {
+                    if side.is_none() && m >= SCATTER_REVOLUTIONS && !trend {
+                        return scatter.noise(f64::from(m));
+                    }
+                    let (in_phase, quadrature) = lockin.noise(normal, fitted, sigma(side, d2));
+                    Noise {
+                        in_phase,
+                        quadrature,
+                    }
+                };
+                let (i, q) = self.gyro.noise(&d.gyro_normal, &g, white(d.gyro_d2));
+                (
+                    g.demodulated,
+                    a.demodulated,
+                    noise(
+                        &self.gyro,
+                        &d.gyro_normal,
+                        &g,
+                        gyro_side,
+                        d.gyro_d2,
+                        &self.scatter[0],
+                    ),
+                    noise(
+                        &self.accel,
+                        accel_normal,
+                        &a,
+                        accel_side,
+                        d.accel_d2,
+                        &self.scatter[1],
+                    ),
+                    libm::sqrt(0.5 * (i * i + q * q)),
+                )
+            }
+        };
+        gyro = self.without_spin(&gyro, &spin.rate);
+        gyro.mean += self.offset.0;
+        accel.mean += self.offset.1;
+        if let (Some(c), false) = (self.spin_cos, scattered) {
             // The encoder fit's noise, carried into the gyro's I and Q by the spin's removal
             // (the scatter of the revolutions has it already).
             gyro_noise.in_phase = libm::hypot(gyro_noise.in_phase, c * spin.noise.in_phase);
             gyro_noise.quadrature = libm::hypot(gyro_noise.quadrature, c * spin.noise.quadrature);
         }
-        let demodulation = Demodulation {
+        Ok(Demodulation {
             gyro,
             accel,
             mean_rate: direction * spin.rate.mean,
@@ -629,37 +802,25 @@ impl Run {
             first_sample: self.first_index,
             start_time: self.first_time,
             gyro_noise,
-            accel_noise: noise(&self.accel, accel_normal, &a, d.accel_d2, &self.scatter[1]),
-            gyro_beside: self.beside(d, &encoder.inverse).map(|sigma| {
-                let (i, q) = self.gyro.noise(&d.gyro_normal, &g, sigma);
-                libm::sqrt(0.5 * (i * i + q * q))
-            }),
-        };
-        solve(&config.problem, &demodulation)
+            accel_noise,
+            gyro_white: gyro_side.map(|_| white_iq),
+            window,
+        })
     }
 
-    /// The white-equivalent noise of the gyro beside the rotation frequency, per sample.
-    ///
-    /// The gyro is fitted over the encoder fit's basis, `y = D + I·cos + Q·sin + E·τ +
-    /// Σ_{k=2}^{4} (c_k·cos kα + s_k·sin kα)` (its `A = Σ x·xᵀ` is the encoder fit's, its
-    /// `b = Σ x·y` [`Sums::beside`]): the six harmonic coefficients hold no signal, only the
-    /// noise at 2, 3 and 4 times the rotation frequency, whatever its colour (a vehicle's sway
-    /// leaking through the window, vibration, pulse quantization). Each, over its white-noise
-    /// variance factor `(A⁻¹)_kk`, estimates the variance a white noise would need to give it:
-    /// `σ_b² = (1/6)·Σ θ_k²/(A⁻¹)_kk` (6 degrees of freedom), which the lock-in's own noise
-    /// formula then carries to I and Q; `inverse` is the encoder fit's `A⁻¹`. None if the
-    /// samples do not determine the fit.
-    fn beside(&self, d: &Sums, inverse: &[[f64; 10]; 10]) -> Option<f64> {
-        let theta: [f64; 10] =
-            core::array::from_fn(|i| (0..10).map(|j| inverse[i][j] * d.beside[j]).sum::<f64>());
-        let mut variance = 0.0;
-        for k in 4..10 {
-            if inverse[k][k] <= 0.0 {
-                return None;
-            }
-            variance += theta[k] * theta[k] / inverse[k][k] / 6.0;
+    /// The gyro's reading of the platform's own rate ripple at 2…4 times per revolution, in the
+    /// side fit's order of harmonics ([`crate::beside`]): a displacement `a_k·cos kx + b_k·sin
+    /// kx` of the encoder fit (x = α + δ) is a rate `k·ω·(b_k·cos kx − a_k·sin kx)`, of which
+    /// the gyro reads `cos β` (`rate` the mean spin |ω|).
+    fn ripple(&self, encoder: &Solved<10>, rate: f64) -> [f64; FREE] {
+        let mut known = [0.0; FREE];
+        for k in 2..=4 {
+            let (a, b) = (encoder.theta[2 * k], encoder.theta[2 * k + 1]);
+            let scale = self.cos_skew * k as f64 * rate;
+            known[2 * (k - 2)] = scale * b;
+            known[2 * (k - 2) + 1] = -scale * a;
         }
-        variance.is_finite().then(|| libm::sqrt(variance))
+        known
     }
 
     /// The encoder fit over the sums ([`EncoderFit`]). The rate's once-per-revolution part is
@@ -727,6 +888,7 @@ impl Run {
         trace.revolution(self.revolutions, &revolution);
         self.done.add(&self.partial);
         self.partial = Sums::default();
+        self.ended = core::mem::take(&mut self.ending);
         self.revolutions += 1;
     }
 
@@ -787,17 +949,24 @@ impl Run {
         }
         p.gyro.add_reading(&bg, cur.gyro - self.offset.0);
         p.accel.add_reading(&ba, cur.accel - self.offset.1);
-        let x = gyro.phase + cur.angle;
-        let (s1, c1) = libm::sincos(x);
-        let (s2, c2) = (2.0 * s1 * c1, c1 * c1 - s1 * s1);
-        let (s3, c3) = (s2 * c1 + c2 * s1, c2 * c1 - s2 * s1);
-        let (s4, c4) = (2.0 * s2 * c2, c2 * c2 - s2 * s2);
-        let x = [1.0, c1, s1, tau, c2, s2, c3, s3, c4, s4];
+        // The gyro's basis holds cos and sin of α + δ already.
+        let side = beside::basis(bg.x[1], bg.x[2], tau);
+        let x: [f64; 10] = core::array::from_fn(|i| side[i]);
         p.encoder.add(&x, u - self.offset.2 * tau);
-        let y = cur.gyro - self.offset.0;
-        for (b, xi) in p.beside.iter_mut().zip(&x) {
-            *b += xi * y;
+        let y = (cur.gyro - self.offset.0, cur.accel - self.offset.1);
+        p.side.add(&side, 1.0, y.0, y.1);
+        // The taper's ramps: from the run's start, and to the end of the revolution in progress.
+        let ramp = window::RAMP * TAU;
+        let to_end = f64::from(self.revolutions + 1) * TAU - u;
+        let start_ramp = (self.revolutions == 0 && u < ramp).then(|| window::taper(u));
+        let end_ramp = (to_end < ramp).then(|| window::taper(to_end));
+        if let Some(w) = start_ramp {
+            self.start.add(&side, y, w);
         }
+        if let Some(w) = end_ramp {
+            self.ending.add(&side, y, w);
+        }
+        let p = &mut self.partial;
         if prev.is_none() {
             self.ends.0 = x;
         }
@@ -822,6 +991,9 @@ impl Run {
             gyro: bg.r,
             accel: ba.r,
             second_difference,
+            side: [bg.x[1], bg.x[2], tau],
+            start_ramp,
+            end_ramp,
         });
         half
     }

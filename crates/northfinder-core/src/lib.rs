@@ -13,6 +13,8 @@
 //! - [`model`]: the forward model, what ideal sensors read.
 //! - [`bandpass`]: the paper's band-pass pre-filter at the rotation frequency.
 //! - [`lockin`]: the angle-domain lock-in amplifier (configuration apart from running sums).
+//! - [`window`]: the lock-in's window, rectangular or tapered at the record's ends.
+//! - [`beside`]: the noise beside the rotation frequency, the σ's measure.
 //! - [`solve`]: attitude and drifts from the lock-in outputs.
 //! - [`increments`]: RLG angle increments turned into rates without a phase error.
 //! - [`steady`]: where the platform's rate became steady, from the encoder.
@@ -30,6 +32,7 @@
 pub mod angle;
 pub mod attitude;
 pub mod bandpass;
+pub mod beside;
 pub mod bound;
 pub mod earth;
 pub mod error;
@@ -44,6 +47,7 @@ pub mod solve;
 pub mod steady;
 pub mod trace;
 pub mod units;
+pub mod window;
 
 pub use attitude::Attitude;
 pub use earth::Site;

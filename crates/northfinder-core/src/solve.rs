@@ -176,12 +176,14 @@ pub struct Demodulation {
     pub gyro_noise: Noise,
     /// The noise on the accelerometer channel's I and Q (1σ).
     pub accel_noise: Noise,
-    /// The noise beside the rotation frequency on the gyro's I and Q (1σ, the RMS of the two):
-    /// the gyro's residual power at 2, 3 and 4 times the rotation frequency, whatever its
-    /// colour, as the lock-in would carry it were it white; set against [`Demodulation::gyro_noise`] it shows noise the σ leaves out (a
-    /// swaying vehicle). None where it is not measured (a static record, another's readings
-    /// solved on a traced run).
-    pub gyro_beside: Option<f64>,
+    /// The σ on the gyro's I and Q (the RMS of the two) that its sample-to-sample scatter
+    /// would give were its noise white: what the σ would be without the noise near the rotation
+    /// frequency that is not the sensor's white noise (a vehicle's sway or vibration through the
+    /// window, a rippling platform). None where [`Demodulation::gyro_noise`] is itself the
+    /// white-noise σ (another's readings solved on a traced run, a static record).
+    pub gyro_white: Option<f64>,
+    /// The lock-ins' window ([`crate::window`]).
+    pub window: crate::window::Window,
 }
 
 /// The 1σ noise on a channel's in-phase and quadrature parts (the channel's unit).

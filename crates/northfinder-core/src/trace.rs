@@ -11,6 +11,7 @@
 //! then solves the run again with the value sums of other readings: the same answer as feeding
 //! those readings through the finder, to round-off.
 
+use crate::beside::Terms;
 use crate::lockin::{Normal, Values, TERMS};
 
 /// One sample, as the finder summed it.
@@ -27,6 +28,28 @@ pub struct Traced {
     /// Whether the sample's second difference `y_{k+1} − 2y_k + y_{k−1}` was counted in the
     /// white-noise estimate (interior samples).
     pub second_difference: bool,
+    /// The side fit's regressors' seeds: cos and sin of α + δ (the gyro's) and τ; the sample's
+    /// regressors are [`crate::beside::basis`] of them.
+    pub side: [f64; 3],
+    /// The taper's weight w on the sample where it lies on the run's start ramp
+    /// ([`crate::window`]).
+    pub start_ramp: Option<f64>,
+    /// The taper's weight where the sample lies on the end ramp of its own revolution.
+    pub end_ramp: Option<f64>,
+}
+
+/// The side fit's value sums of other readings ([`crate::finder::Closed::solve_with`]), gyro and
+/// accelerometer: `Σ x·(y − y_o)` over the whole revolutions, and the taper's
+/// `Σ (w − 1)·x·(y − y_o)` over the run's start ramp and over the last whole revolution's end
+/// ramp, `x` [`crate::beside::basis`] of [`Traced::side`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SideValues {
+    /// Over the whole revolutions.
+    pub whole: [Terms; 2],
+    /// Over the start ramp.
+    pub start: [Terms; 2],
+    /// Over the last whole revolution's end ramp.
+    pub end: [Terms; 2],
 }
 
 /// A completed revolution's sums: the gyro's and the accelerometer's, and the encoder fit's.

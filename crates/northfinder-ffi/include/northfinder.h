@@ -17,7 +17,7 @@
  * The size of an `nf_finder` in bytes: room for the north finder's whole state (its size is
  * checked against it when the library is compiled, for every target).
  */
-#define NF_FINDER_SIZE 8192
+#define NF_FINDER_SIZE 20480
 
 /**
  * The paper's sensor skew from the spin axis, arccos(1/sqrt(3)) = 54.7356 degrees, in rad.

@@ -62,7 +62,7 @@ use status::nf_status::*;
 
 /// The size of an `nf_finder` in bytes: room for the north finder's whole state (its size is
 /// checked against it when the library is compiled, for every target).
-pub const NF_FINDER_SIZE: usize = 8192;
+pub const NF_FINDER_SIZE: usize = 20480;
 
 /// The paper's sensor skew from the spin axis, arccos(1/sqrt(3)) = 54.7356 degrees, in rad.
 pub const NF_MAGIC_SKEW_RAD: f64 = 0.9553166181245093;

@@ -16,7 +16,10 @@ use common::{noise_free_paper, paper};
 /// Noise-free, with a 2·10⁻⁴ ripple at 1× and at 2× the rotation frequency, alone and together
 /// (which costs the paper's and the sine lock-in degrees; a larger one the steadiness gate would
 /// rightly call unsteady): the optimal method removes it, in all octants and both spin
-/// directions; its own σ is (next to) zero. Its removal is the encoder fit's first-order rate
+/// directions; its own σ is small beside the white-noise record's 7.8·10⁻⁵ rad (0.27′): the side
+/// fit takes the ripple's second-order harmonics (≈ cos β·ω·r₁·r₂ at 3×, cos β·ω·r²/2 at 2×,
+/// which the encoder fit's first-order rate does not predict) for noise, ≤ 1.45·10⁻⁵ rad
+/// measured, under 2·10⁻⁵ rad: at most 3% of the noisy record's σ in quadrature. Its removal is the encoder fit's first-order rate
 /// `α̇ ≈ ω·(1 + b·cos − a·sin)`: exact to 1e-5° for either ripple alone (measured ≈ 3e-6°), and
 /// with both, off by their cross term, second order: a rate error of at most ≈ cos β·ω·r₁·r₂
 /// against the Earth-rate signal Ω cos φ·sin β, so the bound is 1e-5° plus that ratio (2.2e-3°
@@ -52,7 +55,7 @@ fn noise_free_ripple_is_removed() {
                     err.abs() < bound,
                     "r {r1} {r2}, A {azimuth}, ω {rate}: error {err:e}° (bound {bound:e}°)"
                 );
-                assert!(s.sigma.azimuth < 1e-6 * DEG, "σ {}", s.sigma.azimuth);
+                assert!(s.sigma.azimuth < 2e-5, "σ {}", s.sigma.azimuth);
                 if r1 > 0.0 {
                     // The 1× ripple is what enters the heading (2× alone makes no 1× signal).
                     assert!(perr.abs() > 0.3, "the paper method should suffer: {perr}°");
@@ -66,8 +69,10 @@ fn noise_free_ripple_is_removed() {
 /// statistics, n = 2000 (fixed seed):
 /// - the azimuth σ's relative standard error is 1/√(2(n−1)) = 1.58%: σ within 4 SE = 6.3% of the
 ///   Cramér–Rao bound (the method is the bound's estimator: no penalty factor);
-/// - each trial's own σ estimates the bound from its record's white noise, with 7200 samples'
-///   worth of second differences (relative SE ≈ 1%): their mean within 2% of the bound;
+/// - each trial's own σ is the noise beside the rotation frequency (12 degrees of freedom) times
+///   the coverage factor 1.1157: its mean is 1.1157·E[√(χ²₁₂/12)] = 1.1157 × 0.97941 = 1.0927
+///   times the bound, each trial's relative SD 1.1157·√(1 − 0.97941²) = 0.225, the mean's SE
+///   0.225/√2000 = 0.50%: within 4 SE, [1.073, 1.113];
 /// - the fraction of trials with |error| < 2σ is binomial around 0.9545, SE √(p(1−p)/n) = 0.47%:
 ///   within 4 SE, [0.936, 0.973].
 #[test]
@@ -81,7 +86,7 @@ fn at_the_bound_with_an_honest_sigma() {
     assert!((ratio - 1.0).abs() < 0.063, "σ/CRLB = {ratio}");
     let reported = out.azimuth_reported_sigma / crlb;
     assert!(
-        (reported - 1.0).abs() < 0.02,
+        (1.073..=1.113).contains(&reported),
         "reported σ/CRLB = {reported}"
     );
     let f = out.azimuth_within_2sigma;
@@ -113,15 +118,14 @@ fn ripple_costs_the_optimal_method_nothing() {
     assert!(paper.azimuth.mean.abs() > 100.0 * ARCMIN);
 }
 
-/// From four whole revolutions on, each trial's σ is the scatter of its revolutions' own I and Q
-/// (2(m − 1) = 6 degrees of freedom per part). On white noise (the paper scenario for 288 s,
-/// 1000 trials): the mean reported σ is c₄-biased low, E[s]/σ ≈ 0.91–0.96 for 3–6 degrees of
-/// freedom (the azimuth mixes I and Q with weights sin²ψ = 0.75 and cos²ψ = 0.25: ≈ 4.8 by
-/// Satterthwaite), and the fraction of errors within twice it follows Student's t with ≈ 4.8
-/// degrees of freedom, ≈ 0.89. Bounds: the reported σ within [0.88, 1.0] of the measured σ
-/// (whose own SE is 2.2%), the fraction within 4 binomial SE (0.01) of [0.861, 0.908] (t₃…t₆).
+/// Over four revolutions too, each trial's σ is the noise beside the rotation frequency (12
+/// degrees of freedom at any length) times 1.1157: on white noise (the paper scenario for 288 s,
+/// 1000 trials) the mean reported σ over the measured σ is 1.0927 (as above), within 4 SE of the
+/// two (the mean's 0.71%, the measured σ's 1/√(2·999) = 2.2%: 2.3% together, ±9.3%); the
+/// fraction of errors within twice it is P(|t₁₂| < 2·1.1157) = 0.9545, binomial SE 0.66%: within
+/// 4 SE, [0.928, 0.981].
 #[test]
-fn long_records_report_the_revolutions_scatter() {
+fn long_records_report_the_noise_beside_the_rotation_frequency() {
     let out = run(
         &paper(&["sampling.duration_s=288.0"]),
         Method::Optimal,
@@ -130,9 +134,12 @@ fn long_records_report_the_revolutions_scatter() {
     )
     .unwrap();
     let ratio = out.azimuth_reported_sigma / out.azimuth.std;
-    assert!((0.88..=1.0).contains(&ratio), "reported/measured {ratio}");
+    assert!(
+        (0.999..=1.186).contains(&ratio),
+        "reported/measured {ratio}"
+    );
     let f = out.azimuth_within_2sigma;
-    assert!((0.82..=0.95).contains(&f), "within 2σ: {f}");
+    assert!((0.928..=0.981).contains(&f), "within 2σ: {f}");
 }
 
 /// A gyro whose bias drifts linearly, b(t) = b₀ + k·t (k = 0.05 °/h per minute): the plain

@@ -187,7 +187,7 @@ fn the_fields_usual_mistakes() {
                 &["base.sway=[{axis=\"roll\",rms_arcsec=5.0,frequency_hz=0.6,damping=0.1}]"],
             ),
             30.0,
-            Expect::Warned(&["base motion: the gyro's noise beside the rotation frequency"]),
+            Expect::Warned(&["base motion: the gyro's noise near the rotation frequency"]),
         ),
         (
             "gyro and accelerometer all zero",
@@ -423,10 +423,12 @@ proptest::proptest! {
 }
 
 /// The noise beside the rotation frequency is calibrated: on the paper instrument (white noise,
-/// one revolution, the σ from many degrees of freedom) the square of its ratio to the noise the
-/// σ counts is χ²₆/6 (six harmonic coefficients), of mean 1 and standard deviation √(2/6) =
-/// 0.577, so the mean over 40 records lies within 1 ± 4·0.577/√40 = 1 ± 0.365. With 5″ rms of
-/// roll sway at 0.6 Hz every record's ratio is beyond the warning's 3 (one revolution).
+/// one revolution) the square of the σ's ratio to what the white noise gives is
+/// 1.1157²·χ²₁₂/12 (twelve harmonic coefficients, the coverage factor), of mean 1.2447 and
+/// standard deviation 1.2447·√(2/12) = 0.508, so the mean over 40 records lies within
+/// 1.2447 ± 4·0.508/√40 = 1.2447 ± 0.321. With 5″ rms of roll sway at 0.6 Hz (ζ = 0.1, whose
+/// floor below the resonance reaches the rotation frequency itself, where no window rejects it)
+/// every record's ratio is beyond the warning's 3.
 #[test]
 fn the_noise_beside_the_rotation_frequency_is_calibrated() {
     let ratio = |text: &str| {
@@ -439,13 +441,13 @@ fn the_noise_beside_the_rotation_frequency_is_calibrated() {
         .sum::<f64>()
         / n as f64;
     println!("beside ratio², mean over {n} white-noise records: {mean_square:.3}");
-    assert!((mean_square - 1.0).abs() < 0.365, "{mean_square}");
+    assert!((mean_square - 1.2447).abs() < 0.321, "{mean_square}");
     let sway = "base.sway=[{axis=\"roll\",rms_arcsec=5.0,frequency_hz=0.6,damping=0.1}]";
     for seed in 1..=5 {
         let r = ratio(&csv_with(seed, &[sway]));
         println!("beside ratio with 5″ of roll sway, seed {seed}: {r:.1}");
         assert!(
-            r > northfinder_solve::checks::physics::BESIDE_WARN_WHITE,
+            r > northfinder_solve::checks::physics::BESIDE_WARN,
             "seed {seed}: {r}"
         );
     }

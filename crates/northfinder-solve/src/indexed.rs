@@ -119,7 +119,8 @@ pub fn solve_channels(
         gyro_noise,
         accel_noise,
         // No rotation frequency to be beside.
-        gyro_beside: None,
+        gyro_white: None,
+        window: northfinder_core::window::Window::Rectangular,
     };
     let problem = Problem {
         geometry: channels[0],

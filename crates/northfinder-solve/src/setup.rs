@@ -3,6 +3,7 @@
 
 use northfinder_core::finder::Config;
 use northfinder_core::solve::{check_setup, DEFAULT_MAX_TILT};
+use northfinder_core::window::Window;
 use northfinder_core::{Error, Geometry, Site};
 
 use crate::method::Method;
@@ -26,6 +27,10 @@ pub struct Setup {
     /// signal ([`northfinder_core::lockin::Lockin::demodulate_linear`]; the sine and optimal
     /// methods only).
     pub linear_drift: bool,
+    /// The lock-ins' window ([`northfinder_core::window`]): None (the default) to keep, on
+    /// every estimate, the one whose heading σ the record shows to be the smaller; the paper's
+    /// method is always rectangular.
+    pub window: Option<Window>,
 }
 
 impl Setup {
@@ -38,6 +43,7 @@ impl Setup {
             geometry,
             max_tilt: DEFAULT_MAX_TILT,
             linear_drift: false,
+            window: None,
         })
     }
 
@@ -48,6 +54,7 @@ impl Setup {
         config.spin_removal = method.removes_spin();
         config.problem.max_tilt = self.max_tilt;
         config.linear_drift = self.linear_drift;
+        config.window = self.window;
         if self.linear_drift && !method.fits_linear_drift() {
             return Err(Error::DriftModelNeedsSine);
         }

@@ -55,10 +55,10 @@ pub fn combine(solutions: &[Solution], problem: &Problem) -> Result<Solution, Er
     };
     let (gyro, gyro_noise) = combine(|d| (&d.gyro, &d.gyro_noise));
     let (accel, accel_noise) = combine(|d| (&d.accel, &d.accel_noise));
-    // The noise beside the rotation frequency, combined as the noise is: √(Σ σ_k²)/C.
-    let gyro_beside = solutions
+    // What the white noise would give, combined as the noise is: √(Σ σ_k²)/C.
+    let gyro_white = solutions
         .iter()
-        .map(|s| s.demodulation.gyro_beside.map(|b| b * b))
+        .map(|s| s.demodulation.gyro_white.map(|b| b * b))
         .sum::<Option<f64>>()
         .map(|v| v.sqrt() / c);
     let demodulation = Demodulation {
@@ -66,7 +66,7 @@ pub fn combine(solutions: &[Solution], problem: &Problem) -> Result<Solution, Er
         accel,
         gyro_noise,
         accel_noise,
-        gyro_beside,
+        gyro_white,
         // The rows used: every channel reads every row.
         ..*first
     };

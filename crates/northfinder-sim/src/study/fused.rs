@@ -15,14 +15,18 @@
 //! and the squared second differences of the white-noise estimate are summed directly. A trial
 //! is then 2n Gaussian draws, one pass over them (a multiply-add per sample and channel for each
 //! of the three sums, or for one where the square wave's cos and sin weights are ± the mean's,
-//! the square wave inside a quadrant), the second differences, and one solve
+//! the square wave inside a quadrant), the side fit's sixteen value sums of each channel over
+//! the whole revolutions and over the taper's two ramps ([`northfinder_core::beside`],
+//! [`northfinder_core::window`]: the σ and the window choice), the second differences, and one
+//! solve
 //! ([`Closed::solve_with`]): the same answer as simulating its record and feeding it through the
 //! finder, to round-off (tested), and the noise drawn in the unfused order from the trial's own
 //! stream, so any thread count gives the same bits. (A linear-drift fit would need the trend's
 //! sums as well; no Monte Carlo method asks for one, and a plan refuses it.)
 
+use northfinder_core::beside::{self, Terms};
 use northfinder_core::finder::Closed;
-use northfinder_core::trace::{self, Revolution, Trace};
+use northfinder_core::trace::{self, Revolution, SideValues, Trace};
 use northfinder_core::{Error, NorthFinder, Solution};
 use rand::Rng;
 use rand_distr::Distribution;
@@ -267,7 +271,91 @@ pub struct Plan {
     /// The runs of samples whose second differences the white-noise estimate sums, each with
     /// the noise-free readings' second differences.
     second: Vec<(usize, Vec<Pair>)>,
+    /// The side fit's sums ([`SideValues`]).
+    side: SidePlan,
     samples: usize,
+}
+
+/// The side fit's value sums as weights of the readings: for the samples of the whole
+/// revolutions, of the start ramp and of the last whole revolution's end ramp, each sample's
+/// index, the seeds of its regressors x ([`northfinder_core::trace::Traced::side`]) and its
+/// weight (1, or the taper's w − 1); the noise-free sums and each set's `Σ weight·x`.
+#[derive(Clone, Debug, Default)]
+struct SidePlan {
+    sets: [Vec<(usize, [f64; 3], f64)>; 3],
+    clean: SideValues,
+    totals: [Terms; 3],
+}
+
+impl SidePlan {
+    fn new(seen: &[Seen], whole: usize, readings: &[Pair], origin: Pair) -> Self {
+        let mut plan = Self::default();
+        for p in seen.iter().filter(|p| (p.revolution as usize) < whole) {
+            plan.sets[0].push((p.sample, p.side, 1.0));
+            if let Some(w) = p.start_ramp {
+                plan.sets[1].push((p.sample, p.side, w - 1.0));
+            }
+            if let (Some(w), true) = (p.end_ramp, p.revolution as usize + 1 == whole) {
+                plan.sets[2].push((p.sample, p.side, w - 1.0));
+            }
+        }
+        let clean = plan
+            .sets
+            .clone()
+            .map(|set| side_dot(&set, |k| sub(readings[k], origin)));
+        plan.clean = SideValues {
+            whole: clean[0],
+            start: clean[1],
+            end: clean[2],
+        };
+        plan.totals = plan
+            .sets
+            .clone()
+            .map(|set| side_dot(&set, |_| [1.0, 1.0])[0]);
+        plan
+    }
+
+    /// The side fit's value sums of a trial's draws: `clean + σ·(Σ weight·x·w_k − w_o·Σ weight·x)`.
+    fn values(&self, white: &[Pair], w_o: Pair, sigma: Pair) -> SideValues {
+        let sums: [[Terms; 2]; 3] = core::array::from_fn(|s| {
+            let noise = side_dot(&self.sets[s], |k| white[k]);
+            let clean = [self.clean.whole, self.clean.start, self.clean.end][s];
+            core::array::from_fn(|c| {
+                core::array::from_fn(|i| {
+                    clean[c][i] + sigma[c] * (noise[c][i] - w_o[c] * self.totals[s][i])
+                })
+            })
+        });
+        SideValues {
+            whole: sums[0],
+            start: sums[1],
+            end: sums[2],
+        }
+    }
+}
+
+/// `Σ weight·x_k·y_k` of both channels over a set of samples, `y(k)` sample k's pair.
+fn side_dot(set: &[(usize, [f64; 3], f64)], y: impl Fn(usize) -> Pair) -> [Terms; 2] {
+    let mut out = [[0.0; beside::TERMS]; 2];
+    for &(k, [c, s, tau], weight) in set {
+        let x = beside::basis(c, s, tau);
+        let [g, a] = mul([weight; 2], y(k));
+        for i in 0..beside::TERMS {
+            out[0][i] += x[i] * g;
+            out[1][i] += x[i] * a;
+        }
+    }
+    out
+}
+
+/// A traced sample's side-fit seeds ([`northfinder_core::trace::Traced`]).
+#[derive(Clone, Copy, Debug)]
+struct Seen {
+    sample: usize,
+    revolution: u32,
+    side: [f64; 3],
+    start_ramp: Option<f64>,
+    end_ramp: Option<f64>,
 }
 
 /// What the trace of the noise-free run collects.
@@ -275,6 +363,7 @@ struct Recorder {
     first: Option<usize>,
     turns: Vec<Traced>,
     second: Vec<(u32, usize)>,
+    seen: Vec<Seen>,
 }
 
 impl Trace for Recorder {
@@ -282,6 +371,7 @@ impl Trace for Recorder {
         self.first = None;
         self.turns.clear();
         self.second.clear();
+        self.seen.clear();
     }
 
     fn sample(&mut self, p: &trace::Traced) {
@@ -301,6 +391,13 @@ impl Trace for Recorder {
         if p.second_difference {
             self.second.push((p.revolution, p.sample));
         }
+        self.seen.push(Seen {
+            sample: p.sample,
+            revolution: p.revolution,
+            side: p.side,
+            start_ramp: p.start_ramp,
+            end_ramp: p.end_ramp,
+        });
     }
 
     fn revolution(&mut self, index: u32, sums: &Revolution) {
@@ -335,6 +432,7 @@ impl Plan {
             first: None,
             turns: Vec::new(),
             second: Vec::new(),
+            seen: Vec::new(),
         };
         let mut finder = NorthFinder::new(config);
         let mut readings = Vec::with_capacity(sim.len());
@@ -365,7 +463,9 @@ impl Plan {
             (r.start, x.windows(3).map(second_difference).collect())
         })
         .collect();
+        let side = SidePlan::new(&recorder.seen, whole, &readings, readings[first]);
         Some(Self {
+            side,
             sigma: [sim.gyro_noise(), sim.accel_noise()],
             first,
             first_clean: readings[first],
@@ -395,8 +495,9 @@ impl Plan {
         }
         turns.clear();
         turns.extend(self.turns.iter().map(|t| t.sums(white, w_o, sigma)));
+        let side = self.side.values(white, w_o, sigma);
         self.closed
-            .solve_with(turns, (first[0], first[1]), (second[0], second[1]))
+            .solve_with(turns, (first[0], first[1]), (second[0], second[1]), &side)
     }
 }
 

@@ -121,9 +121,9 @@ pub struct Outcome {
     /// The fraction of trials whose |azimuth error| is below twice their own reported σ (0.954
     /// for Gaussian errors and honest σ).
     pub azimuth_within_2sigma: f64,
-    /// The fraction of trials that `solve` would warn of base motion: the gyro's noise beside
-    /// the rotation frequency beyond [`northfinder_solve::checks::physics::beside_limit`] times
-    /// the noise their σ counts (0 on the fused path, which does not measure it).
+    /// The fraction of trials that `solve` would warn of base motion: the gyro's σ beyond
+    /// [`northfinder_solve::checks::physics::BESIDE_WARN`] times what its white noise would give
+    /// (0 on the fused path, which does not measure it).
     pub base_motion_warned: f64,
     /// Wall-clock time of the trials, s.
     pub wall_s: f64,
@@ -191,12 +191,7 @@ pub fn run_with(
         base_motion_warned: per_trial(
             results
                 .iter()
-                .filter(|t| {
-                    let d = &t.solution.demodulation;
-                    // Trials are solved with the default options: no linear drift.
-                    let limit = physics::beside_limit(d.revolutions, false);
-                    beside_ratio(&t.solution).is_some_and(|r| r > limit)
-                })
+                .filter(|t| beside_ratio(&t.solution).is_some_and(|r| r > physics::BESIDE_WARN))
                 .count() as f64,
         ),
         azimuth_crlb: azimuth_crlb(

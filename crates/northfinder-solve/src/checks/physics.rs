@@ -20,7 +20,6 @@
 
 use core::fmt;
 
-use northfinder_core::finder::SCATTER_REVOLUTIONS;
 use northfinder_core::units::{ARCSEC, DEG, MICRO_G};
 use northfinder_core::Solution;
 
@@ -63,29 +62,16 @@ pub const REPEATS_WARN: f64 = 0.01;
 /// in 98%, 100%, 95% of trials for 1, 1.6, 2″ pulses (paper, paper, optimal), in 87% and 70%
 /// at 3″, 56% and 48% at 4″.
 pub const PULSE_WARN: f64 = 2.0 * ARCSEC;
-/// The gyro's noise beside the rotation frequency ([`northfinder_core::Demodulation::gyro_beside`]) this many
-/// times the noise its σ counts on I and Q is warned of, when the σ is the revolutions' scatter
-/// (from [`SCATTER_REVOLUTIONS`], without a linear drift): noise the σ leaves out reaches the
-/// heading (a vehicle swaying or vibrating through the lock-in's window, a rippling platform).
-/// On white noise the ratio's square is then F-distributed with 6 and 2(m − 1) degrees of
-/// freedom: P(F(6, 6) > 25) = I_{1/26}(3, 3) ≈ 5·10⁻⁴ at four revolutions, less beyond.
-pub const BESIDE_WARN: f64 = 5.0;
-/// … and this many times when the σ is the record's white-noise estimate (fewer revolutions, or
-/// a linear drift), whose thousands of degrees of freedom leave the ratio's square χ²₆/6 on
-/// white noise: P(χ²₆ > 54) ≈ 7·10⁻¹⁰. Measured on the paper instrument with 5″ rms of roll sway
-/// at 0.6 Hz over one revolution (`bench/beside.sh`, 200 records): a heading σ of 51′ printed
-/// as 0.9′; 198 of the 200 warned, the two below 3 within 1.1σ.
-pub const BESIDE_WARN_WHITE: f64 = 3.0;
+/// A gyro σ this many times what its white noise alone would give
+/// ([`northfinder_core::solve::Demodulation::gyro_white`]) is warned of: the noise near the
+/// rotation frequency is then mostly not the sensor's (a vehicle swaying or vibrating through
+/// the lock-in's window beyond what its taper rejects, a rippling platform). The σ counts it
+/// (it is the noise beside the rotation frequency, [`northfinder_core::beside`]), so the
+/// warning says why the σ is large and what would shrink it. On white noise the ratio's square
+/// is `1.1157²·χ²₁₂/12` (the σ's coverage factor, 12 degrees of freedom): P(χ²₁₂ > 86.7) ≈
+/// 10⁻¹³.
+pub const BESIDE_WARN: f64 = 3.0;
 
-/// The beside ratio beyond which an answer of `revolutions` is warned of ([`BESIDE_WARN`],
-/// [`BESIDE_WARN_WHITE`]).
-pub fn beside_limit(revolutions: u32, linear_drift: bool) -> f64 {
-    if revolutions >= SCATTER_REVOLUTIONS && !linear_drift {
-        BESIDE_WARN
-    } else {
-        BESIDE_WARN_WHITE
-    }
-}
 /// The fraction of rows left out as outliers beyond which a record is refused.
 pub const OUTLIERS_REFUSE: f64 = 0.01;
 
@@ -159,8 +145,8 @@ pub enum Warning {
         /// Rows in all.
         rows: usize,
     },
-    /// The gyro's noise beside the rotation frequency is more than [`beside_limit`] times the
-    /// noise its σ counts.
+    /// The gyro's σ is more than [`BESIDE_WARN`] times what its white noise would give: noise
+    /// near the rotation frequency that is not the sensor's.
     BaseMotion {
         /// Their ratio.
         ratio: f64,
@@ -260,7 +246,7 @@ pub fn check(
         });
     }
     if let Some(ratio) = beside_ratio(solution).filter(|_| spinning) {
-        if ratio > beside_limit(d.revolutions, setup.linear_drift) {
+        if ratio > BESIDE_WARN {
             warnings.push(Warning::BaseMotion { ratio });
         }
     }
@@ -281,14 +267,14 @@ pub fn check(
     Ok(warnings)
 }
 
-/// The gyro's noise beside the rotation frequency over the noise its σ counts on I and Q (their
-/// RMS), `σ_b/√((σ_I² + σ_Q²)/2)` ([`beside_limit`]); None where it is not measured.
+/// The gyro's σ on I and Q (their RMS) over what its white noise alone would give,
+/// `√((σ_I² + σ_Q²)/2)/σ_white` ([`BESIDE_WARN`]); None where it is not measured.
 pub fn beside_ratio(solution: &Solution) -> Option<f64> {
     let d = &solution.demodulation;
-    let counted = d.gyro_noise.in_phase.hypot(d.gyro_noise.quadrature) / core::f64::consts::SQRT_2;
-    d.gyro_beside
-        .filter(|_| counted > 0.0)
-        .map(|beside| beside / counted)
+    let sigma = d.gyro_noise.in_phase.hypot(d.gyro_noise.quadrature) / core::f64::consts::SQRT_2;
+    d.gyro_white
+        .filter(|&white| white > 0.0)
+        .map(|white| sigma / white)
 }
 
 /// The common mistake a spin ratio points at, if any (within 3%).
@@ -417,10 +403,11 @@ impl fmt::Display for Warning {
             ),
             Warning::BaseMotion { ratio } => write!(
                 f,
-                "base motion: the gyro's noise beside the rotation frequency is {ratio:.1} × \
-                 what its σ counts: the vehicle sways or vibrates (or the platform's rate \
-                 ripples) into the lock-in's window, and the heading may be off by that many \
-                 times its σ; solve on a steadier base, or record longer"
+                "base motion: the gyro's noise near the rotation frequency is {ratio:.1} × \
+                 its white noise: the vehicle sways or vibrates (or the platform's rate \
+                 ripples) into the lock-in's window beyond what its taper rejects; the σ \
+                 counts it, and a steadier base, a longer record (leakage falls as 1/T, white \
+                 noise as 1/√T) or the triad's three gyros would shrink it"
             ),
             Warning::CoarsePulses { pulse } => write!(
                 f,
@@ -565,7 +552,7 @@ mod tests {
                 in_phase: sigma,
                 quadrature: sigma,
             },
-            gyro_beside: beside,
+            gyro_white: beside,
             ..Demodulation::default()
         };
         let problem = Problem {
@@ -594,33 +581,23 @@ mod tests {
         assert_eq!(assessed(1.0, 1.0, 1.0, 1e-9).unwrap(), vec![]);
     }
 
-    /// The noise beside the rotation frequency against the σ's (both 10⁻⁹ rad/s on I and Q
-    /// here, one revolution: a white-noise σ): 2.9× silent, 3.1× warned with its ratio; not
-    /// measured, silent. From four revolutions (a scatter σ) the limit is 5, with a linear drift
-    /// (a white σ again) 3.
+    /// The σ (10⁻⁹ rad/s on I and Q here) against what the white noise would give: 2.9× silent,
+    /// 3.1× warned with its ratio; not measured, silent.
     #[test]
     fn beside_thresholds() {
         let sigma = 1e-9;
         assert_eq!(
-            assessed_beside(1.0, 1.0, 1.0, sigma, Some(2.9 * sigma)).unwrap(),
+            assessed_beside(1.0, 1.0, 1.0, sigma, Some(sigma / 2.9)).unwrap(),
             vec![]
         );
-        let w = assessed_beside(1.0, 1.0, 1.0, sigma, Some(3.1 * sigma)).unwrap();
+        let w = assessed_beside(1.0, 1.0, 1.0, sigma, Some(sigma / 3.1)).unwrap();
         assert!(
             matches!(w[..], [Warning::BaseMotion { ratio }] if (ratio - 3.1).abs() < 1e-9),
             "{w:?}"
         );
-        assert_eq!(
-            (
-                beside_limit(3, false),
-                beside_limit(4, false),
-                beside_limit(4, true)
-            ),
-            (3.0, 5.0, 3.0)
-        );
         assert!(w[0].to_string().contains(
-            "base motion: the gyro's noise beside the rotation \
-             frequency is 3.1 × what its σ counts"
+            "base motion: the gyro's noise near the rotation \
+             frequency is 3.1 × its white noise"
         ));
         assert_eq!(assessed_beside(1.0, 1.0, 1.0, sigma, None).unwrap(), vec![]);
     }
