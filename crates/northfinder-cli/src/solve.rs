@@ -6,6 +6,7 @@ use anyhow::{anyhow, Result};
 use northfinder_core::sensor::MAGIC_SKEW;
 use northfinder_core::units::{ARCMIN, DEG, DEG_PER_HOUR, MICRO_G};
 use northfinder_core::{Geometry, SensorAxis, Site};
+use northfinder_core::window::Window;
 use northfinder_solve::{Channels, GyroOutput, Method, Pairing, Setup, Solved};
 use serde_json::json;
 
@@ -44,6 +45,24 @@ pub struct SolverArgs {
     /// Largest |pitch| and |roll| accepted, degrees; beyond it the solution is refused.
     #[arg(long, default_value_t = 30.0, allow_hyphen_values = true)]
     pub max_tilt_deg: f64,
+    /// The lock-ins' window (sine and optimal methods): `auto` keeps, on every estimate, the one
+    /// whose heading σ the record shows to be the smaller (the taper where a vehicle's sway or
+    /// vibration leaks through the rectangular window, the rectangular one, at the Cramér–Rao
+    /// bound, on a still base); `rectangular` and `tapered` force one. The paper's method is
+    /// always rectangular.
+    #[arg(long, value_enum, default_value_t = WindowArg::Auto)]
+    pub window: WindowArg,
+}
+
+/// The lock-ins' window ([`northfinder_core::window`]).
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WindowArg {
+    /// The one the record shows to be the better.
+    Auto,
+    /// Every sample weighted alike.
+    Rectangular,
+    /// Both ends of the record tapered over a tenth of a revolution.
+    Tapered,
 }
 
 impl SolverArgs {
@@ -75,6 +94,11 @@ impl SolverArgs {
             },
         )?;
         setup.max_tilt = self.max_tilt_deg * DEG;
+        setup.window = match self.window {
+            WindowArg::Auto => None,
+            WindowArg::Rectangular => Some(Window::Rectangular),
+            WindowArg::Tapered => Some(Window::Tapered),
+        };
         if self.linear_drift {
             if !method.fits_linear_drift() {
                 return Err(anyhow!(
@@ -192,6 +216,10 @@ fn to_json(solved: &Solved, method: Method, pairing: Pairing, args: &Args) -> se
         "mean_rate_deg_s": d.mean_rate / DEG,
         "earth_rate_ratio": s.earth_rate_ratio,
         "beside_ratio": northfinder_solve::checks::physics::beside_ratio(s),
+        "window": match d.window {
+            Window::Tapered => "tapered",
+            _ => "rectangular",
+        },
         "latitude_deg": args.solver.latitude_deg,
         "height_m": args.solver.height_m,
         "gyro_column": gyro.column(),
@@ -238,8 +266,15 @@ fn table(solved: &Solved, method: Method, pairing: Pairing, file: &str) -> Strin
     [
         format!("northfinder solve: {file}, {} method{what}", method.name()),
         format!(
-            "  {total} samples, {} whole revolution{plural} used ({} samples from t = {:.3} s)",
-            d.revolutions, d.samples_used, d.start_time
+            "  {total} samples, {} whole revolution{plural} used ({} samples from t = {:.3} s), \
+             {} window",
+            d.revolutions,
+            d.samples_used,
+            d.start_time,
+            match d.window {
+                Window::Tapered => "tapered",
+                _ => "rectangular",
+            }
         ),
         match gyro {
             GyroOutput::Rate => format!("  gyro column  {}: rates", gyro.column()),

@@ -5,21 +5,23 @@
 //! tone of a few tenths of a hertz, 20–50 times the rotation frequency) leaks through the
 //! rectangular window's side lobes, which fall off only as 1/distance: a tone of
 //! amplitude a at ν times the rotation frequency puts up to ≈ a/(π·(ν − 1)) into the
-//! once-per-revolution bin of one revolution ([`rectangular_leakage`]), enough to double a navigation-grade instrument's error
-//! on one revolution.
+//! once-per-revolution bin of one revolution, enough to double a navigation-grade instrument's
+//! error on one revolution.
 //!
-//! The taper weighs the first and the last [`RAMP`] of a revolution of the record by a raised
-//! cosine of the angle from the record's end (a Tukey window in angle):
+//! The taper weighs the first and the last [`RAMP`] of a revolution of the record by a ramp in
+//! the encoder angle d from the record's nearer end, `u = d/(2π·RAMP)`:
 //!
 //! ```text
-//! w(d) = ½·(1 − cos(π·d/(2π·RAMP)))   for d < 2π·RAMP,   else 1,
+//! w(u) = u − sin(2πu)/(2π)   for u < 1,   else 1,
 //! ```
 //!
-//! d the encoder angle from the nearer end. Its side lobes fall off as 1/distance³, which
-//! takes the sway's leakage below the noise, at a white-noise cost in σ of
-//! `√(n·Σw²)/Σw` = 1.039 on one revolution, 1.005 on eight ([`white_cost`]). The finder
-//! weighs both windows on every estimate and keeps the one whose heading the record shows to be
-//! the better ([`crate::finder`]), so that a still base keeps the bound.
+//! whose first and second derivatives vanish at both of its ends, so that the window's side
+//! lobes fall off as 1/distance⁴ (a raised cosine's, smooth only to the first derivative, as
+//! 1/distance³, measured 4–20 times the leak at the navigation-grade sway's 52 bins). It takes a
+//! sway's leak 300 times down (`tests/window.rs`), at a white-noise cost in σ of
+//! `√(n·Σw²)/Σw` = 1.042 on one revolution, 1.005 on eight ([`white_cost`]). The finder weighs
+//! both windows on every estimate and keeps the taper only where the record shows it to be the
+//! better ([`PREFERENCE`]), so that a still base keeps the bound.
 //!
 //! In a stream the taper's start is known from the first sample on; its end is kept for the
 //! revolution in progress and for the last one completed: each estimate ends its taper at the
@@ -51,47 +53,26 @@ pub enum Window {
 }
 
 /// The taper's weight at encoder angle `d` (rad, ≥ 0) from the nearer end of the record: below 1
-/// on the ramp, 1 beyond it.
+/// on the ramp, 1 beyond it (module docs).
 #[inline]
 pub fn taper(d: f64) -> f64 {
-    let ramp = RAMP * TAU;
-    if d >= ramp {
+    let u = d.max(0.0) / (RAMP * TAU);
+    if u >= 1.0 {
         1.0
     } else {
-        0.5 * (1.0 - libm::cos(PI * d.max(0.0) / ramp))
+        u - libm::sin(TAU * u) / TAU
     }
 }
 
 /// The white-noise cost in σ of the taper over `revolutions` whole revolutions of uniform
-/// samples, `√(n·Σw²)/Σw`: with the ramps' integrals `∫w = RAMP/2` and `∫w² = 3·RAMP/8` per ramp,
-/// `√(m·(m − 5·RAMP/4))/(m − RAMP)`.
+/// samples, `√(n·Σw²)/Σw`: with the ramp's integrals `∫₀¹w = 1/2` and
+/// `∫₀¹w² = 1/3 + 5/(8π²)` (by parts: `∫u·sin 2πu = −1/(2π)`, `∫sin² 2πu = 1/2`), per ramp
+/// `RAMP/2` and `RAMP·(1/3 + 5/(8π²))` revolutions, so
+/// `√(m·(m − 2·RAMP·(2/3 − 5/(8π²))))/(m − RAMP)`.
 pub fn white_cost(revolutions: f64) -> f64 {
     let m = revolutions;
-    libm::sqrt(m * (m - 1.25 * RAMP)) / (m - RAMP)
-}
-
-/// The rectangular window's leakage into the once-per-revolution bin of a pure tone of unit
-/// amplitude, `cos(ν·α + φ)` in the encoder angle α (ν the tone's frequency over the rotation's,
-/// not an integer), over `m` whole revolutions of uniform samples, as the least-squares I and Q
-/// (their RMS over the tone's phase φ): with `x = 2π·m`, the projections
-/// `∫cos(να+φ)·cos α dα` and `∫cos(να+φ)·sin α dα` over [0, x] in closed form, over `x/2`.
-/// (The mean and the trend are left out: they take a part of order 1/ν² of it.)
-pub fn rectangular_leakage(nu: f64, m: f64) -> f64 {
-    let x = TAU * m;
-    // ∫₀ˣ e^{iνα}·cos α dα and ·sin α: ½∫ (e^{i(ν+1)α} ± e^{i(ν−1)α}), e^{ikα} ↦ (e^{ikx} − 1)/(ik).
-    let integral = |k: f64| {
-        // (sin kx / k, (1 − cos kx)/k): real and imaginary parts of (e^{ikx} − 1)/(ik).
-        (libm::sin(k * x) / k, (1.0 - libm::cos(k * x)) / k)
-    };
-    let (p, m_) = (integral(nu + 1.0), integral(nu - 1.0));
-    // cos part: ½(p + m_); sin part: (p − m_)/(2i).
-    let cos_part = (0.5 * (p.0 + m_.0), 0.5 * (p.1 + m_.1));
-    let sin_part = (0.5 * (p.1 - m_.1), -0.5 * (p.0 - m_.0));
-    // For the tone cos(να + φ) = Re(e^{iφ}·e^{iνα}), the projection is Re(e^{iφ}·z); its mean
-    // square over φ is |z|²/2.
-    let norm = |z: (f64, f64)| z.0 * z.0 + z.1 * z.1;
-    let scale = 2.0 / x;
-    libm::sqrt(0.25 * (norm(cos_part) + norm(sin_part))) * scale
+    let squares = 2.0 / 3.0 - 5.0 / (8.0 * PI * PI);
+    libm::sqrt(m * (m - 2.0 * RAMP * squares)) / (m - RAMP)
 }
 
 #[cfg(test)]
@@ -102,6 +83,9 @@ mod tests {
     fn the_taper_rises_from_zero_to_one() {
         assert_eq!(taper(0.0), 0.0);
         assert!((taper(RAMP * PI) - 0.5).abs() < 1e-15);
+        // Its slope and curvature vanish at both ends (by differences: w ∝ u³ near 0).
+        let h = 1e-3 * RAMP * TAU;
+        assert!(taper(h) < 1e-4 * 1e-3 && (1.0 - taper(RAMP * TAU - h)) < 1e-4 * 1e-3);
         assert_eq!(taper(RAMP * TAU), 1.0);
         assert_eq!(taper(3.0), 1.0);
     }

@@ -1,0 +1,124 @@
+//! The lock-in's window against a vehicle's sway: a pure tone in the gyro, far from the rotation
+//! frequency, leaks into the heading through the rectangular window by a closed form (a
+//! geometric series), and the tapered window takes its worst case over the tone's phase 100
+//! times lower.
+
+mod common;
+
+use std::f64::consts::TAU;
+
+use common::*;
+use northfinder_core::window::Window;
+use northfinder_core::{Config, Geometry, NorthFinder, Reference, SensorAxis, Site, Solution};
+
+/// The tone: amplitude (rad/s) and frequency (Hz): a gyro reading the roll rate of a vehicle
+/// swaying at the navigation-grade scenario's 0.73 Hz, 52.56 times the rotation frequency at
+/// 5 °/s, with an amplitude (1e-4 rad/s, 0.73 Hz × 4.5″ of sway) twice the Earth rate's signal.
+const TONE: (f64, f64) = (1e-4, 0.73);
+
+/// The tone's phases at t = 0 tried: eight, 45° apart.
+const PHASES: [f64; 8] = [0.0, 0.785, 1.571, 2.356, 3.142, 3.927, 4.712, 5.498];
+
+fn run() -> Run {
+    Run {
+        truth: Truth::deg(0.0, 0.0, 0.0),
+        drift: 0.0,
+        bias: 0.0,
+        ..Run::paper()
+    }
+}
+
+fn solve(window: Option<Window>, phase: f64) -> Solution {
+    let run = run();
+    let axis = SensorAxis::skewed(run.skew);
+    let site = Site {
+        latitude: run.latitude,
+        height: run.height,
+    };
+    let mut config = Config::new(
+        site,
+        Geometry {
+            gyro: axis,
+            accel: axis,
+        },
+        Reference::Sine,
+    )
+    .unwrap();
+    config.spin_removal = true;
+    config.window = window;
+    let (a, f) = TONE;
+    let samples = run.generate().into_iter().map(|mut s| {
+        s.gyro += a * (TAU * f * s.time + phase).cos();
+        s
+    });
+    NorthFinder::run(config, samples).unwrap()
+}
+
+/// The rectangular window's heading error from the tone, by hand. Facing north and level the
+/// gyro reads `sin β·Ω cos φ·cos α` (DESIGN.md §3) and a heading ψ turns it to
+/// `sin β·Ω cos φ·(cos ψ·cos α + sin ψ·sin α)`: ψ = atan2(Q, I). On n uniform samples of one
+/// whole revolution, α_k = k·Δα, the mean, cos and sin are orthogonal, `I = (2/n)·Σ y_k·cos α_k`
+/// and `Q = (2/n)·Σ y_k·sin α_k`; the tone `a·cos(ν·α_k + φ)` (ν = f/f_rot) adds
+/// `δI = (a/n)·Σ [cos((ν+1)α_k + φ) + cos((ν−1)α_k + φ)]` and
+/// `δQ = (a/n)·Σ [sin((1+ν)α_k + φ) + sin((1−ν)α_k − φ)]`, each a geometric series
+/// `Σ_k e^{i(c·k + d)} = e^{id}·(1 − e^{icn})/(1 − e^{ic})`. Returns `atan2(δQ, I + δI)`.
+fn rectangular_heading(n: usize, step: f64, nu: f64, signal: f64, phase: f64) -> f64 {
+    let a = TONE.0;
+    // Σ_k e^{i(c·k + d)}, as (re, im).
+    let series = |c: f64, d: f64| {
+        let (num_re, num_im) = (1.0 - (c * n as f64).cos(), -(c * n as f64).sin());
+        let (den_re, den_im) = (1.0 - c.cos(), -c.sin());
+        let den = den_re * den_re + den_im * den_im;
+        let (q_re, q_im) = (
+            (num_re * den_re + num_im * den_im) / den,
+            (num_im * den_re - num_re * den_im) / den,
+        );
+        let (sd, cd) = d.sin_cos();
+        (cd * q_re - sd * q_im, sd * q_re + cd * q_im)
+    };
+    let scale = a / n as f64;
+    let di = scale * (series((nu + 1.0) * step, phase).0 + series((nu - 1.0) * step, phase).0);
+    let dq = scale * (series((1.0 + nu) * step, phase).1 + series((1.0 - nu) * step, -phase).1);
+    dq.atan2(signal + di)
+}
+
+#[test]
+fn a_tone_leaks_through_the_rectangular_window_by_its_closed_form() {
+    let run = run();
+    let n = run.samples;
+    let step = TAU / n as f64;
+    let f_rot = run.rate / TAU;
+    let nu = TONE.1 / f_rot;
+    let signal = run.skew.sin() * OMEGA * run.latitude.cos();
+    let (mut worst, mut worst_tapered) = (0.0f64, 0.0f64);
+    for phase in PHASES {
+        let expected = rectangular_heading(n, step, nu, signal, phase);
+        let rectangular = solve(Some(Window::Rectangular), phase);
+        let error = deg_diff(rectangular.attitude.azimuth / DEG, 0.0) * DEG;
+        // The fit is exact to round-off on a noise-free record: 1e-6 of the error.
+        assert!(
+            (error / expected - 1.0).abs() < 1e-6,
+            "φ {phase}: {error} vs {expected}"
+        );
+        let tapered = solve(Some(Window::Tapered), phase);
+        let tapered_error = deg_diff(tapered.attitude.azimuth / DEG, 0.0) * DEG;
+        println!(
+            "φ {phase}: rectangular {:.4}′ (closed form {:.4}′), tapered {:.6}′",
+            error / ARCMIN,
+            expected / ARCMIN,
+            tapered_error / ARCMIN
+        );
+        worst = worst.max(error.abs());
+        worst_tapered = worst_tapered.max(tapered_error.abs());
+        // Left to choose, the finder sees the leak beside the rotation frequency in the
+        // rectangular window and keeps the taper.
+        let chosen = solve(None, phase);
+        assert_eq!(chosen.demodulation.window, Window::Tapered, "φ {phase}");
+        assert_eq!(chosen.attitude.azimuth, tapered.attitude.azimuth);
+    }
+    assert!(worst > ARCMIN, "a real leak: {worst}");
+    assert!(
+        worst_tapered * 100.0 < worst,
+        "tapered {worst_tapered} vs rectangular {worst}"
+    );
+}
