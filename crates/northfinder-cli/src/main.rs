@@ -79,7 +79,9 @@ pub enum MethodArg {
     /// The same lock-in with sine and cosine references.
     Sine,
     /// Sine/cosine references, the encoder-measured cos β·α̇ removed from the gyro: the
-    /// least-squares estimator, at the Cramér–Rao bound and deaf to rate ripple.
+    /// least-squares estimator, at the Cramér–Rao bound and deaf to rate ripple, its window
+    /// tapered where a vehicle's sway or vibration leaks through the rectangular one (the
+    /// default).
     Optimal,
     /// Static N-position: the dwell means of an index-and-dwell record, fitted by least squares
     /// (the baseline to compare with; needs ≥ 3 positions).

@@ -25,7 +25,7 @@ pub struct Args {
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Solution method.
-    #[arg(long, value_enum, default_value_t = MethodArg::Paper)]
+    #[arg(long, value_enum, default_value_t = MethodArg::Optimal)]
     method: MethodArg,
     /// Print one JSON object instead of a table.
     #[arg(long)]
@@ -93,6 +93,7 @@ fn to_json(o: &Outcome, b: &Option<Budget>, args: &Args) -> serde_json::Value {
         "azimuth_budget_bias_arcmin": b.as_ref().map(|b| b.bias() / ARCMIN + 0.0),
         "azimuth_within_2sigma_fraction": o.azimuth_within_2sigma,
         "base_motion_warned_fraction": o.base_motion_warned,
+        "tapered_fraction": o.tapered,
         "wall_s": o.wall_s,
         "threads": rayon::current_num_threads(),
     })
@@ -217,9 +218,17 @@ fn table(o: &Outcome, b: &Option<Budget>, args: &Args, scenario: &Scenario) -> S
     if o.base_motion_warned > 0.0 {
         outln!(
             out,
-            "  base motion: {:.1}% of trials would be warned by `solve` (the gyro's noise beside \
-             the rotation frequency beyond 3–5× what their σ counts)",
+            "  base motion: {:.1}% of trials would be warned by `solve` (the gyro's σ beyond 3× \
+             what its white noise alone would give)",
             100.0 * o.base_motion_warned
+        );
+    }
+    if o.tapered > 0.0 {
+        outln!(
+            out,
+            "  window: tapered in {:.1}% of trials (where the record showed the rectangular one's \
+             heading σ the larger by 10%), rectangular in the others",
+            100.0 * o.tapered
         );
     }
     outln!(

@@ -5,8 +5,8 @@ use std::path::PathBuf;
 use anyhow::{anyhow, Result};
 use northfinder_core::sensor::MAGIC_SKEW;
 use northfinder_core::units::{ARCMIN, DEG, DEG_PER_HOUR, MICRO_G};
-use northfinder_core::{Geometry, SensorAxis, Site};
 use northfinder_core::window::Window;
+use northfinder_core::{Geometry, SensorAxis, Site};
 use northfinder_solve::{Channels, GyroOutput, Method, Pairing, Setup, Solved};
 use serde_json::json;
 
@@ -34,7 +34,7 @@ pub struct SolverArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub skew_deg: Option<f64>,
     /// Solution method.
-    #[arg(long, value_enum, default_value_t = MethodArg::Paper)]
+    #[arg(long, value_enum, default_value_t = MethodArg::Optimal)]
     pub method: MethodArg,
     /// Estimate a linear drift of each sensor jointly with its mean and the once-per-revolution
     /// signal (sine and optimal methods): a drifting bias then does not leak into the heading,

@@ -44,7 +44,7 @@ pub struct Args {
     #[arg(long)]
     trials: u64,
     /// Methods, comma-separated.
-    #[arg(long, value_enum, value_delimiter = ',', default_value = "paper")]
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "optimal")]
     method: Vec<MethodArg>,
     /// Seed of every point; trial i uses the random stream (seed, i).
     #[arg(long, default_value_t = 1)]

@@ -47,7 +47,8 @@ fn plot_draws_the_signals_as_svg_and_png() {
         "accel residual (µg)",
         "readings",
         "fit D + I·cos(α+δ) + Q·sin(α+δ)",
-        "paper method",
+        // The default method.
+        "optimal method",
         // 7200 samples, at most 2000 drawn: every 4th.
         "every 4th of 7200 samples shown",
     ] {

@@ -25,7 +25,13 @@ fn solve_json_contract_on_the_paper_record() {
     }
     assert_eq!(s["revolutions"].as_u64(), Some(1), "{s:#}");
     assert_eq!(s["samples_used"].as_u64(), Some(7200), "{s:#}");
-    assert_eq!(s["method"].as_str(), Some("paper"), "{s:#}");
+    // The default method and its window on a still base (its choice, here the rectangular one
+    // at the bound).
+    assert_eq!(s["method"].as_str(), Some("optimal"), "{s:#}");
+    assert!(
+        matches!(s["window"].as_str(), Some("rectangular" | "tapered")),
+        "{s:#}"
+    );
 
     let az = num(&s, "azimuth_deg");
     assert!((0.0..360.0).contains(&az), "azimuth {az} outside [0, 360)");

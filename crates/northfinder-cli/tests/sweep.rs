@@ -231,7 +231,7 @@ fn sweep_refuses_bad_keys_values_and_ranges() {
     // Half a revolution cannot be solved: the value and the method are named.
     fails(
         with(&["--param", "sampling.duration_s", "--values", "36"]),
-        &["`sampling.duration_s` = 36", "paper method", "revolution"],
+        &["`sampling.duration_s` = 36", "optimal method", "revolution"],
     );
     // A `[[base.motion]]` term the scenario does not have (the paper's vehicle is still).
     fails(
@@ -349,7 +349,8 @@ fn sweep_refuses_points_it_cannot_solve_and_goes_on() {
     let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
     assert_eq!(v["points"].as_array().unwrap().len(), 1);
     assert_eq!(v["refused"][0]["value"], 36.0);
-    assert_eq!(v["refused"][0]["method"], "paper");
+    // The default method.
+    assert_eq!(v["refused"][0]["method"], "optimal");
     fails(
         paper_cmd(
             "sweep",

@@ -8,7 +8,7 @@
 //! ```
 //!
 //! The twelve harmonic coefficients θ_h carry nothing of the Earth's signal (a platform's rate
-//! ripple at 2…4 times per revolution is taken out with the encoder fit's own, see
+//! ripple at 2…7 times per revolution is taken out with the encoder fit's own, see
 //! [`Solved::white_equivalent`]), only the noise at 2…7 times the rotation frequency, whatever its
 //! colour: a vehicle's sway leaking through the window, vibration, pulse quantization, bias
 //! instability. Under white noise of variance σ² on each sample, and weights w_k (the lock-in's
@@ -29,8 +29,7 @@
 //! formula carries it to I and Q: a σ that sees the noise where the heading does, not the
 //! sample-to-sample scatter (which a vibration or a pulse counter makes tens of times larger
 //! than the noise at the rotation frequency). Basis order (1, cos, sin, τ, cos 2, sin 2, …,
-//! cos 7, sin 7), all of α + δ; its first ten terms are the encoder fit's
-//! ([`crate::finder::EncoderFit`]).
+//! cos 7, sin 7), all of α + δ: the encoder fit's ([`crate::finder::EncoderFit`]).
 
 use crate::lockin::invert;
 
@@ -220,7 +219,7 @@ impl Solved {
 
     /// The white-equivalent σ_b of a channel whose fit is `theta` (module docs), `known` what
     /// its harmonic coefficients are known to hold that is not noise (the gyro's reading of the
-    /// platform's own rate ripple at 2…4 times per revolution, from the encoder fit; zeros for
+    /// platform's own rate ripple at 2…7 times per revolution, from the encoder fit; zeros for
     /// the accelerometer), taken out before the test. None if it is not finite (readings not
     /// known).
     pub fn white_equivalent(&self, theta: &Terms, known: &[f64; FREE]) -> Option<f64> {

@@ -164,6 +164,7 @@ impl Sums {
             gyro: self.gyro,
             accel: self.accel,
             encoder: self.encoder,
+            gram: self.side.gram,
             gyro_normal: self.gyro_normal,
             accel_normal: if shared {
                 self.gyro_normal
@@ -415,7 +416,7 @@ struct Run {
     /// The angle covered so far from the origin (to the end of the last sample's arc), rad.
     covered: f64,
     /// The encoder fit's basis at the run's first and latest samples.
-    ends: ([f64; 10], [f64; 10]),
+    ends: (beside::Terms, beside::Terms),
     revolutions: u32,
     /// The first sample's gyro and accelerometer values, subtracted from every sample before it
     /// is summed (and added back to the means), so that the gyro's large constant part costs no
@@ -443,16 +444,58 @@ struct Run {
 /// rate |α̇|, so that what is fitted is small):
 ///
 /// ```text
-/// u − ω_o·τ = u_o + a·cos(α+δ) + b·sin(α+δ) + (ω − ω_o)·τ + Σ_{k=2,3} (a_k·cos k(α+δ) + b_k·sin k(α+δ))
+/// u − ω_o·τ = u_o + a·cos(α+δ) + b·sin(α+δ) + (ω − ω_o)·τ + Σ_{k=2}^{7} (a_k·cos k(α+δ) + b_k·sin k(α+δ))
 /// ```
 ///
-/// Its slope is the mean spin ω. The harmonics are there so that a displacement at two, three or
-/// four times per revolution (a motor's cogging, a bearing's ripple, and the second order of a
-/// large ripple, whose A·cos 2α in time is A·cos 2α + A²·sin 4α in angle) cannot lean on the
-/// slope: a sinusoid's correlation with τ over whole cycles is ∝ 1/(kΩ), which biases the slope
-/// by ≈ 12·A/(kΩ·T²) unless it is fitted (0.3 °/h of drift from a 0.5% 2× ripple over two
-/// revolutions). Basis order (1, cos, sin, τ, cos 2, sin 2, …, cos 4, sin 4), all of α + δ.
-pub type EncoderFit = LeastSquares<10>;
+/// Its slope is the mean spin ω. The harmonics are there so that a displacement at two to seven
+/// times per revolution (a motor's cogging, a bearing's ripple, and the second order of a large
+/// ripple, whose A·cos 2α in time is A·cos 2α + A²·sin 4α in angle) cannot lean on the slope: a
+/// sinusoid's correlation with τ over whole cycles is ∝ 1/(kΩ), which biases the slope by
+/// ≈ 12·A/(kΩ·T²) unless it is fitted (0.3 °/h of drift from a 0.5% 2× ripple over two
+/// revolutions); and so that the platform's rate at those harmonics, which the gyro reads too,
+/// is known and taken out of the noise beside the rotation frequency ([`crate::beside`]). Basis
+/// order that of [`crate::beside::basis`]: (1, cos, sin, τ, cos 2, sin 2, …, cos 7, sin 7), all
+/// of α + δ.
+///
+/// Its `Σ x·xᵀ` is the side fit's, unweighted ([`Sums`]), summed once for both: the fit keeps
+/// only its own values.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct EncoderFit {
+    /// Σ x·y.
+    pub b: beside::Terms,
+    /// Σ y².
+    pub squares: f64,
+    /// The number of samples.
+    pub count: f64,
+}
+
+impl EncoderFit {
+    /// Adds a sample of regressors `x` and value `y`.
+    #[inline(always)]
+    fn add(&mut self, x: &beside::Terms, y: f64) {
+        beside::add_values(&mut self.b, x, y);
+        self.squares += y * y;
+        self.count += 1.0;
+    }
+
+    /// Adds another set of sums.
+    fn merge(&mut self, other: &Self) {
+        beside::merge_values(&mut self.b, &other.b);
+        self.squares += other.squares;
+        self.count += other.count;
+    }
+
+    /// The fit, with `gram` the same samples' `Σ x·xᵀ`; None if they do not determine it.
+    pub fn solve(&self, gram: &beside::Gram) -> Option<Solved<{ beside::TERMS }>> {
+        LeastSquares {
+            a: gram.full(),
+            b: self.b,
+            squares: self.squares,
+            count: self.count,
+        }
+        .solve()
+    }
+}
 
 /// The encoder fit's spin: the rate's mean |ω| and once-per-revolution part (I, Q), and the
 /// σ of I and Q.
@@ -514,7 +557,7 @@ impl Run {
             first_time: 0.0,
             origin: 0.0,
             covered: 0.0,
-            ends: ([0.0; 10], [0.0; 10]),
+            ends: ([0.0; beside::TERMS], [0.0; beside::TERMS]),
             revolutions: 0,
             offset: (0.0, 0.0, 0.0),
             direction: 0.0,
@@ -562,17 +605,21 @@ impl Run {
         // The angle the run covers, n samples of one mean step each, from the encoder fit
         // rather than from the end readings themselves: an encoder's noise would move those (by
         // 1.6 of its σ at each end, with the half-steps), the fit hardly.
-        let mut all = self.done.encoder;
+        let (mut all, mut gram) = (self.done.encoder, self.done.side.gram);
         all.merge(&self.partial.encoder);
+        gram.merge(&self.partial.side.gram);
         let n = all.count;
         let mut uncertain = 0.0;
-        if let (Some(fitted), true) = (all.solve(), n > 1.0) {
-            let at = |x: &[f64; 10]| {
-                (0..10).map(|i| fitted.theta[i] * x[i]).sum::<f64>() + self.offset.2 * x[3]
+        if let (Some(fitted), true) = (all.solve(&gram), n > 1.0) {
+            let at = |x: &beside::Terms| {
+                (0..beside::TERMS)
+                    .map(|i| fitted.theta[i] * x[i])
+                    .sum::<f64>()
+                    + self.offset.2 * x[3]
             };
             self.covered = (at(&self.ends.1) - at(&self.ends.0)) * n / (n - 1.0);
             // Its σ: σ_u²·dxᵀ·A⁻¹·dx, dx the basis' change between the ends.
-            let dx: [f64; 10] = core::array::from_fn(|i| self.ends.1[i] - self.ends.0[i]);
+            let dx: beside::Terms = core::array::from_fn(|i| self.ends.1[i] - self.ends.0[i]);
             let mut v = 0.0;
             for (i, row) in fitted.inverse.iter().enumerate() {
                 for (j, a) in row.iter().enumerate() {
@@ -610,7 +657,11 @@ impl Run {
         {
             return Err(Error::DriftModelNeedsSine);
         }
-        let encoder = self.done.encoder.solve().ok_or(Error::Undetermined)?;
+        let encoder = self
+            .done
+            .encoder
+            .solve(&self.done.side.gram)
+            .ok_or(Error::Undetermined)?;
         let spin = self.spin_of(&encoder);
         let ripple = self.ripple(&encoder, spin.rate.mean);
         let solve_in = |window: Window| {
@@ -808,13 +859,13 @@ impl Run {
         })
     }
 
-    /// The gyro's reading of the platform's own rate ripple at 2…4 times per revolution, in the
+    /// The gyro's reading of the platform's own rate ripple at 2…7 times per revolution, in the
     /// side fit's order of harmonics ([`crate::beside`]): a displacement `a_k·cos kx + b_k·sin
     /// kx` of the encoder fit (x = α + δ) is a rate `k·ω·(b_k·cos kx − a_k·sin kx)`, of which
     /// the gyro reads `cos β` (`rate` the mean spin |ω|).
-    fn ripple(&self, encoder: &Solved<10>, rate: f64) -> [f64; FREE] {
+    fn ripple(&self, encoder: &Solved<{ beside::TERMS }>, rate: f64) -> [f64; FREE] {
         let mut known = [0.0; FREE];
-        for k in 2..=4 {
+        for k in 2..=beside::TOP {
             let (a, b) = (encoder.theta[2 * k], encoder.theta[2 * k + 1]);
             let scale = self.cos_skew * k as f64 * rate;
             known[2 * (k - 2)] = scale * b;
@@ -827,12 +878,12 @@ impl Run {
     /// `α̇ ≈ ω + ω·(b·cos − a·sin)` in the direction of the spin: I = ω·b, Q = −ω·a, their σ
     /// the fit's (`σ_u² = RSS/(n − 10)`, `Cov = σ_u²·A⁻¹`). None if the samples do not
     /// determine it.
-    fn spin(&self, fit: &EncoderFit) -> Option<Spin> {
-        Some(self.spin_of(&fit.solve()?))
+    fn spin(&self, fit: &EncoderFit, gram: &beside::Gram) -> Option<Spin> {
+        Some(self.spin_of(&fit.solve(gram)?))
     }
 
     /// [`Run::spin`] from the encoder fit solved.
-    fn spin_of(&self, solved: &Solved<10>) -> Spin {
+    fn spin_of(&self, solved: &Solved<{ beside::TERMS }>) -> Spin {
         let theta = &solved.theta;
         let rate = self.offset.2 + theta[3];
         let sd = |i: usize| {
@@ -873,7 +924,7 @@ impl Run {
         let (Some(g), Some(a), Some(spin)) = (
             fit(&self.gyro, &r.gyro_normal, &r.gyro),
             fit(&self.accel, &r.accel_normal, &r.accel),
-            self.spin(&r.encoder),
+            self.spin(&r.encoder, &r.gram),
         ) else {
             return;
         };
@@ -951,8 +1002,7 @@ impl Run {
         p.accel.add_reading(&ba, cur.accel - self.offset.1);
         // The gyro's basis holds cos and sin of α + δ already.
         let side = beside::basis(bg.x[1], bg.x[2], tau);
-        let x: [f64; 10] = core::array::from_fn(|i| side[i]);
-        p.encoder.add(&x, u - self.offset.2 * tau);
+        p.encoder.add(&side, u - self.offset.2 * tau);
         let y = (cur.gyro - self.offset.0, cur.accel - self.offset.1);
         p.side.add(&side, 1.0, y.0, y.1);
         // The taper's ramps: from the run's start, and to the end of the revolution in progress.
@@ -968,9 +1018,9 @@ impl Run {
         }
         let p = &mut self.partial;
         if prev.is_none() {
-            self.ends.0 = x;
+            self.ends.0 = side;
         }
-        self.ends.1 = x;
+        self.ends.1 = side;
         p.samples += 1;
         // Second differences of interior samples, for the white-noise estimate.
         let second_difference = if let (Some(pr), Some(n)) = (prev, next) {

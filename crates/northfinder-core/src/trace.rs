@@ -61,6 +61,8 @@ pub struct Revolution {
     pub accel: Values,
     /// The encoder fit's sums.
     pub encoder: crate::finder::EncoderFit,
+    /// The side fit's (and the encoder fit's) `Σ x·xᵀ` over the revolution.
+    pub gram: crate::beside::Gram,
     /// The gyro lock-in's normal matrices over the revolution.
     pub gyro_normal: Normal,
     /// The accelerometer lock-in's.

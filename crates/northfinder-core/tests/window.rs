@@ -17,7 +17,9 @@ use northfinder_core::{Config, Geometry, NorthFinder, Reference, SensorAxis, Sit
 const TONE: (f64, f64) = (1e-4, 0.73);
 
 /// The tone's phases at t = 0 tried: eight, 45° apart.
-const PHASES: [f64; 8] = [0.0, 0.785, 1.571, 2.356, 3.142, 3.927, 4.712, 5.498];
+fn phases() -> impl Iterator<Item = f64> {
+    (0..8).map(|k| f64::from(k) * TAU / 8.0)
+}
 
 fn run() -> Run {
     Run {
@@ -91,7 +93,7 @@ fn a_tone_leaks_through_the_rectangular_window_by_its_closed_form() {
     let nu = TONE.1 / f_rot;
     let signal = run.skew.sin() * OMEGA * run.latitude.cos();
     let (mut worst, mut worst_tapered) = (0.0f64, 0.0f64);
-    for phase in PHASES {
+    for phase in phases() {
         let expected = rectangular_heading(n, step, nu, signal, phase);
         let rectangular = solve(Some(Window::Rectangular), phase);
         let error = deg_diff(rectangular.attitude.azimuth / DEG, 0.0) * DEG;

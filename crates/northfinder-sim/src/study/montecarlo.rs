@@ -17,6 +17,7 @@ use crate::scenario::{Scenario, Truth};
 use crate::simulate::{rng, Simulator};
 use crate::study::fused::{Plan, Scratch};
 use crate::study::stats::Stats;
+use northfinder_core::window::Window;
 use northfinder_solve::checks::physics::{self, beside_ratio};
 use northfinder_solve::{Method, SolveError};
 
@@ -125,6 +126,8 @@ pub struct Outcome {
     /// [`northfinder_solve::checks::physics::BESIDE_WARN`] times what its white noise would give
     /// (0 on the fused path, which does not measure it).
     pub base_motion_warned: f64,
+    /// The fraction of trials solved in the tapered window ([`northfinder_core::window`]).
+    pub tapered: f64,
     /// Wall-clock time of the trials, s.
     pub wall_s: f64,
 }
@@ -186,6 +189,12 @@ pub fn run_with(
             results
                 .iter()
                 .filter(|t| t.azimuth_error.abs() < 2.0 * t.solution.sigma.azimuth)
+                .count() as f64,
+        ),
+        tapered: per_trial(
+            results
+                .iter()
+                .filter(|t| t.solution.demodulation.window == Window::Tapered)
                 .count() as f64,
         ),
         base_motion_warned: per_trial(

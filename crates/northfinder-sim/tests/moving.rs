@@ -1,0 +1,41 @@
+//! On a moving vehicle: the navigation-grade instrument with its own sway and vibration, one
+//! revolution (72 s), the optimal method at its default window. Its σ must stay near the still
+//! base's (the rectangular window alone gives 2.2 times it), its mean reported σ must be honest
+//! and ±2σ must hold its 95.45%.
+
+use northfinder_sim::study::montecarlo::run;
+use northfinder_solve::Method;
+
+mod common;
+
+/// 400 trials each, moving and still (fixed seeds). Bounds from the sampling statistics:
+/// - each σ has a relative standard error of 1/√(2·399) = 3.5%, their ratio √2 × that = 5.0%:
+///   the moving σ within 1.10 + 4 × 0.05 = 1.30 of the still one (the bound the method is
+///   built for is 1.10; the rectangular window's 2.2 would fail by 18 SE);
+/// - the mean reported σ over the measured σ: 1.093 expected (the 12 degrees of freedom's
+///   coverage factor), SE √(0.035² + 0.225²/400) = 3.6%: within 4 SE, [0.95, 1.24];
+/// - the fraction of |error| < 2σ is binomial around 0.9545, SE √(0.9545·0.0455/400) = 1.04%:
+///   within 4 SE, [0.913, 0.996].
+#[test]
+fn the_optimal_method_keeps_its_sigma_on_a_swaying_vehicle() {
+    let moving = common::scenario("navigation-grade", &["sampling.duration_s=72.0"]);
+    let still = common::scenario(
+        "navigation-grade",
+        &["sampling.duration_s=72.0", "base.motion=[]"],
+    );
+    let m = run(&moving, Method::Optimal, 400, 11).unwrap();
+    let s = run(&still, Method::Optimal, 400, 12).unwrap();
+    let ratio = m.azimuth.std / s.azimuth.std;
+    println!(
+        "moving σ {:.3e}, still σ {:.3e}: {ratio:.3}; reported/σ {:.3}; within 2σ {:.3}",
+        m.azimuth.std,
+        s.azimuth.std,
+        m.azimuth_reported_sigma / m.azimuth.std,
+        m.azimuth_within_2sigma
+    );
+    assert!(ratio < 1.30, "moving/still {ratio}");
+    let reported = m.azimuth_reported_sigma / m.azimuth.std;
+    assert!((0.95..=1.24).contains(&reported), "reported/σ {reported}");
+    let f = m.azimuth_within_2sigma;
+    assert!((0.913..=0.996).contains(&f), "within 2σ: {f}");
+}
