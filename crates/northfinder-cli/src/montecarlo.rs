@@ -227,8 +227,9 @@ fn table(o: &Outcome, b: &Option<Budget>, args: &Args, scenario: &Scenario) -> S
         outln!(
             out,
             "  window: tapered in {:.1}% of trials (where the record showed the rectangular one's \
-             heading σ the larger by 10%), rectangular in the others",
-            100.0 * o.tapered
+             heading σ the larger by {:.0}%), rectangular in the others",
+            100.0 * o.tapered,
+            100.0 * (northfinder_core::window::PREFERENCE - 1.0)
         );
     }
     outln!(

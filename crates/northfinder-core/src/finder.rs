@@ -733,9 +733,17 @@ impl Run {
         let gyro_side = fits.and_then(|(s, g, _)| s.white_equivalent(&g, ripple));
         let accel_side = fits.and_then(|(s, _, a)| s.white_equivalent(&a, &[0.0; FREE]));
         // σ from the noise beside the rotation frequency, else from the white noise.
-        let sigma = |side: Option<f64>, d2: f64| match side {
-            Some(sigma) => beside::COVERAGE * sigma,
-            None => white(d2),
+        // σ from the noise beside the rotation frequency, else from the white noise. The square
+        // wave's instruments see the noise at every odd harmonic (a sway at 43 times the rotation
+        // frequency through its 43rd), which the side fit does not measure: for the paper's
+        // method the larger of the two, never below the sample-to-sample scatter's (which sees
+        // the whole band; measured on the navigation-grade vehicle, the side fit alone would put
+        // 42% of the paper method's headings within 2σ).
+        let square = self.gyro.reference == Reference::Square;
+        let sigma = |side: Option<f64>, d2: f64| match (side, square) {
+            (Some(sigma), false) => beside::COVERAGE * sigma,
+            (Some(sigma), true) => (beside::COVERAGE * sigma).max(white(d2)),
+            (None, _) => white(d2),
         };
         let m = self.revolutions;
         let scattered = gyro_side.is_none() && m >= SCATTER_REVOLUTIONS && !trend;

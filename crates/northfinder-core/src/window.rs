@@ -21,7 +21,7 @@
 //! sway's leak 300 times down (`tests/window.rs`), at a white-noise cost in σ of
 //! `√(n·Σw²)/Σw` = 1.042 on one revolution, 1.005 on eight ([`white_cost`]). The finder weighs
 //! both windows on every estimate and keeps the taper only where the record shows it to be the
-//! better ([`PREFERENCE`]), so that a still base keeps the bound.
+//! better by 20% ([`PREFERENCE`]), so that a still base keeps the bound.
 //!
 //! In a stream the taper's start is known from the first sample on; its end is kept for the
 //! revolution in progress and for the last one completed: each estimate ends its taper at the
@@ -37,9 +37,11 @@ pub const RAMP: f64 = 0.1;
 /// finder to keep it ([`crate::finder::Config::window`]): both σ are estimates from the same
 /// record (12 degrees of freedom each, correlated), and on white noise the taper's is the larger
 /// by its cost, so a plain "the smaller" would keep the taper on white noise by chance (16% of
-/// the paper instrument's records, measured) and lose efficiency for nothing. With 1.1 the taper
-/// is kept where it is worth at least 10% of σ.
-pub const PREFERENCE: f64 = 1.1;
+/// the paper instrument's records, measured) and lose efficiency for nothing. With 1.2 the taper
+/// is kept in 0.4–0.9% of white-noise records (the paper scenario, three seeds of 2000: 1.011–
+/// 1.028 × the Cramér–Rao bound, against 1.033 with 1.1), and wherever a vehicle's motion
+/// leaks into the rectangular window enough to matter.
+pub const PREFERENCE: f64 = 1.2;
 
 /// The lock-in's window.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
