@@ -457,7 +457,7 @@ struct Run {
 /// order that of [`crate::beside::basis`]: (1, cos, sin, τ, cos 2, sin 2, …, cos 7, sin 7), all
 /// of α + δ.
 ///
-/// Its `Σ x·xᵀ` is the side fit's, unweighted ([`Sums`]), summed once for both: the fit keeps
+/// Its `Σ x·xᵀ` is the side fit's, unweighted ([`crate::beside::Gram`]), summed once for both: the fit keeps
 /// only its own values.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct EncoderFit {
@@ -539,8 +539,10 @@ impl Scatter {
     }
 }
 
-/// From this many whole revolutions on, the reported noise is the revolutions' scatter (2(m − 1)
-/// degrees of freedom, ≥ 6) rather than the white-noise estimate.
+/// Where the side fit ([`crate::beside`]) does not determine the noise beside the rotation
+/// frequency (samples too few or too bunched for its sixteen terms), the reported noise is, from
+/// this many whole revolutions on, the revolutions' scatter (2(m − 1) degrees of freedom, ≥ 6),
+/// below it the white-noise estimate.
 pub const SCATTER_REVOLUTIONS: u32 = 4;
 
 impl Run {

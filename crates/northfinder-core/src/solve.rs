@@ -215,13 +215,11 @@ pub struct Uncertainty {
 ///   − tan φ·(sin ψ·δθ + cos ψ·δγ)` (ψ = −A), so
 ///   `σ_A² = (sin²ψ·σ(I_g)² + cos²ψ·σ(Q_g)²)/(Ω cos φ·sin β)² + tan²φ·(sin²ψ·σ_θ² + cos²ψ·σ_γ²)`.
 ///
-/// As good as the channels' noise figures. The north finder's are, below
-/// [`crate::finder::SCATTER_REVOLUTIONS`] whole revolutions, white-noise estimates (second
-/// differences of the readings, carried through the lock-in's weights: honest for white rate
-/// noise, too large where white *angle* noise such as pulse quantization dominates the
-/// sample-to-sample scatter, too small for coloured noise); from then on the scatter of the
-/// revolutions' own I and Q, which measures the noise at the rotation frequency whatever its
-/// colour, with 2(m − 1) degrees of freedom.
+/// As good as the channels' noise figures. The north finder's are the noise beside the rotation
+/// frequency ([`crate::beside`]: the channels' residual power at 2–7 times it, whatever its
+/// colour, 12 degrees of freedom, times the coverage factor), carried through the lock-in's
+/// weights, at every length; for the paper's square waves never below the white-noise estimate
+/// (second differences of the readings), which sees the whole band their harmonics see.
 pub fn uncertainty(
     problem: &Problem,
     demodulation: &Demodulation,

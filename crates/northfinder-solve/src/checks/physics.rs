@@ -55,8 +55,8 @@ pub const EARTH_RATE_WARN: f64 = 0.002;
 /// 20% low; from 13 bits (no repeats) the drift is unbiased within its standard error.
 pub const REPEATS_WARN: f64 = 0.01;
 /// Gyro increments in whole pulses coarser than this (rad) are warned of. The rounding of an
-/// undithered counter falls in a pattern set by the spin, not as noise, and the σ the
-/// revolutions' scatter gives does not hold it. Measured on the paper instrument, whose white
+/// undithered counter falls in a pattern set by the spin, not as noise, and the σ may not hold
+/// it. Measured on the paper instrument, whose white
 /// noise is far below a pulse (`montecarlo --set 'gyro.output="increments"' --set
 /// gyro.pulse_arcsec=… --set sampling.duration_s=288 --trials 2000`): the heading is within 2σ
 /// in 98%, 100%, 95% of trials for 1, 1.6, 2″ pulses (paper, paper, optimal), in 87% and 70%
