@@ -457,8 +457,8 @@ struct Run {
 /// order that of [`crate::beside::basis`]: (1, cos, sin, τ, cos 2, sin 2, …, cos 7, sin 7), all
 /// of α + δ.
 ///
-/// Its `Σ x·xᵀ` is the side fit's, unweighted ([`crate::beside::Gram`]), summed once for both: the fit keeps
-/// only its own values.
+/// Its `Σ x·xᵀ` is the side fit's, unweighted ([`crate::beside::Gram`]), summed once for both:
+/// the fit keeps only its own values.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct EncoderFit {
     /// Σ x·y.
