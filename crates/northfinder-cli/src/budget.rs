@@ -112,7 +112,8 @@ pub fn rows(budgets: &[Budget]) -> Vec<Row> {
     let mut names: Vec<(&'static str, bool)> = Vec::new();
     for b in budgets {
         for t in &b.terms {
-            if !names.iter().any(|(n, _)| *n == t.name) {
+            // A random term may have a bias beside its σ (its mean over the records): a row each.
+            if !names.iter().any(|&(n, b)| n == t.name && b == t.bias) {
                 names.push((t.name, t.bias));
             }
         }
@@ -127,7 +128,7 @@ pub fn rows(budgets: &[Budget]) -> Vec<Row> {
                 .map(|b| {
                     b.terms
                         .iter()
-                        .find(|t| t.name == name)
+                        .find(|t| t.name == name && t.bias == bias)
                         .map(|t| t.azimuth / ARCMIN)
                 })
                 .collect(),

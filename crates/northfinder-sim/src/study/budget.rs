@@ -14,8 +14,9 @@
 //!   for that error alone, and independent of any random draw. They are biases, not σ. The
 //!   quantizations (the encoder's counts, the gyro's pulses) start at a phase drawn anew for
 //!   each record, and the vehicle's sway and vibration at random phases, so their error is
-//!   random: the RMS over [`PHASE_TRIALS`] noise-free records, a σ (the sway's leakage through
-//!   the method's window is linear in it, so it adds to the noise's in quadrature).
+//!   random: the standard deviation over [`PHASE_TRIALS`] noise-free records, a σ (the sway's
+//!   leakage through the method's window is linear in it, so it adds to the noise's in
+//!   quadrature), and their mean a bias.
 //!
 //! Not predicted (the Monte Carlo measures them): the encoder's random error and the sampling
 //! jitter (small), spin-up. Terms are taken as
@@ -260,8 +261,12 @@ fn static_terms(sc: &Scenario) -> Vec<Term> {
 
 /// Each deterministic error alone, in a noise-free simulation. An error that falls differently
 /// on each record (the quantizations, whose counts start at a random phase: trial 1 differs
-/// from trial 0) is a random term: its σ is the RMS of [`PHASE_TRIALS`] records' errors (±12.5%
-/// for 32: the relative standard error of an RMS of n draws, 1/√(2n)).
+/// from trial 0) is a random term: its σ is the standard deviation of [`PHASE_TRIALS`] records'
+/// errors (±12.5% for 32: the relative standard error of a σ of n draws, 1/√(2n)), and their
+/// mean, where it is beyond three of its standard errors, a bias beside it: the part the phases
+/// do not move (the encoder's eccentricity beside
+/// its counts' rounding, in one group: counted as σ, it made the navigation-grade budget 18%
+/// high over eight revolutions, where it is half the σ).
 fn deterministic_terms(sc: &Scenario, method: Method) -> Result<Vec<Term>, BudgetError> {
     let clean = noise_free(sc);
     let reference = |trial: u64| {
@@ -297,16 +302,27 @@ fn deterministic_terms(sc: &Scenario, method: Method) -> Result<Vec<Term>, Budge
             });
             continue;
         }
-        let mut squares = first[0] * first[0] + first[1] * first[1];
+        let mut errors = first.to_vec();
         for trial in 2..PHASE_TRIALS {
-            let e = error(trial, &reference(trial)?)?;
-            squares += e * e;
+            errors.push(error(trial, &reference(trial)?)?);
         }
+        let n = errors.len() as f64;
+        let mean = errors.iter().sum::<f64>() / n;
+        let variance = errors.iter().map(|e| (e - mean).powi(2)).sum::<f64>() / (n - 1.0);
         terms.push(Term {
             name,
-            azimuth: (squares / PHASE_TRIALS as f64).sqrt(),
+            azimuth: variance.sqrt(),
             bias: false,
         });
+        // The mean only where the records show one: beyond three of its standard errors (a
+        // zero-mean term's mean of 32 would otherwise put a sixth of its σ into the bias).
+        if mean.abs() > 3.0 * (variance / n).sqrt() {
+            terms.push(Term {
+                name,
+                azimuth: mean,
+                bias: true,
+            });
+        }
     }
     Ok(terms)
 }
