@@ -1,7 +1,8 @@
 #!/bin/bash
 # The base-motion check on N records of a scenario: each `northfinder simulate --seed s` record
-# solved with `--json`; prints the spread of `beside_ratio` (the gyro's noise beside the rotation
-# frequency over the noise its σ counts) and how many were warned of base motion.
+# solved with `--json`; prints the spread of `beside_ratio` (the gyro's σ, the noise beside the
+# rotation frequency, over what its white noise alone would give) and how many were warned of base
+# motion.
 #
 #   cargo build --release -p northfinder-cli
 #   bench/beside.sh scenarios/paper.toml 72 30 optimal
