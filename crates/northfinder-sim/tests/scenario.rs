@@ -364,3 +364,15 @@ fn navigation_grade_scenario() {
     assert!(s.platform.ripple_random > 0.0 && s.platform.ripple_1x > 0.0);
     assert!(!s.base.motion.is_empty());
 }
+
+/// The shipped wind scenario is the navigation-grade instrument, the same in every table but the
+/// base's: its sway random resonances and its vibration a band, no pure tones.
+#[test]
+fn navigation_grade_wind_scenario() {
+    let wind = Scenario::read_path(&scenario_path("navigation-grade-wind")).unwrap();
+    let mut nav = Scenario::read_path(&scenario_path("navigation-grade")).unwrap();
+    assert!(wind.base.motion.is_empty());
+    assert_eq!((wind.base.sway.len(), wind.base.vibration.len()), (3, 2));
+    nav.base = wind.base.clone();
+    assert_eq!(nav, wind);
+}
