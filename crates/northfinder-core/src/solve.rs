@@ -186,6 +186,20 @@ pub struct Demodulation {
     pub window: crate::window::Window,
 }
 
+impl Demodulation {
+    /// The gyro's σ on I and Q (their RMS) over what its white noise alone would give,
+    /// `√((σ_I² + σ_Q²)/2)/σ_white` ([`Demodulation::gyro_white`]): about 1 on a still base
+    /// (1.093 on average with the σ's coverage factor), far above where a vehicle's motion
+    /// reaches the heading; None where it is not measured.
+    pub fn base_motion_ratio(&self) -> Option<f64> {
+        let n = &self.gyro_noise;
+        let sigma = libm::hypot(n.in_phase, n.quadrature) / core::f64::consts::SQRT_2;
+        self.gyro_white
+            .filter(|&white| white > 0.0)
+            .map(|white| sigma / white)
+    }
+}
+
 /// The 1σ noise on a channel's in-phase and quadrature parts (the channel's unit).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Noise {

@@ -301,6 +301,16 @@ typedef struct nf_solution {
      * Whole revolutions used.
      */
     uint32_t revolutions;
+    /**
+     * The lock-ins' window: 0 rectangular, 1 tapered at both ends (chosen from the record where
+     * a vehicle's sway or vibration leaks through the rectangular one).
+     */
+    uint32_t tapered;
+    /**
+     * The gyro's sigma over what its white noise alone would give: far above 1 (beyond 3, the
+     * toolkit's warning) when a vehicle's motion reaches the heading; NaN where not measured.
+     */
+    double base_motion_ratio;
 } nf_solution;
 
 /**

@@ -161,6 +161,12 @@ pub struct nf_solution {
     pub first_sample: u64,
     /// Whole revolutions used.
     pub revolutions: u32,
+    /// The lock-ins' window: 0 rectangular, 1 tapered at both ends (chosen from the record where
+    /// a vehicle's sway or vibration leaks through the rectangular one).
+    pub tapered: u32,
+    /// The gyro's sigma over what its white noise alone would give: far above 1 (beyond 3, the
+    /// toolkit's warning) when a vehicle's motion reaches the heading; NaN where not measured.
+    pub base_motion_ratio: f64,
 }
 
 /// Why a finder stopped: its refused setup, sample or record.
@@ -346,6 +352,8 @@ fn solution(s: &Solution) -> nf_solution {
         samples_used: d.samples_used as u64,
         first_sample: d.first_sample as u64,
         revolutions: d.revolutions,
+        tapered: u32::from(d.window == northfinder_core::window::Window::Tapered),
+        base_motion_ratio: d.base_motion_ratio().unwrap_or(f64::NAN),
     }
 }
 

@@ -296,6 +296,15 @@ int main(int argc, char **argv) {
            sol.roll_sigma_rad / ARCSEC);
     printf("  spin        %.6f deg/s (mean); Earth rate %.6f x expected\n",
            sol.mean_rate_rad_s / DEG, sol.earth_rate_ratio);
+    printf("  window      %s; base-motion ratio %.3f\n", sol.tapered ? "tapered" : "rectangular",
+           sol.base_motion_ratio);
+    /* The shared vectors are noise-free or white: a window is one or the other, and the ratio,
+       where measured, is no vehicle's (a NaN compares false: it is let through). */
+    if (sol.tapered > 1 || sol.base_motion_ratio > 3.0) {
+        printf("  window %lu or base-motion ratio %g out of range  MISMATCH\n",
+               (unsigned long)sol.tapered, sol.base_motion_ratio);
+        failures++;
+    }
     if ((double)sol.revolutions != revolutions_want) {
         printf("  revolutions %lu, expected %g  MISMATCH\n", (unsigned long)sol.revolutions,
                revolutions_want);

@@ -270,11 +270,7 @@ pub fn check(
 /// The gyro's σ on I and Q (their RMS) over what its white noise alone would give,
 /// `√((σ_I² + σ_Q²)/2)/σ_white` ([`BESIDE_WARN`]); None where it is not measured.
 pub fn beside_ratio(solution: &Solution) -> Option<f64> {
-    let d = &solution.demodulation;
-    let sigma = d.gyro_noise.in_phase.hypot(d.gyro_noise.quadrature) / core::f64::consts::SQRT_2;
-    d.gyro_white
-        .filter(|&white| white > 0.0)
-        .map(|white| sigma / white)
+    solution.demodulation.base_motion_ratio()
 }
 
 /// The common mistake a spin ratio points at, if any (within 3%).
