@@ -124,3 +124,67 @@ fn a_tone_leaks_through_the_rectangular_window_by_its_closed_form() {
         "tapered {worst_tapered} vs rectangular {worst}"
     );
 }
+
+/// In a stream, each revolution's estimate ends its taper at that revolution: the estimate the
+/// finder offers when revolution k completes is, to the bit, the batch answer of the record cut
+/// where revolution k ends — in either window and left to choose — on a swaying, noisy record
+/// of three and a half revolutions spun clockwise.
+#[test]
+fn each_streamed_estimate_is_the_batch_answer_of_its_revolutions() {
+    let run = Run {
+        rate: -5.0 * DEG,
+        start: 1.3,
+        samples: (3.5 * 7200.0) as usize,
+        ..run()
+    };
+    let mut rng = Rng::new(7);
+    let (a, f) = TONE;
+    let samples: Vec<_> = run
+        .generate()
+        .into_iter()
+        .map(|mut s| {
+            s.gyro += a * (TAU * f * s.time + 0.3).cos() + 2e-6 * rng.normal();
+            s.accel += 1e-5 * rng.normal();
+            s
+        })
+        .collect();
+    for window in [None, Some(Window::Rectangular), Some(Window::Tapered)] {
+        let config = {
+            let axis = SensorAxis::skewed(run.skew);
+            let mut c = Config::new(
+                Site {
+                    latitude: run.latitude,
+                    height: run.height,
+                },
+                Geometry {
+                    gyro: axis,
+                    accel: axis,
+                },
+                Reference::Sine,
+            )
+            .unwrap();
+            c.spin_removal = true;
+            c.window = window;
+            c
+        };
+        let mut finder = NorthFinder::new(config);
+        let mut checked = 0;
+        for (k, s) in samples.iter().enumerate() {
+            if let Some(n) = finder.push(*s).unwrap() {
+                // Sample k let revolution n complete: the sample before it is its last (a
+                // sample is summed when its successor arrives).
+                let streamed = finder.estimate().unwrap();
+                let batch = NorthFinder::run(config, samples[..k].iter().copied()).unwrap();
+                assert_eq!(batch.demodulation.revolutions, n, "{window:?}");
+                assert_eq!(
+                    streamed.attitude, batch.attitude,
+                    "{window:?}, revolution {n}"
+                );
+                assert_eq!(streamed.sigma, batch.sigma, "{window:?}, revolution {n}");
+                assert_eq!(streamed.demodulation.window, batch.demodulation.window);
+                checked += 1;
+            }
+        }
+        assert_eq!(checked, 3, "{window:?}");
+    }
+}
