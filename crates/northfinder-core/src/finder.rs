@@ -505,6 +505,48 @@ struct Spin {
     noise: Noise,
 }
 
+/// A window's lock-in outputs and their noise, before the spin's removal and the offsets.
+struct Outputs {
+    gyro: Demodulated,
+    accel: Demodulated,
+    gyro_noise: Noise,
+    accel_noise: Noise,
+    /// The gyro's σ on I and Q (their RMS) from its white noise alone.
+    white: f64,
+}
+
+/// The noise levels a window's σ is made of, per sample, (gyro, accelerometer): the side fit's
+/// white-equivalent σ beside the rotation frequency (None where its fit is not determined) and
+/// the white noise's from the second differences.
+struct Levels {
+    side: (Option<f64>, Option<f64>),
+    white: (f64, f64),
+    /// Whether the lock-ins are the paper's square waves.
+    square: bool,
+}
+
+impl Levels {
+    /// The σ per sample that channel 0 (gyro) or 1 (accelerometer) is carried to I and Q with:
+    /// the noise beside the rotation frequency times [`beside::COVERAGE`], else the white
+    /// noise's. The square wave's instruments see the noise at every odd harmonic (a sway at 43
+    /// times the rotation frequency through its 43rd), which the side fit does not measure: for
+    /// the paper's method the larger of the two, never below the sample-to-sample scatter's
+    /// (which sees the whole band; measured on the navigation-grade vehicle, the side fit alone
+    /// would put 42% of the paper method's headings within 2σ).
+    fn sigma(&self, channel: usize) -> f64 {
+        let (side, white) = if channel == 0 {
+            (self.side.0, self.white.0)
+        } else {
+            (self.side.1, self.white.1)
+        };
+        match (side, self.square) {
+            (Some(sigma), false) => beside::COVERAGE * sigma,
+            (Some(sigma), true) => (beside::COVERAGE * sigma).max(white),
+            (None, _) => white,
+        }
+    }
+}
+
 /// Running first and second moments of per-revolution I and Q, taken from the first
 /// revolution's values (so that the variance does not cancel against a large mean): their scatter
 /// measures the noise at the rotation frequency itself, whatever its colour.
@@ -699,13 +741,10 @@ impl Run {
 
     /// The lock-ins' outputs and their noise over the whole revolutions, in `window`.
     ///
-    /// In the rectangular window the outputs are the lock-ins' ([`crate::lockin`]); in the
-    /// tapered one they are the side fit's ([`crate::beside`]), a weighted least-squares fit
-    /// that holds the harmonics 2…7 too, so that the weights cannot lean a platform's ripple at
-    /// those harmonics on the once-per-revolution terms (a taper's weights are not orthogonal to
-    /// them, as whole revolutions of equal weights are). Either window's σ is the side fit's
-    /// noise beside the rotation frequency, carried to I and Q by that window's own formula
-    /// (times [`beside::COVERAGE`]); the white noise's where it is not known.
+    /// In the rectangular window the outputs are the lock-ins' ([`crate::lockin`],
+    /// [`Run::rectangular`]); in the tapered one the side fit's ([`Run::tapered`]). Either
+    /// window's σ is the side fit's noise beside the rotation frequency in that window, carried
+    /// to I and Q by the window's own formula ([`Levels`]).
     fn demodulation(
         &self,
         config: &Config,
@@ -715,14 +754,6 @@ impl Run {
         ripple: &[f64; FREE],
     ) -> Result<Demodulation, Error> {
         let d = &self.done;
-        let trend = config.linear_drift;
-        let white = |d2: f64| {
-            if d.d2_count > 0.0 {
-                libm::sqrt(d2 / (6.0 * d.d2_count))
-            } else {
-                0.0
-            }
-        };
         let (mut side, mut squared) = (d.side, d.side.gram);
         if window == Window::Tapered {
             for t in [&self.start, &self.ended] {
@@ -732,140 +763,139 @@ impl Run {
         }
         let solved = beside::Solved::new(&side.gram.full(), &squared.full());
         let fits = solved.map(|s| (s, s.theta(&side.gyro), s.theta(&side.accel)));
-        let gyro_side = fits.and_then(|(s, g, _)| s.white_equivalent(&g, ripple));
-        let accel_side = fits.and_then(|(s, _, a)| s.white_equivalent(&a, &[0.0; FREE]));
-        // σ from the noise beside the rotation frequency, else from the white noise.
-        // σ from the noise beside the rotation frequency, else from the white noise. The square
-        // wave's instruments see the noise at every odd harmonic (a sway at 43 times the rotation
-        // frequency through its 43rd), which the side fit does not measure: for the paper's
-        // method the larger of the two, never below the sample-to-sample scatter's (which sees
-        // the whole band; measured on the navigation-grade vehicle, the side fit alone would put
-        // 42% of the paper method's headings within 2σ).
-        let square = self.gyro.reference == Reference::Square;
-        let sigma = |side: Option<f64>, d2: f64| match (side, square) {
-            (Some(sigma), false) => beside::COVERAGE * sigma,
-            (Some(sigma), true) => (beside::COVERAGE * sigma).max(white(d2)),
-            (None, _) => white(d2),
-        };
-        let m = self.revolutions;
-        let scattered = gyro_side.is_none() && m >= SCATTER_REVOLUTIONS && !trend;
-        let (mut gyro, mut accel, mut gyro_noise, accel_noise, white_iq) = match window {
-            Window::Tapered => {
-                // The estimate's model: the lock-ins', with the trend only where a linear
-                // drift is fitted (over one revolution τ leans on sin α: fitted, it would cost
-                // the quadrature 1.6 × its σ); the harmonics always.
-                let (a_side, b_side) = (side.gram.full(), squared.full());
-                let solved = if trend {
-                    beside::Solved::new(&a_side, &b_side)
-                } else {
-                    beside::Solved::without_trend(&a_side, &b_side)
-                }
-                .ok_or(Error::Undetermined)?;
-                let (g, a) = (solved.theta(&side.gyro), solved.theta(&side.accel));
-                let c = &solved.covariance;
-                // The fitted line's mean over the samples where a trend is fitted.
-                let mean_tau = if trend {
-                    side.gram.at(0, 3) / side.gram.at(0, 0)
-                } else {
-                    0.0
-                };
-                // The accelerometer's I and Q are of α + δ_a: the gyro's basis turned by
-                // Δ = δ_g − δ_a.
-                let turn = self.gyro.phase - self.accel.phase;
-                let (sn, cs) = libm::sincos(turn);
-                let var_i = cs * cs * c[1][1] + sn * sn * c[2][2] + 2.0 * sn * cs * c[1][2];
-                let var_q = sn * sn * c[1][1] + cs * cs * c[2][2] - 2.0 * sn * cs * c[1][2];
-                let demodulated = |t: &beside::Terms, (sn, cs): (f64, f64)| Demodulated {
-                    in_phase: t[1] * cs + t[2] * sn,
-                    quadrature: -t[1] * sn + t[2] * cs,
-                    mean: t[0] + t[3] * mean_tau,
-                };
-                let noise = |sigma: f64, (vi, vq): (f64, f64)| Noise {
-                    in_phase: sigma * libm::sqrt(vi.max(0.0)),
-                    quadrature: sigma * libm::sqrt(vq.max(0.0)),
-                };
-                let gyro_var = (c[1][1], c[2][2]);
-                (
-                    demodulated(&g, (0.0, 1.0)),
-                    demodulated(&a, (sn, cs)),
-                    noise(sigma(gyro_side, d.gyro_d2), gyro_var),
-                    noise(sigma(accel_side, d.accel_d2), (var_i, var_q)),
-                    white(d.gyro_d2) * libm::sqrt(0.5 * (c[1][1] + c[2][2])),
-                )
-            }
-            _ => {
-                let accel_normal = if self.shared {
-                    &d.gyro_normal
-                } else {
-                    &d.accel_normal
-                };
-                let fit = |lockin: &Lockin, normal: &Normal, values: &Values| {
-                    lockin
-                        .demodulate(normal, values, trend)
-                        .ok_or(Error::Undetermined)
-                };
-                let g = fit(&self.gyro, &d.gyro_normal, &d.gyro)?;
-                let a = fit(&self.accel, accel_normal, &d.accel)?;
-                let noise = |lockin: &Lockin,
-                             normal: &Normal,
-                             fitted: &Fitted,
-                             side: Option<f64>,
-                             d2: f64,
-                             scatter: &Scatter| {
-                    if side.is_none() && m >= SCATTER_REVOLUTIONS && !trend {
-                        return scatter.noise(f64::from(m));
-                    }
-                    let (in_phase, quadrature) = lockin.noise(normal, fitted, sigma(side, d2));
-                    Noise {
-                        in_phase,
-                        quadrature,
-                    }
-                };
-                let (i, q) = self.gyro.noise(&d.gyro_normal, &g, white(d.gyro_d2));
-                (
-                    g.demodulated,
-                    a.demodulated,
-                    noise(
-                        &self.gyro,
-                        &d.gyro_normal,
-                        &g,
-                        gyro_side,
-                        d.gyro_d2,
-                        &self.scatter[0],
-                    ),
-                    noise(
-                        &self.accel,
-                        accel_normal,
-                        &a,
-                        accel_side,
-                        d.accel_d2,
-                        &self.scatter[1],
-                    ),
-                    libm::sqrt(0.5 * (i * i + q * q)),
-                )
+        let white = |d2: f64| {
+            if d.d2_count > 0.0 {
+                libm::sqrt(d2 / (6.0 * d.d2_count))
+            } else {
+                0.0
             }
         };
-        gyro = self.without_spin(&gyro, &spin.rate);
-        gyro.mean += self.offset.0;
-        accel.mean += self.offset.1;
+        let levels = Levels {
+            side: (
+                fits.and_then(|(s, g, _)| s.white_equivalent(&g, ripple)),
+                fits.and_then(|(s, _, a)| s.white_equivalent(&a, &[0.0; FREE])),
+            ),
+            white: (white(d.gyro_d2), white(d.accel_d2)),
+            square: self.gyro.reference == Reference::Square,
+        };
+        let trend = config.linear_drift;
+        let scattered =
+            levels.side.0.is_none() && self.revolutions >= SCATTER_REVOLUTIONS && !trend;
+        let mut out = match window {
+            Window::Tapered => self.tapered(&side, &squared, trend, &levels)?,
+            _ => self.rectangular(trend, &levels)?,
+        };
+        out.gyro = self.without_spin(&out.gyro, &spin.rate);
+        out.gyro.mean += self.offset.0;
+        out.accel.mean += self.offset.1;
         if let (Some(c), false) = (self.spin_cos, scattered) {
             // The encoder fit's noise, carried into the gyro's I and Q by the spin's removal
             // (the scatter of the revolutions has it already).
-            gyro_noise.in_phase = libm::hypot(gyro_noise.in_phase, c * spin.noise.in_phase);
-            gyro_noise.quadrature = libm::hypot(gyro_noise.quadrature, c * spin.noise.quadrature);
+            let n = &mut out.gyro_noise;
+            n.in_phase = libm::hypot(n.in_phase, c * spin.noise.in_phase);
+            n.quadrature = libm::hypot(n.quadrature, c * spin.noise.quadrature);
         }
         Ok(Demodulation {
-            gyro,
-            accel,
+            gyro: out.gyro,
+            accel: out.accel,
             mean_rate: direction * spin.rate.mean,
             revolutions: self.revolutions,
             samples_used: d.samples,
             first_sample: self.first_index,
             start_time: self.first_time,
-            gyro_noise,
-            accel_noise,
-            gyro_white: gyro_side.map(|_| white_iq),
+            gyro_noise: out.gyro_noise,
+            accel_noise: out.accel_noise,
+            gyro_white: levels.side.0.map(|_| out.white),
             window,
+        })
+    }
+
+    /// The rectangular window's outputs: the lock-ins' ([`crate::lockin`]), their σ from
+    /// `levels` (the revolutions' scatter where the side fit is not determined, from
+    /// [`SCATTER_REVOLUTIONS`] on).
+    fn rectangular(&self, trend: bool, levels: &Levels) -> Result<Outputs, Error> {
+        let d = &self.done;
+        let accel_normal = if self.shared {
+            &d.gyro_normal
+        } else {
+            &d.accel_normal
+        };
+        let fit = |lockin: &Lockin, normal: &Normal, values: &Values| {
+            lockin
+                .demodulate(normal, values, trend)
+                .ok_or(Error::Undetermined)
+        };
+        let g = fit(&self.gyro, &d.gyro_normal, &d.gyro)?;
+        let a = fit(&self.accel, accel_normal, &d.accel)?;
+        let m = self.revolutions;
+        let noise = |lockin: &Lockin, normal: &Normal, fitted: &Fitted, channel: usize| {
+            let side = [levels.side.0, levels.side.1][channel];
+            if side.is_none() && m >= SCATTER_REVOLUTIONS && !trend {
+                return self.scatter[channel].noise(f64::from(m));
+            }
+            let (in_phase, quadrature) = lockin.noise(normal, fitted, levels.sigma(channel));
+            Noise {
+                in_phase,
+                quadrature,
+            }
+        };
+        let (i, q) = self.gyro.noise(&d.gyro_normal, &g, levels.white.0);
+        Ok(Outputs {
+            gyro: g.demodulated,
+            accel: a.demodulated,
+            gyro_noise: noise(&self.gyro, &d.gyro_normal, &g, 0),
+            accel_noise: noise(&self.accel, accel_normal, &a, 1),
+            white: libm::sqrt(0.5 * (i * i + q * q)),
+        })
+    }
+
+    /// The tapered window's outputs: the side fit's, a weighted least-squares fit that holds the
+    /// harmonics 2…7 too, so that the weights cannot lean a platform's ripple at those harmonics
+    /// on the once-per-revolution terms (a taper's weights are not orthogonal to them, as whole
+    /// revolutions of equal weights are); `side` and `squared` its sums in the window. The
+    /// model is the lock-ins', with the trend only where a linear drift is fitted (over one
+    /// revolution τ leans on sin α: fitted, it would cost the quadrature 1.6 × its σ).
+    fn tapered(
+        &self,
+        side: &Side,
+        squared: &beside::Gram,
+        trend: bool,
+        levels: &Levels,
+    ) -> Result<Outputs, Error> {
+        let (a_side, b_side) = (side.gram.full(), squared.full());
+        let solved = if trend {
+            beside::Solved::new(&a_side, &b_side)
+        } else {
+            beside::Solved::without_trend(&a_side, &b_side)
+        }
+        .ok_or(Error::Undetermined)?;
+        let (g, a) = (solved.theta(&side.gyro), solved.theta(&side.accel));
+        let c = &solved.covariance;
+        // The fitted line's mean over the samples where a trend is fitted.
+        let mean_tau = if trend {
+            side.gram.at(0, 3) / side.gram.at(0, 0)
+        } else {
+            0.0
+        };
+        // The accelerometer's I and Q are of α + δ_a: the gyro's basis turned by Δ = δ_g − δ_a.
+        let (sn, cs) = libm::sincos(self.gyro.phase - self.accel.phase);
+        let var_i = cs * cs * c[1][1] + sn * sn * c[2][2] + 2.0 * sn * cs * c[1][2];
+        let var_q = sn * sn * c[1][1] + cs * cs * c[2][2] - 2.0 * sn * cs * c[1][2];
+        let demodulated = |t: &beside::Terms, (sn, cs): (f64, f64)| Demodulated {
+            in_phase: t[1] * cs + t[2] * sn,
+            quadrature: -t[1] * sn + t[2] * cs,
+            mean: t[0] + t[3] * mean_tau,
+        };
+        let noise = |sigma: f64, (vi, vq): (f64, f64)| Noise {
+            in_phase: sigma * libm::sqrt(vi.max(0.0)),
+            quadrature: sigma * libm::sqrt(vq.max(0.0)),
+        };
+        Ok(Outputs {
+            gyro: demodulated(&g, (0.0, 1.0)),
+            accel: demodulated(&a, (sn, cs)),
+            gyro_noise: noise(levels.sigma(0), (c[1][1], c[2][2])),
+            accel_noise: noise(levels.sigma(1), (var_i, var_q)),
+            white: levels.white.0 * libm::sqrt(0.5 * (c[1][1] + c[2][2])),
         })
     }
 
