@@ -31,6 +31,9 @@
 
 use serde::Serialize;
 
+pub mod stream;
+pub mod terms;
+
 /// One point of an Allan-deviation curve.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Point {

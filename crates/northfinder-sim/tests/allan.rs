@@ -1,0 +1,146 @@
+//! The streamed Allan deviation against the batch estimator it replaces on long logs: equal to
+//! round-off where its stride is 1, and, where it draws every s-th start, as good an estimate
+//! (its scatter about the fully overlapping value a small fraction of the estimate's own).
+
+use northfinder_sim::study::allan::{self, edf, stream::Stream, Noise};
+use rand::SeedableRng;
+use rand_distr::{Distribution, StandardNormal};
+use rand_xoshiro::Xoshiro256PlusPlus;
+
+fn white(len: usize, seed: u64, offset: f64) -> Vec<f64> {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+    (0..len)
+        .map(|_| {
+            let w: f64 = StandardNormal.sample(&mut rng);
+            offset + w * 1e-6
+        })
+        .collect::<Vec<f64>>()
+}
+
+fn streamed(y: &[f64], dt: f64) -> Vec<allan::Point> {
+    let mut s = Stream::new(dt, 10);
+    for &v in y {
+        s.push(v);
+    }
+    s.points()
+}
+
+#[test]
+fn where_the_stride_is_one_the_stream_is_the_batch_estimate() {
+    // A large constant rate (a spinning platform's 0.0873 rad/s) under 1e-6 of noise.
+    let y = white(20_000, 1, 0.0873);
+    let points = streamed(&y, 0.01);
+    let mut checked = 0;
+    for p in points.iter().filter(|p| p.factor < 2 * 64) {
+        let batch = allan::overlapping(&y, 0.01, p.factor).unwrap();
+        assert!(
+            (p.deviation / batch - 1.0).abs() < 1e-9,
+            "m = {}: {} against {batch}",
+            p.factor,
+            p.deviation
+        );
+        assert_eq!(p.terms, y.len() + 1 - 2 * p.factor);
+        checked += 1;
+    }
+    assert_eq!(checked, 19, "1, 2, 3, 4, 5, 6, 8, 10, 13, … 126");
+}
+
+/// Where the stride is s > 1 the stream keeps one start in s. Over 40 white-noise logs of
+/// 2·10⁵ samples, at each strided factor, the relative difference from the fully overlapping
+/// value has an RMS well under the estimate's own relative standard error 1/√(2ν) (ν from
+/// the white-rate EDF): at most a quarter of it. (Its expected size: dropping starts adds a
+/// variance ≈ (s/(2m))·(1/(2ν)) ≤ 1/(4·SPAN·2ν) relative, an RMS of 1/16 of the SE at
+/// SPAN = 64; the bound leaves room for four times that.)
+#[test]
+fn where_the_stride_is_longer_the_stream_loses_almost_nothing() {
+    let len = 200_000;
+    let logs = 40;
+    let mut sq: std::collections::BTreeMap<usize, (f64, usize)> = Default::default();
+    for seed in 0..logs {
+        let y = white(len, 100 + seed, 0.0);
+        for p in streamed(&y, 0.01).iter().filter(|p| p.factor >= 128) {
+            let batch = allan::overlapping(&y, 0.01, p.factor).unwrap();
+            let e = sq.entry(p.factor).or_default();
+            e.0 += (p.deviation / batch - 1.0).powi(2);
+            e.1 += 1;
+        }
+    }
+    assert!(sq.len() >= 10);
+    for (m, (s, n)) in sq {
+        let rms = (s / n as f64).sqrt();
+        let se = 1.0 / (2.0 * edf(Noise::WhiteRate, len, m)).sqrt();
+        assert!(
+            rms < 0.25 * se,
+            "m = {m}: rms {rms:.2e} against se {se:.2e}"
+        );
+    }
+}
+
+/// A log of white angle noise Q (independent each sample), white rate N and a bias-instability
+/// floor F (the simulator's Gauss–Markov sum, flat over 1…1000 s), 10 h at 10 Hz, in °/h:
+/// Q dominates below 1 s, N from 1 to 16 s, F from 16 s to 1000 s.
+fn log(seed: u64, q: f64, n: f64, f: f64) -> Vec<f64> {
+    use northfinder_sim::instrument::process::{BiasInstability, BiasInstabilityState};
+    use rand::Rng;
+    let dt = 0.1;
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+    let mut floor = BiasInstabilityState::new(BiasInstability::new(f), dt, &mut rng);
+    let angle_noise = |rng: &mut Xoshiro256PlusPlus| q * 12f64.sqrt() * (rng.random::<f64>() - 0.5);
+    let mut before = angle_noise(&mut rng);
+    (0..360_000)
+        .map(|_| {
+            let w: f64 = StandardNormal.sample(&mut rng);
+            let after = angle_noise(&mut rng);
+            let y = n / dt.sqrt() * w + floor.step(&mut rng) + (after - before) / dt;
+            before = after;
+            y
+        })
+        .collect()
+}
+
+/// Over 50 logs with fresh seeds (`LOGS=200` for more), each seen term's 95% interval holds
+/// its truth in 42 or more
+/// (binomial: mean 47.5, standard deviation √(50·0.95·0.05) = 1.54; 42 is 3.6 SD below, a
+/// chance of 2·10⁻⁴ for honest intervals; intervals 30% too narrow, 82% coverage, fail with
+/// probability 0.7; for other counts the same 3.6 SD); each present term is seen in every log,
+/// and the absent rate random walk and ramp in at most 4% of them (a false detection).
+/// Measured: over 200 logs, Q held in 184, N in 196, F in 188; one false detection.
+#[test]
+fn the_terms_intervals_hold_their_truth() {
+    use northfinder_sim::study::allan::terms::{fit, Term};
+    let (q, n, f) = (0.069, 0.12, 0.03);
+    let truth = [
+        (Term::Quantization, q),
+        (Term::RandomWalk, n),
+        (Term::BiasInstability, f),
+    ];
+    let mut held = [0usize; 3];
+    let mut seen = [0usize; 3];
+    let mut false_seen = 0;
+    let logs: u64 = std::env::var("LOGS").map_or(50, |v| v.parse().unwrap());
+    for seed in 0..logs {
+        let y = log(1000 + seed, q, n, f);
+        let fit = fit(&streamed(&y, 0.1), y.len());
+        for (i, &(term, value)) in truth.iter().enumerate() {
+            if let Some(r) = fit.term(term) {
+                seen[i] += 1;
+                if (r.lo..=r.hi).contains(&value) {
+                    held[i] += 1;
+                }
+            }
+        }
+        false_seen += [Term::RateRandomWalk, Term::RateRamp]
+            .iter()
+            .filter(|t| fit.term(**t).is_some())
+            .count();
+    }
+    println!("seen {seen:?}, held {held:?}, false {false_seen}");
+    assert_eq!(seen, [logs as usize; 3]);
+    let n = logs as f64;
+    let least = 0.95 * n - 3.6 * (n * 0.95 * 0.05).sqrt();
+    assert!(
+        held.iter().all(|&h| h as f64 >= least),
+        "{held:?} against {least}"
+    );
+    assert!(false_seen as f64 <= 0.04 * n, "{false_seen}");
+}
