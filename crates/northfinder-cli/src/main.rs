@@ -4,6 +4,7 @@
 #[macro_use]
 mod text;
 
+mod allan;
 mod budget;
 mod follow;
 mod montecarlo;
@@ -35,6 +36,7 @@ struct Cli {
 #[derive(Subcommand, Debug)]
 enum Command {
     Simulate(simulate::Args),
+    Allan(allan::Args),
     Solve(solve::Args),
     Montecarlo(montecarlo::Args),
     Budget(budget::Args),
@@ -104,6 +106,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Simulate(args) => simulate::run(args),
+        Command::Allan(args) => allan::run(args),
         Command::Solve(args) => solve::run(args),
         Command::Montecarlo(args) => montecarlo::run(args),
         Command::Budget(args) => budget::run(args),

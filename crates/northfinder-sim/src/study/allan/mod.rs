@@ -31,6 +31,7 @@
 
 use serde::Serialize;
 
+pub mod log;
 pub mod stream;
 pub mod terms;
 

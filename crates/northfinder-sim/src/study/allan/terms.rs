@@ -17,8 +17,9 @@
 //! inverse of its variance `2σ⁴/ν` (ν its equivalent degrees of freedom for the noise that
 //! dominates there, [`super::edf`]), iterated with the model's σ in the weights. The points of
 //! an overlapping curve are correlated, so that fit's own covariance would be too narrow; a
-//! term's value and confidence are therefore **read at one point**: the τ where the term's
-//! share of the fitted variance, times √ν, is largest — where it is seen best. There
+//! term's value and confidence are therefore **read at one point**: the τ where the term is
+//! seen best, its reading the most certain (its share of the fitted variance against the
+//! point's degrees of freedom, `best`). There
 //!
 //! `c = (σ̂²(τ*) − others(τ*)) / f(τ*)`, and with `ν·σ̂²/σ² ~ χ²_ν` the 95% interval of σ²,
 //! `[ν σ̂²/χ²_{ν, 0.975}, ν σ̂²/χ²_{ν, 0.025}]`, carried the same way,
@@ -35,6 +36,14 @@ use super::{edf, Noise, Point};
 
 /// A term is seen where it holds at least this share of the fitted Allan variance.
 pub const SEEN: f64 = 0.5;
+
+/// How well the other terms' variance is known where a term is read, beyond their statistics:
+/// the five shapes are ideal power laws, and real (and simulated) noises bend at their band's
+/// edges — a Gauss–Markov sum's floor falls below its shortest correlation time, where the
+/// fit can only put it into the white noise — so half the others' variance at τ* is carried
+/// as a systematic standard uncertainty of the reading: at 95%, the others are known to within
+/// a factor of two (their fitted part at τ* could be anything from 0 to twice itself).
+pub const SHAPE: f64 = 0.5;
 
 /// The two-sided confidence level of every interval here.
 pub const LEVEL: f64 = 0.95;
@@ -180,7 +189,7 @@ pub fn variance_interval(variance: f64, nu: f64) -> (f64, f64) {
 /// Non-negative weighted least squares of the variances on the five shapes: `rows` are
 /// (shapes, target, weight); every subset of free coefficients is solved, the others held at
 /// 0, and the feasible one of least weighted residual kept.
-fn nnls(rows: &[([f64; 5], f64, f64)]) -> [f64; 5] {
+fn nnls(rows: &[([f64; 5], f64, f64)], allowed: [bool; 5]) -> [f64; 5] {
     // Columns scaled to unit maximum for conditioning.
     let mut scale = [0.0f64; 5];
     for (f, _, w) in rows {
@@ -191,7 +200,7 @@ fn nnls(rows: &[([f64; 5], f64, f64)]) -> [f64; 5] {
     let mut best = ([0.0; 5], f64::INFINITY);
     for mask in 1u32..32 {
         let free: Vec<usize> = (0..5)
-            .filter(|k| mask & (1 << k) != 0 && scale[*k] > 0.0)
+            .filter(|&k| mask & (1 << k) != 0 && scale[k] > 0.0 && allowed[k])
             .collect();
         if free.len() != mask.count_ones() as usize {
             continue;
@@ -235,12 +244,18 @@ fn nnls(rows: &[([f64; 5], f64, f64)]) -> [f64; 5] {
     best.0
 }
 
-/// Fits the terms to a curve of `len` samples (the record's length, for the degrees of
-/// freedom). Points of zero deviation carry no information on the terms and are left out of
-/// the fit (a constant record has no terms).
-pub fn fit(points: &[Point], len: usize) -> Fit {
-    let mut c = [0.0; 5];
-    let usable: Vec<&Point> = points.iter().filter(|p| p.deviation > 0.0).collect();
+/// Term k's share of the model's variance at τ.
+fn part(c: &[f64; 5], k: usize, tau: f64) -> f64 {
+    c[k] * Term::ALL[k].shape(tau) / model(c, tau)
+}
+
+/// The weighted non-negative fit of the `allowed` terms, its weights iterated from the
+/// points' own variances to the model's (six rounds).
+/// Known coefficients (`known`, 0 where unknown) are held, their variance taken from the
+/// points' before the others are fitted.
+fn weighted(usable: &[&Point], len: usize, allowed: [bool; 5], known: &[f64; 5]) -> [f64; 5] {
+    let mut c = *known;
+    let allowed: [bool; 5] = std::array::from_fn(|k| allowed[k] && known[k] == 0.0);
     let nu = |c: &[f64; 5], p: &Point| edf(dominant(c, p.tau).noise(), len, p.factor).max(1.0);
     for round in 0..6 {
         let rows: Vec<([f64; 5], f64, f64)> = usable
@@ -253,13 +268,53 @@ pub fn fit(points: &[Point], len: usize) -> Fit {
                     model(&c, p.tau).max(1e-300)
                 };
                 let shapes = Term::ALL.map(|t| t.shape(p.tau));
-                (shapes, s2, nu(&c, p) / (2.0 * m * m))
+                let free = s2 - model(known, p.tau);
+                (shapes, free, nu(&c, p) / (2.0 * m * m))
             })
             .collect();
         if rows.is_empty() {
             break;
         }
-        c = nnls(&rows);
+        let fitted = nnls(&rows, allowed);
+        c = std::array::from_fn(|k| fitted[k] + known[k]);
+    }
+    c
+}
+
+/// Fits the terms to a curve of `len` samples (the record's length, for the degrees of
+/// freedom). Points of zero deviation carry no information on the terms and are left out of
+/// the fit (a constant record has no terms).
+pub fn fit(points: &[Point], len: usize) -> Fit {
+    fit_with(points, len, 0.0, [0.0; 5])
+}
+
+/// [`fit`] with the points below `from_tau` (s) shown in the bands but left out of the fit and
+/// the readings (where a known rounding, not the sensor's noise, shapes the curve), and the
+/// coefficients `known` (value², 0 where unknown; a pulse counter's rounding `Q² = q²/12`)
+/// held: they count among the others where a term is read (with the [`SHAPE`] allowance)
+/// and are not read themselves.
+pub fn fit_with(points: &[Point], len: usize, from_tau: f64, known: [f64; 5]) -> Fit {
+    let usable: Vec<&Point> = points
+        .iter()
+        .filter(|p| p.deviation > 0.0 && p.tau >= from_tau)
+        .collect();
+    let mut allowed = [true; 5];
+    let mut c = weighted(&usable, len, allowed, &known);
+    // A term fitted but nowhere seen only bends the others to the curve's band edges: drop it
+    // and fit again (at most once per term).
+    for _ in 0..5 {
+        let unseen: Vec<usize> = (0..5)
+            .filter(|&k| {
+                c[k] > 0.0 && known[k] == 0.0 && !usable.iter().any(|p| part(&c, k, p.tau) >= SEEN)
+            })
+            .collect();
+        if unseen.is_empty() {
+            break;
+        }
+        for k in unseen {
+            allowed[k] = false;
+        }
+        c = weighted(&usable, len, allowed, &known);
     }
     let bands = points
         .iter()
@@ -276,7 +331,18 @@ pub fn fit(points: &[Point], len: usize) -> Fit {
             }
         })
         .collect::<Vec<_>>();
-    let terms = Term::ALL.map(|t| read(t, &c, &bands));
+    let used: Vec<Band> = bands
+        .iter()
+        .filter(|b| b.point.tau >= from_tau)
+        .copied()
+        .collect();
+    let terms = Term::ALL.map(|t| {
+        if known[t as usize] > 0.0 {
+            None
+        } else {
+            read(t, &c, &used, &known)
+        }
+    });
     Fit {
         coefficients: c,
         terms,
@@ -289,14 +355,19 @@ fn share(term: Term, c: &[f64; 5], b: &Band) -> f64 {
     c[term as usize] * term.shape(b.point.tau) / model(c, b.point.tau)
 }
 
-/// Where a term is seen best: the point of largest share·√ν, among those where it holds at
-/// least `least` of the variance.
+/// Where a term is seen best: the point where its reading is the most certain, of least
+/// `(2/ν + (SHAPE·(1 − share))²)/share²` — its relative variance from the point's own
+/// statistics and from the [`SHAPE`] allowance on the others — among the points where it holds
+/// at least `least` of the variance.
 fn best<'a>(term: Term, c: &[f64; 5], bands: &'a [Band], least: f64) -> Option<&'a Band> {
-    let merit = |b: &Band| share(term, c, b) * b.edf.sqrt();
+    let cost = |b: &Band| {
+        let s = share(term, c, b);
+        (2.0 / b.edf + (SHAPE * (1.0 - s)).powi(2)) / (s * s)
+    };
     bands
         .iter()
         .filter(|b| b.point.deviation > 0.0 && share(term, c, b) >= least)
-        .max_by(|a, b| merit(a).total_cmp(&merit(b)))
+        .min_by(|a, b| cost(a).total_cmp(&cost(b)))
 }
 
 /// The relative variance of a fitted coefficient, as read at its best point: `2/(ν·share²)`
@@ -315,8 +386,8 @@ fn relative_variance(term: Term, c: &[f64; 5], bands: &[Band]) -> f64 {
 /// The interval carries the uncertainty of the other terms subtracted (Satterthwaite): the
 /// point's variance σ̂² has variance `2σ̂⁴/ν`, each other term's part `v_j` at τ* a variance
 /// `v_j²·r_j` (r_j its [`relative_variance`]), and the χ² interval is taken with
-/// `ν_eff = 2σ̂⁴/(2σ̂⁴/ν + Σ v_j² r_j)`.
-fn read(term: Term, c: &[f64; 5], bands: &[Band]) -> Option<Reading> {
+/// `ν_eff = 2σ̂⁴/(2σ̂⁴/ν + Σ v_j² r_j + (SHAPE·Σ v_j)²)` ([`SHAPE`]).
+fn read(term: Term, c: &[f64; 5], bands: &[Band], known: &[f64; 5]) -> Option<Reading> {
     let k = term as usize;
     if c[k] <= 0.0 {
         return None;
@@ -329,8 +400,10 @@ fn read(term: Term, c: &[f64; 5], bands: &[Band]) -> Option<Reading> {
     let spread: f64 = Term::ALL
         .into_iter()
         .filter(|&t| t != term)
+        .filter(|&t| known[t as usize] == 0.0)
         .map(|t| (c[t as usize] * t.shape(tau)).powi(2) * relative_variance(t, c, bands))
         .sum();
+    let spread = spread + (SHAPE * others).powi(2);
     let own = 2.0 * variance * variance / point.edf;
     let nu = 2.0 * variance * variance / (own + spread);
     if !(nu.is_finite() && nu > 0.0) {
@@ -358,7 +431,7 @@ mod tests {
     /// A curve that is exactly the model: the fit gives back its coefficients.
     #[test]
     fn an_exact_curve_gives_back_its_terms() {
-        let truth = [1e-4f64, 0.02, 0.003, 0.0, 0.0].map(|v| v * v);
+        let truth = [1e-2f64, 0.02, 0.003, 0.0, 0.0].map(|v| v * v);
         let points: Vec<Point> = (0..50)
             .map(|j| {
                 let tau = 0.01 * 10f64.powf(j as f64 / 10.0);

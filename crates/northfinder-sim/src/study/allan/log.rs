@@ -1,0 +1,579 @@
+//! A static sensor log read in one pass into an Allan-deviation [`Stream`] per column.
+//!
+//! A log is CSV with a header: `time_s` and one or more sensor columns, each column's unit
+//! told by its name's ending, as a record's are:
+//!
+//! | ending | reading | its Allan deviation in |
+//! |---|---|---|
+//! | `_rad_s` | a rate, rad/s | °/h |
+//! | `_rad` (not `encoder_rad`) | an angle increment over the sample, rad (its rate Δθ/dt) | °/h |
+//! | `_m_s2` | an acceleration, m/s² | µg |
+//!
+//! A north-finder record is a log too when its platform stands still (an `encoder_rad` column
+//! that does not move): its sensors then read a constant signal, the Earth's rate and gravity
+//! as the tilt projects them, and a constant has no Allan variance, so the deviation of the
+//! readings is that of the sensor's noise. A spinning record is refused: its gyro carries the
+//! platform's rate as the encoder sees it, and that is not the gyro's noise.
+//!
+//! The sampling must be regular and contiguous: every interval within [`JITTER`] of the first
+//! (a gap is refused with its line; split the log there), the values finite. Memory is the
+//! streams', a few hundred kilobytes whatever the log's length.
+
+use std::io::Read;
+
+use northfinder_core::units::{DEG_PER_HOUR, MICRO_G};
+
+use super::{stream::Stream, Point};
+
+/// Every sampling interval must be within this fraction of the first.
+pub const JITTER: f64 = 0.1;
+
+/// A sensor column's kind, from its name's ending.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// A rate, rad/s.
+    Rate,
+    /// An angle increment per sample, rad.
+    Increment,
+    /// An acceleration, m/s².
+    Acceleration,
+}
+
+impl Kind {
+    /// The kind a column's name says, None for a name without a sensor unit.
+    pub fn of(name: &str) -> Option<Kind> {
+        if name == "encoder_rad" || name == "time_s" {
+            None
+        } else if name.ends_with("_rad_s") {
+            Some(Kind::Rate)
+        } else if name.ends_with("_rad") {
+            Some(Kind::Increment)
+        } else if name.ends_with("_m_s2") {
+            Some(Kind::Acceleration)
+        } else {
+            None
+        }
+    }
+
+    /// Whether it is a gyro's (a rate or an increment).
+    pub fn is_gyro(self) -> bool {
+        self != Kind::Acceleration
+    }
+
+    /// The data-sheet unit of its Allan deviation.
+    pub fn unit(self) -> &'static str {
+        if self.is_gyro() {
+            "°/h"
+        } else {
+            "µg"
+        }
+    }
+
+    /// The factor from the column's reading, sampled every dt, to its rate in the data-sheet
+    /// unit.
+    fn scale(self, dt: f64) -> f64 {
+        match self {
+            Kind::Rate => 1.0 / DEG_PER_HOUR,
+            Kind::Increment => 1.0 / (dt * DEG_PER_HOUR),
+            Kind::Acceleration => 1.0 / MICRO_G,
+        }
+    }
+}
+
+/// One column's curve.
+#[derive(Clone, Debug)]
+pub struct Column {
+    /// Its header name.
+    pub name: String,
+    /// Its kind.
+    pub kind: Kind,
+    /// The overlapping Allan deviation in the data-sheet unit ([`Kind::unit`]).
+    pub points: Vec<Point>,
+    /// An increment column whose every reading is a whole number of one quantum: the pulse
+    /// counter's quantum, rad, and the mean pulses a sample.
+    pub lattice: Option<Lattice>,
+}
+
+/// A pulse counter's lattice: every increment a whole number of `pulse`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Lattice {
+    /// The quantum, rad.
+    pub pulse: f64,
+    /// The mean increment over the quantum: pulses a sample.
+    pub per_sample: f64,
+}
+
+impl Lattice {
+    /// The bound on the rounding's Allan deviation at τ, rad/s: a counter's rounding error e
+    /// lies within ±q/2, so a second difference of the phase within ±2q, and
+    /// `σ(τ) ≤ q/(√2·τ)`; white rounding (a dithered counter) gives `√3·(q/√12)/τ = q/(2τ)`.
+    /// This is the latter, the level an undithered counter's sawtooth also reaches on average.
+    pub fn rounding(&self, tau: f64) -> f64 {
+        self.pulse / (2.0 * tau)
+    }
+}
+
+/// Whether increments fall on one lattice, found as they come: the quantum is the greatest
+/// common divisor of the magnitudes so far (Euclid's, to 10⁻⁷ of the smaller); a quantum below
+/// 10⁻⁶ of the largest magnitude is no lattice (the readings are then continuous).
+#[derive(Clone, Copy, Debug)]
+struct LatticeScan {
+    pulse: Option<f64>,
+    largest: f64,
+    sum: f64,
+}
+
+/// The greatest common divisor of two positive numbers, to a tolerance of 10⁻⁷ of the smaller.
+fn gcd(a: f64, b: f64) -> f64 {
+    let (mut a, mut b) = (a.max(b), a.min(b));
+    let tolerance = 1e-7 * b;
+    while b > tolerance {
+        let r = a % b;
+        a = b;
+        b = if r < tolerance || b - r < tolerance {
+            0.0
+        } else {
+            r
+        };
+    }
+    a
+}
+
+impl LatticeScan {
+    fn new() -> Self {
+        LatticeScan {
+            pulse: None,
+            largest: 0.0,
+            sum: 0.0,
+        }
+    }
+
+    fn push(&mut self, v: f64) {
+        self.sum += v;
+        let a = v.abs();
+        if a == 0.0 {
+            return;
+        }
+        self.largest = self.largest.max(a);
+        self.pulse = Some(self.pulse.map_or(a, |q| gcd(q, a)));
+    }
+
+    fn lattice(&self, rows: u64) -> Option<Lattice> {
+        let pulse = self.pulse.filter(|&q| q >= 1e-6 * self.largest)?;
+        Some(Lattice {
+            pulse,
+            per_sample: (self.sum / rows as f64).abs() / pulse,
+        })
+    }
+}
+
+/// A log's curves.
+#[derive(Clone, Debug)]
+pub struct Analysis {
+    /// One per sensor column analysed, in the header's order.
+    pub columns: Vec<Column>,
+    /// The rows (samples).
+    pub rows: u64,
+    /// The mean sampling interval, s.
+    pub dt: f64,
+    /// What the result should be read with (jitter, …).
+    pub warnings: Vec<String>,
+}
+
+/// Why a log cannot be analysed; every message names the file and, where it applies, the
+/// line (header = line 1), the column and the value.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum LogError {
+    /// Reading failed.
+    #[error("cannot read log `{file}`: {source}")]
+    Read {
+        /// The file.
+        file: String,
+        /// The underlying error.
+        source: std::io::Error,
+    },
+    /// The CSV is malformed.
+    #[error("log `{file}`, line {line}: {message}")]
+    Csv {
+        /// The file.
+        file: String,
+        /// The line.
+        line: u64,
+        /// The parser's message.
+        message: String,
+    },
+    /// The header lacks `time_s`, or has no sensor column, or a column asked for.
+    #[error("log `{file}`: {problem} (the header has: {})", found.join(", "))]
+    Header {
+        /// The file.
+        file: String,
+        /// What is missing.
+        problem: String,
+        /// The header's names.
+        found: Vec<String>,
+    },
+    /// A value is not a finite number.
+    #[error("log `{file}`, line {line}, column `{column}`: `{value}` is not a finite number")]
+    Value {
+        /// The file.
+        file: String,
+        /// The line.
+        line: u64,
+        /// The column.
+        column: String,
+        /// The text.
+        value: String,
+    },
+    /// The sampling is not regular or not contiguous.
+    #[error("log `{file}`, line {line}: {problem}")]
+    Sampling {
+        /// The file.
+        file: String,
+        /// The line.
+        line: u64,
+        /// What is wrong, with the times.
+        problem: String,
+    },
+    /// Too few rows for any averaging time.
+    #[error(
+        "log `{file}` is too short: {rows} rows give no averaging time (the Allan deviation at \
+         τ = dt needs 3 samples; its terms, many more)"
+    )]
+    TooShort {
+        /// The file.
+        file: String,
+        /// The rows read.
+        rows: u64,
+    },
+}
+
+/// Reads the log from `reader` (named `file` in messages) and streams each sensor column, or
+/// those named in `wanted`, into its Allan deviation at `per_decade` averaging times a
+/// decade. `progress` is told the rows read every 2¹⁶ rows.
+pub fn analyse<R: Read>(
+    reader: R,
+    file: &str,
+    wanted: &[String],
+    per_decade: usize,
+    mut progress: impl FnMut(u64),
+) -> Result<Analysis, LogError> {
+    let mut csv = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .comment(Some(b'#'))
+        .from_reader(reader);
+    let names: Vec<String> = csv
+        .headers()
+        .map_err(|e| csv_error(file, e))?
+        .iter()
+        .map(str::to_string)
+        .collect();
+    let header = |problem: String| LogError::Header {
+        file: file.into(),
+        problem,
+        found: names.clone(),
+    };
+    let time = names
+        .iter()
+        .position(|n| n == "time_s")
+        .ok_or_else(|| header("no column `time_s`".into()))?;
+    let encoder = names.iter().position(|n| n == "encoder_rad");
+    let picked: Vec<(usize, Kind)> = if wanted.is_empty() {
+        names
+            .iter()
+            .enumerate()
+            .filter_map(|(i, n)| Kind::of(n).map(|k| (i, k)))
+            .collect()
+    } else {
+        wanted
+            .iter()
+            .map(|w| {
+                let i = names
+                    .iter()
+                    .position(|n| n == w)
+                    .ok_or_else(|| header(format!("no column `{w}`")))?;
+                let kind = Kind::of(w).ok_or_else(|| {
+                    header(format!(
+                        "column `{w}` has no sensor unit in its name (`…_rad_s` a rate, \
+                         `…_rad` an increment, `…_m_s2` an acceleration)"
+                    ))
+                })?;
+                Ok((i, kind))
+            })
+            .collect::<Result<_, LogError>>()?
+    };
+    if picked.is_empty() {
+        return Err(header(
+            "no sensor column (`…_rad_s` a rate, `…_rad` an increment, `…_m_s2` an \
+             acceleration)"
+                .into(),
+        ));
+    }
+    let mut streams: Vec<Stream> = picked
+        .iter()
+        .map(|_| Stream::new(1.0, per_decade))
+        .collect();
+    let mut scans = vec![LatticeScan::new(); picked.len()];
+    let mut row = csv::ByteRecord::new();
+    let mut rows = 0u64;
+    let mut first: Option<(f64, f64)> = None; // t₀, dt₀
+    let mut last = 0.0f64;
+    let mut encoder_first: Option<f64> = None;
+    let mut jitter_sq = 0.0f64;
+    while csv
+        .read_byte_record(&mut row)
+        .map_err(|e| csv_error(file, e))?
+    {
+        let line = row.position().map_or(rows + 2, |p| p.line());
+        let value = |i: usize| -> Result<f64, LogError> {
+            let text = row.get(i).unwrap_or_default();
+            std::str::from_utf8(text)
+                .ok()
+                .and_then(|s| s.parse::<f64>().ok())
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| LogError::Value {
+                    file: file.into(),
+                    line,
+                    column: names[i].clone(),
+                    value: String::from_utf8_lossy(text).into_owned(),
+                })
+        };
+        let t = value(time)?;
+        let sampling = |problem: String| LogError::Sampling {
+            file: file.into(),
+            line,
+            problem,
+        };
+        match (rows, first) {
+            (0, _) => first = Some((t, 0.0)),
+            (1, Some((t0, _))) => {
+                if t <= t0 {
+                    return Err(sampling(format!("time_s {t} does not increase from {t0}")));
+                }
+                first = Some((t0, t - t0));
+            }
+            (_, Some((_, dt0))) => {
+                let interval = t - last;
+                if interval <= 0.0 {
+                    return Err(sampling(format!(
+                        "time_s {t} does not increase from {last}"
+                    )));
+                }
+                if interval > (1.0 + JITTER).max(1.5) * dt0 {
+                    return Err(sampling(format!(
+                        "a gap of {:.6} s after time_s {last} (about {:.0} samples missing at \
+                         dt = {dt0} s); the Allan deviation needs a contiguous log: split it here",
+                        interval - dt0,
+                        interval / dt0 - 1.0
+                    )));
+                }
+                if (interval - dt0).abs() > JITTER * dt0 {
+                    return Err(sampling(format!(
+                        "the interval {interval:.6} s from time_s {last} is not within {}% of \
+                         the first, {dt0} s: the log is not regularly sampled",
+                        100.0 * JITTER
+                    )));
+                }
+                jitter_sq += (interval - dt0) * (interval - dt0);
+            }
+            _ => unreachable!("dt₀ is set on the second row"),
+        }
+        last = t;
+        if let Some(e) = encoder {
+            let angle = value(e)?;
+            let a0 = *encoder_first.get_or_insert(angle);
+            if (angle - a0).abs() > 1e-3 {
+                return Err(sampling(format!(
+                    "the platform turns (encoder_rad moves from {a0} to {angle}): the gyro of a \
+                     spinning record carries the platform's rate, not only its noise; analyse a \
+                     log taken with the platform still"
+                )));
+            }
+        }
+        for (((i, kind), stream), scan) in picked.iter().zip(&mut streams).zip(&mut scans) {
+            let v = value(*i)?;
+            stream.push(v);
+            if *kind == Kind::Increment {
+                scan.push(v);
+            }
+        }
+        rows += 1;
+        if rows.is_multiple_of(1 << 16) {
+            progress(rows);
+        }
+    }
+    if rows < 3 {
+        return Err(LogError::TooShort {
+            file: file.into(),
+            rows,
+        });
+    }
+    let (t0, dt0) = first.expect("rows ≥ 3");
+    let dt = (last - t0) / (rows - 1) as f64;
+    let mut warnings = Vec::new();
+    let rms = (jitter_sq / (rows - 2) as f64).sqrt();
+    if rms > 0.01 * dt {
+        warnings.push(format!(
+            "sampling: the intervals scatter by {:.1}% (RMS) about dt = {dt} s: the deviation at \
+             the shortest τ is inflated by the timing",
+            100.0 * rms / dt
+        ));
+    }
+    if (dt - dt0).abs() > 0.001 * dt {
+        warnings.push(format!(
+            "sampling: the mean interval {dt} s differs from the first, {dt0} s, by more than 0.1%"
+        ));
+    }
+    let columns = picked
+        .iter()
+        .zip(&streams)
+        .zip(&scans)
+        .map(|((&(i, kind), stream), scan)| {
+            let scale = kind.scale(dt);
+            Column {
+                name: names[i].clone(),
+                kind,
+                points: stream
+                    .points()
+                    .into_iter()
+                    .map(|p| Point {
+                        tau: p.factor as f64 * dt,
+                        deviation: p.deviation * scale,
+                        ..p
+                    })
+                    .collect(),
+                lattice: (kind == Kind::Increment)
+                    .then(|| scan.lattice(rows))
+                    .flatten(),
+            }
+        })
+        .collect();
+    Ok(Analysis {
+        columns,
+        rows,
+        dt,
+        warnings,
+    })
+}
+
+fn csv_error(file: &str, e: csv::Error) -> LogError {
+    let line = e.position().map_or(0, |p| p.line());
+    match e.into_kind() {
+        csv::ErrorKind::Io(source) => LogError::Read {
+            file: file.into(),
+            source,
+        },
+        kind => LogError::Csv {
+            file: file.into(),
+            line,
+            message: format!("{kind:?}"),
+        },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(text: &str) -> Result<Analysis, LogError> {
+        analyse(text.as_bytes(), "log.csv", &[], 10, |_| {})
+    }
+
+    #[test]
+    fn kinds_by_name() {
+        assert_eq!(Kind::of("gyro_rad_s"), Some(Kind::Rate));
+        assert_eq!(Kind::of("gyro_dtheta_rad"), Some(Kind::Increment));
+        assert_eq!(Kind::of("accel_m_s2"), Some(Kind::Acceleration));
+        assert_eq!(Kind::of("encoder_rad"), None);
+        assert_eq!(Kind::of("temperature_c"), None);
+    }
+
+    #[test]
+    fn bad_logs_are_named() {
+        let e = run("t,gyro_rad_s\n0,1\n").unwrap_err().to_string();
+        assert!(
+            e.contains("no column `time_s`") && e.contains("t, gyro_rad_s"),
+            "{e}"
+        );
+        let e = run("time_s,temp_c\n0,1\n").unwrap_err().to_string();
+        assert!(e.contains("no sensor column"), "{e}");
+        let e = run("time_s,gyro_rad_s\n0,1\n0.1,2\n0.2,nan\n")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("line 4, column `gyro_rad_s`: `nan`"), "{e}");
+        let e = run("time_s,gyro_rad_s\n0,1\n0.1,2\n0.5,3\n0.6,1\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("line 4: a gap of 0.3") && e.contains("3 samples"),
+            "{e}"
+        );
+        let e = run("time_s,gyro_rad_s\n0,1\n0.1,2\n0.25,3\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("line 4") && e.contains("not regularly sampled"),
+            "{e}"
+        );
+        let e = run("time_s,gyro_rad_s\n0,1\n0.1,2\n0.1,3\n")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("does not increase"), "{e}");
+        let e = run("time_s,gyro_rad_s\n0,1\n0.1,2\n")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("too short: 2 rows"), "{e}");
+        let e = run("time_s,encoder_rad,gyro_rad_s\n0,0,1\n0.1,0.01,2\n0.2,0.02,3\n")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("line 3: the platform turns"), "{e}");
+        let e = analyse(
+            "time_s,gyro_rad_s\n0,1\n".as_bytes(),
+            "log.csv",
+            &["accel_m_s2".into()],
+            10,
+            |_| {},
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("no column `accel_m_s2`"), "{e}");
+    }
+
+    /// Units: an increment of 1e-6 rad alternating in sign every 0.1 s is a rate of ±1e-5 rad/s;
+    /// at τ = dt the Allan deviation of ±a alternating is `√(⟨(y₁ − y₀)²⟩/2) = √2·a`, in °/h.
+    #[test]
+    fn increments_are_rates_in_degrees_per_hour() {
+        let mut text = String::from("time_s,gyro_dtheta_rad,accel_m_s2\n");
+        for k in 0..100 {
+            let s = if k % 2 == 0 { 1.0 } else { -1.0 };
+            text += &format!("{},{},{}\n", k as f64 * 0.1, s * 1e-6, 9.8 + s * 1e-5);
+        }
+        let a = run(&text).unwrap();
+        assert_eq!(a.rows, 100);
+        assert!((a.dt - 0.1).abs() < 1e-12);
+        let gyro = a.columns[0].points[0];
+        let expected = 2f64.sqrt() * 1e-5 / DEG_PER_HOUR;
+        assert!((gyro.deviation / expected - 1.0).abs() < 1e-9, "{gyro:?}");
+        let accel = a.columns[1].points[0];
+        let expected = 2f64.sqrt() * 1e-5 / MICRO_G;
+        assert!((accel.deviation / expected - 1.0).abs() < 1e-9, "{accel:?}");
+        assert_eq!(a.columns[1].kind.unit(), "µg");
+        let lattice = a.columns[0].lattice.unwrap();
+        assert_eq!(lattice.pulse, 1e-6);
+        assert_eq!(a.columns[1].lattice, None);
+    }
+
+    #[test]
+    fn a_pulse_counter_is_found_by_its_lattice() {
+        let mut scan = LatticeScan::new();
+        for v in [0.0, 3.0, 0.0, 2.0, 0.0, 0.0, -1.0, 0.0] {
+            scan.push(v * 7.76e-6);
+        }
+        let l = scan.lattice(8).unwrap();
+        assert!((l.pulse - 7.76e-6).abs() < 1e-18);
+        assert!((l.per_sample - 0.5).abs() < 1e-9);
+        // An irrational multiple: no lattice.
+        scan.push(7.76e-6 * std::f64::consts::PI);
+        assert_eq!(scan.lattice(9), None);
+    }
+}
