@@ -430,7 +430,7 @@ fn plot(name: &str, a: &Analysis, fits: &[Fit]) -> Panels {
             let line = taus.iter().map(|&tau| (tau, (c2 * t.shape(tau)).sqrt()));
             chart.push(
                 Series::dashed(
-                    format!("{k} = {:.3e} (slope {:+})", r.value * f, t.slope()),
+                    format!("{k} = {:.4} (slope {})", r.value * f, t.slope_text()),
                     line,
                 )
                 .colour(i + 1),

@@ -96,6 +96,17 @@ impl Term {
         }
     }
 
+    /// The log-log slope of its Allan deviation, as a data sheet writes it.
+    pub fn slope_text(self) -> &'static str {
+        match self {
+            Term::Quantization => "−1",
+            Term::RandomWalk => "−1/2",
+            Term::BiasInstability => "0",
+            Term::RateRandomWalk => "+1/2",
+            Term::RateRamp => "+1",
+        }
+    }
+
     /// The log-log slope of its Allan deviation.
     pub fn slope(self) -> f64 {
         match self {
