@@ -17,7 +17,10 @@ one() { # seed
     local csv="$out/log-$1.csv"
     "$bin" simulate --scenario "$scenario" --seed "$1" --set "sampling.duration_s=$duration" \
         --set 'platform.index={positions=2,dwell_s=1e6,move_s=1}' --out "$csv" 2>/dev/null
-    "$bin" allan "$csv" --json >"$out/log-$1.json" 2>/dev/null
+    "$bin" allan "$csv" --json >"$out/log-$1.json" 2>"$out/log-$1.err" || {
+        echo "log $1: allan failed: $(cat "$out/log-$1.err")" >&2
+        rm -f "$out/log-$1.json"
+    }
     rm -f "$csv"
 }
 export -f one

@@ -1,14 +1,13 @@
 //! `northfinder allan`: the Allan deviation of a static sensor log and its IEEE Std 952 terms.
 
-use std::fs::File;
-use std::io::{BufReader, IsTerminal, Write};
+use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use northfinder_core::units::{ARCSEC, DEG_PER_HOUR};
 use northfinder_plot::{Chart, Panels, Series};
-use northfinder_sim::study::allan::log::{analyse, Analysis, Column, Kind};
+use northfinder_sim::study::allan::log::{analyse_path, Analysis, Column, Kind};
 use northfinder_sim::study::allan::terms::{self, Fit, Reading, Term};
 use northfinder_solve::output::write_atomic;
 use serde_json::{json, Value};
@@ -103,18 +102,7 @@ pub fn run(args: Args) -> Result<()> {
         }
     };
     let per_decade = usize::from(args.per_decade);
-    let analysis = if name == "-" {
-        analyse(std::io::stdin().lock(), "-", &args.column, per_decade, tick)?
-    } else {
-        let file = File::open(&args.log).with_context(|| format!("cannot open log `{name}`"))?;
-        analyse(
-            BufReader::with_capacity(1 << 20, file),
-            &name,
-            &args.column,
-            per_decade,
-            tick,
-        )?
-    };
+    let analysis = analyse_path(&args.log, &args.column, per_decade, tick)?;
     if let Some(bar) = &bar {
         bar.finish_and_clear();
     }

@@ -6,6 +6,23 @@ mod common;
 
 use common::*;
 
+/// A reading against its truth, at one fixed seed: a 95% interval misses 5% of the time by
+/// design (its coverage is `bench/allan.sh`'s and `sim/tests/allan.rs`'s to measure), so the
+/// test asks for 4 of its standard errors, σ ≈ (hi − lo)/(2 × 1.96) (a two-sided normal tail
+/// of 6·10⁻⁵), and an interval narrower than `widest` (hi/lo) to be worth having.
+fn within_four_sigma(t: &serde_json::Value, truth: f64, widest: f64) {
+    let (lo, hi, value) = (num(t, "lo"), num(t, "hi"), num(t, "value"));
+    let sigma = (hi - lo) / (2.0 * 1.96);
+    assert!(
+        (value - truth).abs() <= 4.0 * sigma,
+        "{truth} more than 4σ from {t}"
+    );
+    assert!(
+        hi / lo < widest,
+        "an interval too wide to tell anything: {t}"
+    );
+}
+
 /// A static record of the navigation-grade instrument (the platform held at one index position
 /// for the whole record): `seconds` long, seed 7.
 fn static_record(dir: &std::path::Path, seconds: u32) -> std::path::PathBuf {
@@ -27,9 +44,8 @@ fn static_record(dir: &std::path::Path, seconds: u32) -> std::path::PathBuf {
 }
 
 /// One hour of the navigation-grade instrument standing still: the accelerometer's
-/// velocity random walk (5 µg/√Hz) and bias-instability floor (7 µg) are read with 95%
-/// intervals that hold the scenario's values (one fixed seed; the intervals' coverage over 50
-/// fresh logs is `bench/allan.sh`'s); the gyro's counter of 1.6″ pulses is found from its
+/// velocity random walk (5 µg/√Hz) and bias-instability floor (7 µg) are read within 4σ of the
+/// scenario's values ([`within_four_sigma`]); the gyro's counter of 1.6″ pulses is found from its
 /// lattice, exactly, and warned of; the curve is in µg and °/h with ν on each point; the
 /// scenario keys, the CSV and the plot are written.
 #[test]
@@ -172,9 +188,38 @@ fn bad_logs_are_refused_by_line() {
         ["allan", p(&dir.path().join("missing.csv"))],
         &["cannot open log", "missing.csv"],
     );
-    // A spinning record is not a static log.
-    let spinning = dir.path().join("spin.csv");
-    simulate_to(&paper_scenario(), &spinning);
-    fails(["allan", p(&spinning)], &["the platform turns", "still"]);
     ok(["allan", p(&good)]);
+}
+
+/// A spinning record: its fitted signal (1× and 2× the rotation, the gyro's platform rate as
+/// the encoder measures it) removed, the residual is the sensors' white noise, the paper
+/// scenario's 0.05 °/h and 20 µg a sample at 100 Hz: ARW 0.05 °/h·√0.01 s = 0.005 °/h·√s =
+/// 8.33e-5 °/√h, VRW 20 µg·√0.01 s = 2 µg/√Hz, each within 4σ ([`within_four_sigma`]).
+#[test]
+fn a_spinning_record_gives_its_sensors_noise() {
+    let dir = tmp();
+    let (record, _) = paper_record(dir.path(), 3);
+    let r = ok(["allan", p(&record), "--json"]);
+    let v = r.json();
+    assert!(
+        v["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|w| w.as_str().unwrap().contains("a spinning record")),
+        "{v}"
+    );
+    let columns = v["columns"].as_array().unwrap();
+    let term = |c: usize, key: &str| columns[c]["terms"][key].clone();
+    for (c, key, truth) in [
+        (0, "angle_random_walk_deg_rt_h", 0.005 / 60.0),
+        (1, "velocity_random_walk_ug_rt_hz", 2.0),
+    ] {
+        within_four_sigma(&term(c, key), truth, 1.2);
+    }
+    // From standard input it cannot be read twice: refused, saying so.
+    let r = run_with(["allan", "-"], |cmd| {
+        cmd.stdin(std::fs::File::open(&record).unwrap());
+    });
+    assert_clean_failure(&r, &["spinning record", "give it as a file"]);
 }

@@ -21,6 +21,7 @@
 
 use std::io::Read;
 
+use northfinder_core::lockin::LeastSquares;
 use northfinder_core::units::{DEG_PER_HOUR, MICRO_G};
 
 use super::{stream::Stream, Point};
@@ -178,6 +179,8 @@ pub struct Analysis {
     pub dt: f64,
     /// What the result should be read with (jitter, …).
     pub warnings: Vec<String>,
+    /// Whether the record spun, so that its fitted signal was removed first.
+    pub spinning: bool,
 }
 
 /// Why a log cannot be analysed; every message names the file and, where it applies, the
@@ -185,6 +188,14 @@ pub struct Analysis {
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum LogError {
+    /// The file could not be opened.
+    #[error("cannot open log `{file}`: {source}")]
+    Open {
+        /// The file.
+        file: String,
+        /// The underlying error.
+        source: std::io::Error,
+    },
     /// Reading failed.
     #[error("cannot read log `{file}`: {source}")]
     Read {
@@ -235,6 +246,14 @@ pub enum LogError {
         /// What is wrong, with the times.
         problem: String,
     },
+    /// The record as a whole cannot be analysed.
+    #[error("log `{file}`: {problem}")]
+    Record {
+        /// The file.
+        file: String,
+        /// Why.
+        problem: String,
+    },
     /// Too few rows for any averaging time.
     #[error(
         "log `{file}` is too short: {rows} rows give no averaging time (the Allan deviation at \
@@ -248,82 +267,127 @@ pub enum LogError {
     },
 }
 
-/// Reads the log from `reader` (named `file` in messages) and streams each sensor column, or
-/// those named in `wanted`, into its Allan deviation at `per_decade` averaging times a
-/// decade. `progress` is told the rows read every 2¹⁶ rows.
-pub fn analyse<R: Read>(
+/// The header's columns: time, encoder, and the sensor columns picked.
+struct Header {
+    names: Vec<String>,
+    time: usize,
+    encoder: Option<usize>,
+    picked: Vec<(usize, Kind)>,
+}
+
+impl Header {
+    fn read<R: Read>(
+        csv: &mut csv::Reader<R>,
+        file: &str,
+        wanted: &[String],
+    ) -> Result<Header, LogError> {
+        let names: Vec<String> = csv
+            .headers()
+            .map_err(|e| csv_error(file, e))?
+            .iter()
+            .map(str::to_string)
+            .collect();
+        let header = |problem: String| LogError::Header {
+            file: file.into(),
+            problem,
+            found: names.clone(),
+        };
+        let time = names
+            .iter()
+            .position(|n| n == "time_s")
+            .ok_or_else(|| header("no column `time_s`".into()))?;
+        let encoder = names.iter().position(|n| n == "encoder_rad");
+        let picked: Vec<(usize, Kind)> = if wanted.is_empty() {
+            names
+                .iter()
+                .enumerate()
+                .filter_map(|(i, n)| Kind::of(n).map(|k| (i, k)))
+                .collect()
+        } else {
+            wanted
+                .iter()
+                .map(|w| {
+                    let i = names
+                        .iter()
+                        .position(|n| n == w)
+                        .ok_or_else(|| header(format!("no column `{w}`")))?;
+                    let kind = Kind::of(w).ok_or_else(|| {
+                        header(format!(
+                            "column `{w}` has no sensor unit in its name (`…_rad_s` a rate, \
+                             `…_rad` an increment, `…_m_s2` an acceleration)"
+                        ))
+                    })?;
+                    Ok((i, kind))
+                })
+                .collect::<Result<_, LogError>>()?
+        };
+        if picked.is_empty() {
+            return Err(header(
+                "no sensor column (`…_rad_s` a rate, `…_rad` an increment, `…_m_s2` an \
+                 acceleration)"
+                    .into(),
+            ));
+        }
+        Ok(Header {
+            names,
+            time,
+            encoder,
+            picked,
+        })
+    }
+}
+
+/// One row as the passes see it: its time, the platform's unwrapped angle (0 without an
+/// encoder) and the picked columns' values, in order.
+struct Row<'a> {
+    time: f64,
+    angle: f64,
+    values: &'a [f64],
+}
+
+/// What one pass over the rows learnt of the sampling.
+#[derive(Clone, Copy, Debug)]
+struct Sampling {
+    rows: u64,
+    t0: f64,
+    dt0: f64,
+    last: f64,
+    jitter_sq: f64,
+    /// The platform's largest turn from its first angle, rad.
+    turn: f64,
+}
+
+/// Reads every row, checking the sampling and the values, and hands each to `visit`.
+fn scan<R: Read>(
     reader: R,
     file: &str,
     wanted: &[String],
-    per_decade: usize,
-    mut progress: impl FnMut(u64),
-) -> Result<Analysis, LogError> {
+    progress: &mut dyn FnMut(u64),
+    mut visit: impl FnMut(&Row, &Header),
+) -> Result<(Header, Sampling), LogError> {
     let mut csv = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .comment(Some(b'#'))
         .from_reader(reader);
-    let names: Vec<String> = csv
-        .headers()
-        .map_err(|e| csv_error(file, e))?
-        .iter()
-        .map(str::to_string)
-        .collect();
-    let header = |problem: String| LogError::Header {
-        file: file.into(),
-        problem,
-        found: names.clone(),
-    };
-    let time = names
-        .iter()
-        .position(|n| n == "time_s")
-        .ok_or_else(|| header("no column `time_s`".into()))?;
-    let encoder = names.iter().position(|n| n == "encoder_rad");
-    let picked: Vec<(usize, Kind)> = if wanted.is_empty() {
-        names
-            .iter()
-            .enumerate()
-            .filter_map(|(i, n)| Kind::of(n).map(|k| (i, k)))
-            .collect()
-    } else {
-        wanted
-            .iter()
-            .map(|w| {
-                let i = names
-                    .iter()
-                    .position(|n| n == w)
-                    .ok_or_else(|| header(format!("no column `{w}`")))?;
-                let kind = Kind::of(w).ok_or_else(|| {
-                    header(format!(
-                        "column `{w}` has no sensor unit in its name (`…_rad_s` a rate, \
-                         `…_rad` an increment, `…_m_s2` an acceleration)"
-                    ))
-                })?;
-                Ok((i, kind))
-            })
-            .collect::<Result<_, LogError>>()?
-    };
-    if picked.is_empty() {
-        return Err(header(
-            "no sensor column (`…_rad_s` a rate, `…_rad` an increment, `…_m_s2` an \
-             acceleration)"
-                .into(),
-        ));
-    }
-    let mut streams: Vec<Stream> = picked
-        .iter()
-        .map(|_| Stream::new(1.0, per_decade))
-        .collect();
-    let mut scans = vec![LatticeScan::new(); picked.len()];
+    let header = Header::read(&mut csv, file, wanted)?;
+    let names = &header.names;
     let mut row = csv::ByteRecord::new();
-    let mut rows = 0u64;
+    let mut values = vec![0.0; header.picked.len()];
     let mut first: Option<(f64, f64)> = None; // t₀, dt₀
-    let mut last = 0.0f64;
-    let mut encoder_first: Option<f64> = None;
-    let mut jitter_sq = 0.0f64;
+    let mut sampling = Sampling {
+        rows: 0,
+        t0: 0.0,
+        dt0: 0.0,
+        last: 0.0,
+        jitter_sq: 0.0,
+        turn: 0.0,
+    };
+    let (mut wrapped, mut angle) = (None::<f64>, 0.0f64);
     while csv
         .read_byte_record(&mut row)
         .map_err(|e| csv_error(file, e))?
     {
+        let rows = sampling.rows;
         let line = row.position().map_or(rows + 2, |p| p.line());
         let value = |i: usize| -> Result<f64, LogError> {
             let text = row.get(i).unwrap_or_default();
@@ -338,29 +402,32 @@ pub fn analyse<R: Read>(
                     value: String::from_utf8_lossy(text).into_owned(),
                 })
         };
-        let t = value(time)?;
-        let sampling = |problem: String| LogError::Sampling {
+        let t = value(header.time)?;
+        let sampling_error = |problem: String| LogError::Sampling {
             file: file.into(),
             line,
             problem,
         };
+        let last = sampling.last;
         match (rows, first) {
             (0, _) => first = Some((t, 0.0)),
             (1, Some((t0, _))) => {
                 if t <= t0 {
-                    return Err(sampling(format!("time_s {t} does not increase from {t0}")));
+                    return Err(sampling_error(format!(
+                        "time_s {t} does not increase from {t0}"
+                    )));
                 }
                 first = Some((t0, t - t0));
             }
             (_, Some((_, dt0))) => {
                 let interval = t - last;
                 if interval <= 0.0 {
-                    return Err(sampling(format!(
+                    return Err(sampling_error(format!(
                         "time_s {t} does not increase from {last}"
                     )));
                 }
                 if interval > (1.0 + JITTER).max(1.5) * dt0 {
-                    return Err(sampling(format!(
+                    return Err(sampling_error(format!(
                         "a gap of {:.6} s after time_s {last} (about {:.0} samples missing at \
                          dt = {dt0} s); the Allan deviation needs a contiguous log: split it here",
                         interval - dt0,
@@ -368,50 +435,292 @@ pub fn analyse<R: Read>(
                     )));
                 }
                 if (interval - dt0).abs() > JITTER * dt0 {
-                    return Err(sampling(format!(
+                    return Err(sampling_error(format!(
                         "the interval {interval:.6} s from time_s {last} is not within {}% of \
                          the first, {dt0} s: the log is not regularly sampled",
                         100.0 * JITTER
                     )));
                 }
-                jitter_sq += (interval - dt0) * (interval - dt0);
+                sampling.jitter_sq += (interval - dt0) * (interval - dt0);
             }
             _ => unreachable!("dt₀ is set on the second row"),
         }
-        last = t;
-        if let Some(e) = encoder {
-            let angle = value(e)?;
-            let a0 = *encoder_first.get_or_insert(angle);
-            if (angle - a0).abs() > 1e-3 {
-                return Err(sampling(format!(
-                    "the platform turns (encoder_rad moves from {a0} to {angle}): the gyro of a \
-                     spinning record carries the platform's rate, not only its noise; analyse a \
-                     log taken with the platform still"
-                )));
+        sampling.last = t;
+        if let Some(e) = header.encoder {
+            // Unwrapped: each step taken within (−π, π].
+            let reading = value(e)?;
+            if let Some(previous) = wrapped {
+                let step = reading - previous;
+                angle += step - core::f64::consts::TAU * (step / core::f64::consts::TAU).round();
             }
+            wrapped = Some(reading);
+            sampling.turn = sampling.turn.max(angle.abs());
         }
-        for (((i, kind), stream), scan) in picked.iter().zip(&mut streams).zip(&mut scans) {
-            let v = value(*i)?;
-            stream.push(v);
-            if *kind == Kind::Increment {
-                scan.push(v);
-            }
+        for (slot, &(i, _)) in values.iter_mut().zip(&header.picked) {
+            *slot = value(i)?;
         }
-        rows += 1;
-        if rows.is_multiple_of(1 << 16) {
-            progress(rows);
+        visit(
+            &Row {
+                time: t,
+                angle,
+                values: &values,
+            },
+            &header,
+        );
+        sampling.rows += 1;
+        if sampling.rows.is_multiple_of(1 << 16) {
+            progress(sampling.rows);
         }
     }
-    if rows < 3 {
+    if sampling.rows < 3 {
         return Err(LogError::TooShort {
             file: file.into(),
-            rows,
+            rows: sampling.rows,
         });
     }
     let (t0, dt0) = first.expect("rows ≥ 3");
-    let dt = (last - t0) / (rows - 1) as f64;
+    sampling.t0 = t0;
+    sampling.dt0 = dt0;
+    Ok((header, sampling))
+}
+
+/// A platform that turns less than this, rad, stands still.
+const STILL: f64 = 1e-3;
+
+/// The signal of a spinning record, fitted to one column's readings: the once- and
+/// twice-per-revolution terms and, for a gyro, the platform's rate as the encoder measures it,
+/// `y ≈ D + Σ_{h=1,2} (C_h cos hα + S_h sin hα) + s·α̇` (an increment's `Δθ ≈ dt·(…) + s·Δα`).
+/// An accelerometer's fit has no rate term.
+#[derive(Clone, Copy, Debug)]
+enum Signal {
+    Gyro(LeastSquares<6>),
+    Accel(LeastSquares<5>),
+}
+
+/// The basis of one row of column `kind`: `dt` (1 for a rate or an acceleration; the interval
+/// for an increment), the angle at the sample (mid-interval for an increment) and the
+/// encoder's step over the interval (for a gyro's rate term).
+fn basis5(weight: f64, angle: f64) -> [f64; 5] {
+    let (s1, c1) = angle.sin_cos();
+    let (s2, c2) = (2.0 * angle).sin_cos();
+    [weight, weight * c1, weight * s1, weight * c2, weight * s2]
+}
+
+fn basis6(weight: f64, angle: f64, step: f64) -> [f64; 6] {
+    let b = basis5(weight, angle);
+    [b[0], b[1], b[2], b[3], b[4], step]
+}
+
+impl Signal {
+    fn new(kind: Kind) -> Self {
+        if kind.is_gyro() {
+            Signal::Gyro(LeastSquares::default())
+        } else {
+            Signal::Accel(LeastSquares::default())
+        }
+    }
+
+    /// Adds a row (an accelerometer's sixth basis entry is 0 and left out).
+    fn add(&mut self, x: &[f64; 6], y: f64) {
+        match self {
+            Signal::Gyro(ls) => ls.add(x, y),
+            Signal::Accel(ls) => ls.add(&[x[0], x[1], x[2], x[3], x[4]], y),
+        }
+    }
+
+    /// The fitted coefficients (an accelerometer's sixth is 0), None if the rows do not
+    /// determine them.
+    fn theta(&self) -> Option<[f64; 6]> {
+        match self {
+            Signal::Gyro(ls) => ls.solve().map(|s| s.theta),
+            Signal::Accel(ls) => ls.solve().map(|s| {
+                let t = s.theta;
+                [t[0], t[1], t[2], t[3], t[4], 0.0]
+            }),
+        }
+    }
+}
+
+/// A column's row as the fit sees it: (its basis, its target), given the previous row's
+/// angle and the interval since (None on the first row, where a gyro has no step: it is left
+/// out). An increment is fitted as `dt·(…) + s·Δα` at the interval's mid-angle, a rate as
+/// `(…) + s·Δα/dt` with the encoder's step over the interval ending at its sample.
+fn fit_row(
+    kind: Kind,
+    previous: Option<(f64, f64)>,
+    angle: f64,
+    y: f64,
+) -> Option<([f64; 6], f64)> {
+    match kind {
+        Kind::Acceleration => {
+            let b = basis5(1.0, angle);
+            Some(([b[0], b[1], b[2], b[3], b[4], 0.0], y))
+        }
+        Kind::Increment => {
+            let (p, dt) = previous?;
+            Some((basis6(dt, 0.5 * (p + angle), angle - p), y))
+        }
+        Kind::Rate => {
+            let (p, dt) = previous?;
+            Some((basis6(1.0, angle, (angle - p) / dt), y))
+        }
+    }
+}
+
+/// Reads the log at `path` (`-`: standard input) and streams each sensor column, or those
+/// named in `wanted`, into its Allan deviation at `per_decade` averaging times a decade.
+/// `progress` is told the rows read every 2¹⁶ rows (of each pass).
+///
+/// A spinning record is read twice: first to fit each column's signal ([`Signal`]: the
+/// once- and twice-per-revolution terms and, for a gyro, the platform's rate as the encoder
+/// measures it, scaled by a fitted `s`, the cosine of the skew), then to stream the residuals.
+/// What remains is the sensor's noise, with the encoder's noise `s·δα` in a gyro's (white angle
+/// noise: the quantization slope) and the fitted terms' leakage at the shortest τ; standard
+/// input can only be read once, so a spinning record must come from a file.
+pub fn analyse_path(
+    path: &std::path::Path,
+    wanted: &[String],
+    per_decade: usize,
+    mut progress: impl FnMut(u64),
+) -> Result<Analysis, LogError> {
+    let file = path.display().to_string();
+    let open = || -> Result<Box<dyn Read>, LogError> {
+        if file == "-" {
+            return Ok(Box::new(std::io::stdin().lock()));
+        }
+        std::fs::File::open(path)
+            .map(|f| Box::new(std::io::BufReader::with_capacity(1 << 20, f)) as Box<dyn Read>)
+            .map_err(|source| LogError::Open {
+                file: file.clone(),
+                source,
+            })
+    };
+    let (header, sampling, still, scans, fits) =
+        first_pass(open()?, &file, wanted, per_decade, &mut progress)?;
+    let dt = (sampling.last - sampling.t0) / (sampling.rows - 1) as f64;
+    let spinning = sampling.turn > STILL;
+    let streams = if spinning {
+        if file == "-" {
+            return Err(LogError::Record {
+                file,
+                problem: "a spinning record (its encoder_rad turns) is read twice, to fit its \
+                          signal and then analyse the residual: give it as a file, not on \
+                          standard input"
+                    .into(),
+            });
+        }
+        residuals(
+            &open,
+            &file,
+            wanted,
+            &header,
+            &fits,
+            per_decade,
+            &mut progress,
+        )?
+    } else {
+        still
+    };
+    Ok(finish(&header, &sampling, dt, &streams, &scans, spinning))
+}
+
+/// The first pass: the streams as if the platform stood still, the lattices, and each
+/// column's signal fit (used only if the record turns out to spin).
+#[allow(clippy::type_complexity)]
+fn first_pass<R: Read>(
+    reader: R,
+    file: &str,
+    wanted: &[String],
+    per_decade: usize,
+    progress: &mut dyn FnMut(u64),
+) -> Result<(Header, Sampling, Vec<Stream>, Vec<LatticeScan>, Vec<Signal>), LogError> {
+    let mut streams: Vec<Stream> = Vec::new();
+    let mut scans: Vec<LatticeScan> = Vec::new();
+    let mut fits: Vec<Signal> = Vec::new();
+    let mut kinds: Vec<Kind> = Vec::new();
+    let mut previous: Option<(f64, f64)> = None; // angle, time
+    let (header, sampling) = scan(reader, file, wanted, progress, |row, header| {
+        if streams.is_empty() {
+            kinds = header.picked.iter().map(|&(_, k)| k).collect();
+            streams = kinds.iter().map(|_| Stream::new(1.0, per_decade)).collect();
+            scans = vec![LatticeScan::new(); kinds.len()];
+            fits = kinds.iter().map(|&k| Signal::new(k)).collect();
+        }
+        for (((stream, scan), fit), (&kind, &y)) in streams
+            .iter_mut()
+            .zip(&mut scans)
+            .zip(&mut fits)
+            .zip(kinds.iter().zip(row.values))
+        {
+            stream.push(y);
+            if kind == Kind::Increment {
+                scan.push(y);
+            }
+            let step = previous.map(|(a, t)| (a, row.time - t));
+            if let Some((x, target)) = fit_row(kind, step, row.angle, y) {
+                fit.add(&x, target);
+            }
+        }
+        previous = Some((row.angle, row.time));
+    })?;
+    Ok((header, sampling, streams, scans, fits))
+}
+
+/// The second pass of a spinning record: each column's residual from its fitted signal,
+/// streamed.
+fn residuals(
+    open: &dyn Fn() -> Result<Box<dyn Read>, LogError>,
+    file: &str,
+    wanted: &[String],
+    header: &Header,
+    fits: &[Signal],
+    per_decade: usize,
+    progress: &mut dyn FnMut(u64),
+) -> Result<Vec<Stream>, LogError> {
+    let kinds: Vec<Kind> = header.picked.iter().map(|&(_, k)| k).collect();
+    let thetas: Vec<[f64; 6]> = fits
+        .iter()
+        .zip(&header.picked)
+        .map(|(fit, &(i, _))| {
+            fit.theta().ok_or_else(|| LogError::Record {
+                file: file.into(),
+                problem: format!(
+                    "the signal of column `{}` cannot be fitted: the platform does not turn \
+                     through enough angles",
+                    header.names[i]
+                ),
+            })
+        })
+        .collect::<Result<_, _>>()?;
+    let mut streams: Vec<Stream> = kinds.iter().map(|_| Stream::new(1.0, per_decade)).collect();
+    let mut previous: Option<(f64, f64)> = None;
+    scan(open()?, file, wanted, progress, |row, _| {
+        for (((stream, &kind), theta), &y) in
+            streams.iter_mut().zip(&kinds).zip(&thetas).zip(row.values)
+        {
+            let step = previous.map(|(a, t)| (a, row.time - t));
+            if let Some((x, target)) = fit_row(kind, step, row.angle, y) {
+                let model: f64 = x.iter().zip(theta).map(|(x, t)| x * t).sum();
+                stream.push(target - model);
+            }
+        }
+        previous = Some((row.angle, row.time));
+    })?;
+    Ok(streams)
+}
+
+/// The columns' curves in their data-sheet units, and the sampling's warnings.
+fn finish(
+    header: &Header,
+    sampling: &Sampling,
+    dt: f64,
+    streams: &[Stream],
+    scans: &[LatticeScan],
+    spinning: bool,
+) -> Analysis {
+    let rows = sampling.rows;
     let mut warnings = Vec::new();
-    let rms = (jitter_sq / (rows - 2) as f64).sqrt();
+    let rms = (sampling.jitter_sq / (rows - 2) as f64).sqrt();
     if rms > 0.01 * dt {
         warnings.push(format!(
             "sampling: the intervals scatter by {:.1}% (RMS) about dt = {dt} s: the deviation at \
@@ -419,19 +728,29 @@ pub fn analyse<R: Read>(
             100.0 * rms / dt
         ));
     }
-    if (dt - dt0).abs() > 0.001 * dt {
+    if (dt - sampling.dt0).abs() > 0.001 * dt {
         warnings.push(format!(
-            "sampling: the mean interval {dt} s differs from the first, {dt0} s, by more than 0.1%"
+            "sampling: the mean interval {dt} s differs from the first, {} s, by more than 0.1%",
+            sampling.dt0
         ));
     }
-    let columns = picked
+    if spinning {
+        warnings.push(
+            "a spinning record: each column's fitted signal (1× and 2× the rotation, and a \
+             gyro's platform rate as its encoder measures it) is removed first; a gyro's \
+             residual holds the encoder's noise too (white angle noise, slope −1)"
+                .to_string(),
+        );
+    }
+    let columns = header
+        .picked
         .iter()
-        .zip(&streams)
-        .zip(&scans)
+        .zip(streams)
+        .zip(scans)
         .map(|((&(i, kind), stream), scan)| {
             let scale = kind.scale(dt);
             Column {
-                name: names[i].clone(),
+                name: header.names[i].clone(),
                 kind,
                 points: stream
                     .points()
@@ -448,12 +767,37 @@ pub fn analyse<R: Read>(
             }
         })
         .collect();
-    Ok(Analysis {
+    Analysis {
         columns,
         rows,
         dt,
         warnings,
-    })
+        spinning,
+    }
+}
+
+/// [`analyse_path`] on a reader read once (a still log; a spinning one is refused).
+pub fn analyse<R: Read>(
+    reader: R,
+    file: &str,
+    wanted: &[String],
+    per_decade: usize,
+    mut progress: impl FnMut(u64),
+) -> Result<Analysis, LogError> {
+    let (header, sampling, streams, scans, _) =
+        first_pass(reader, file, wanted, per_decade, &mut progress)?;
+    if sampling.turn > STILL {
+        return Err(LogError::Record {
+            file: file.into(),
+            problem: format!(
+                "the platform turns ({:.3} rad): a spinning record is read twice, to fit its \
+                 signal and then analyse the residual: give it as a file",
+                sampling.turn
+            ),
+        });
+    }
+    let dt = (sampling.last - sampling.t0) / (sampling.rows - 1) as f64;
+    Ok(finish(&header, &sampling, dt, &streams, &scans, false))
 }
 
 fn csv_error(file: &str, e: csv::Error) -> LogError {
@@ -526,7 +870,10 @@ mod tests {
         let e = run("time_s,encoder_rad,gyro_rad_s\n0,0,1\n0.1,0.01,2\n0.2,0.02,3\n")
             .unwrap_err()
             .to_string();
-        assert!(e.contains("line 3: the platform turns"), "{e}");
+        assert!(
+            e.contains("the platform turns") && e.contains("give it as a file"),
+            "{e}"
+        );
         let e = analyse(
             "time_s,gyro_rad_s\n0,1\n".as_bytes(),
             "log.csv",

@@ -30,7 +30,7 @@
 //! noisy to show it and it is `None`, never a number the curve does not support.
 
 use northfinder_core::lockin::invert;
-use statrs::distribution::{ChiSquared, ContinuousCDF};
+use statrs::distribution::{ChiSquared, ContinuousCDF, Normal};
 
 use super::{edf, Noise, Point};
 
@@ -189,12 +189,25 @@ fn dominant(c: &[f64; 5], tau: f64) -> Term {
 
 /// The [`LEVEL`] interval of σ² given the estimate and ν: `(ν σ̂²/χ²_hi, ν σ̂²/χ²_lo)`.
 pub fn variance_interval(variance: f64, nu: f64) -> (f64, f64) {
-    let chi = ChiSquared::new(nu).expect("ν is positive and finite");
     let tail = (1.0 - LEVEL) / 2.0;
     (
-        nu * variance / chi.inverse_cdf(1.0 - tail),
-        nu * variance / chi.inverse_cdf(tail),
+        nu * variance / chi_square_quantile(nu, 1.0 - tail),
+        nu * variance / chi_square_quantile(nu, tail),
     )
+}
+
+/// The p-quantile of χ²_ν: the exact inverse (statrs) up to ν = 10⁴, beyond it Wilson and
+/// Hilferty's cube, `ν·(1 − 2/(9ν) + z_p·√(2/(9ν)))³` (relative error below 10⁻⁶ there; the
+/// exact inverse loses its way at ν of a few hundred thousand).
+fn chi_square_quantile(nu: f64, p: f64) -> f64 {
+    if nu <= 1e4 {
+        return ChiSquared::new(nu)
+            .expect("ν is positive and finite")
+            .inverse_cdf(p);
+    }
+    let z = Normal::standard().inverse_cdf(p);
+    let a = 2.0 / (9.0 * nu);
+    nu * (1.0 - a + z * a.sqrt()).powi(3)
 }
 
 /// Non-negative weighted least squares of the variances on the five shapes: `rows` are
@@ -463,6 +476,20 @@ mod tests {
         assert!(n.lo < n.value && n.value < n.hi);
         assert!(f.term(Term::RateRandomWalk).is_none());
         assert!(f.term(Term::RateRamp).is_none());
+    }
+
+    #[test]
+    fn chi_square_quantiles_join_at_ten_thousand() {
+        for p in [0.025, 0.975] {
+            let exact = ChiSquared::new(1e4).unwrap().inverse_cdf(p);
+            let cube = chi_square_quantile(1e4 + 1e-9, p);
+            assert!(
+                (cube / exact - 1.0).abs() < 1e-6,
+                "{p}: {cube} against {exact}"
+            );
+        }
+        let (lo, hi) = variance_interval(1.0, 360_000.5);
+        assert!(lo.is_finite() && hi.is_finite() && lo < 1.0 && 1.0 < hi);
     }
 
     #[test]
