@@ -435,7 +435,7 @@ fn plot(name: &str, a: &Analysis, fits: &[Fit]) -> Panels {
 fn scenario_text(name: &str, a: &Analysis, fits: &[Fit]) -> Result<String> {
     let mut out = format!(
         "# The noise terms of `{name}` ({} rows at dt = {} s), fitted by `northfinder allan`:\n\
-         # values at the centre of their 95% intervals; paste into a scenario.\n",
+         # each value as read, with its 95% interval; paste into a scenario.\n",
         a.rows, a.dt
     );
     for (section, gyro) in [("gyro", true), ("accelerometer", false)] {
@@ -459,6 +459,12 @@ fn scenario_text(name: &str, a: &Analysis, fits: &[Fit]) -> Result<String> {
         for &t in scenario_keys(c.kind) {
             let (k, f) = key(c.kind, t);
             match fit.term(t) {
+                Some(r) if r.share.is_nan() => {
+                    out += &format!(
+                        "{k} = {:.6e}   # exact: the counter's lattice\n",
+                        r.value * f
+                    )
+                }
                 Some(r) => {
                     out += &format!(
                         "{k} = {:.6e}   # 95%: {:.3e} … {:.3e}, read at τ = {} s\n",

@@ -156,3 +156,22 @@ fn montecarlo_navigation_grade_20_trials(bencher: Bencher) {
         .counter(divan::counter::ItemsCount::new(20usize))
         .bench(|| montecarlo::run(&sc, Method::Paper, 20, black_box(1)).unwrap());
 }
+
+/// The streamed Allan deviation ([`northfinder_sim::study::allan::stream::Stream`]) fed 10⁶
+/// samples, per sample: what `northfinder allan` spends on a column beside reading the CSV.
+#[divan::bench(sample_count = 10)]
+fn allan_stream_push(bencher: Bencher) {
+    use northfinder_sim::study::allan::stream::Stream;
+    let samples: Vec<f64> = (0..1_000_000u64)
+        .map(|k| ((k.wrapping_mul(6364136223846793005) >> 33) as f64) * 1e-9)
+        .collect();
+    bencher
+        .counter(divan::counter::ItemsCount::new(samples.len()))
+        .bench(|| {
+            let mut s = Stream::new(0.01, 10);
+            for &y in &samples {
+                s.push(black_box(y));
+            }
+            s.points().len()
+        });
+}

@@ -656,9 +656,12 @@ fn first_pass<R: Read>(
             if kind == Kind::Increment {
                 scan.push(y);
             }
-            let step = previous.map(|(a, t)| (a, row.time - t));
-            if let Some((x, target)) = fit_row(kind, step, row.angle, y) {
-                fit.add(&x, target);
+            // Only a record has a signal to fit (a log without an encoder never spins).
+            if header.encoder.is_some() {
+                let step = previous.map(|(a, t)| (a, row.time - t));
+                if let Some((x, target)) = fit_row(kind, step, row.angle, y) {
+                    fit.add(&x, target);
+                }
             }
         }
         previous = Some((row.angle, row.time));

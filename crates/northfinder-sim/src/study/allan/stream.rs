@@ -7,7 +7,8 @@
 //!
 //! `σ²(τ) = 1/(2m²·J) · Σ_{j = 0, s, 2s, …} (x_{j+2m} − 2x_{j+m} + x_j)²`,  J terms,
 //!
-//! so each factor holds 2m/s + 1 ≤ 4·[`SPAN`] + 1 phases, whatever the record's length. For
+//! so each level of stride s holds its last 4·[`SPAN`] + 1 phases for all its factors,
+//! whatever the record's length. For
 //! m ≤ [`SPAN`], s = 1 and the value is the fully overlapping one to round-off. Beyond, the
 //! starts are s apart but each sum spans 2m ≥ 2·SPAN·s samples, so neighbouring terms are
 //! almost the same difference, and dropping all but one in s loses almost no information (the
@@ -33,56 +34,56 @@ const TOP: u64 = 1 << 40;
 struct Factor {
     /// m, samples.
     m: u64,
-    /// m/s: the phases a τ spans.
+    /// m/s: the level's phases a τ spans.
     steps: usize,
-    /// The last 2·steps + 1 phases drawn, a ring.
-    ring: Vec<f64>,
-    /// Where the next phase goes.
-    head: usize,
-    /// How many phases have been drawn.
-    drawn: u64,
     /// Σ d², d the second difference of the phase.
     sum: f64,
     /// J: the number of second differences summed.
     terms: u64,
 }
 
-impl Factor {
-    fn new(m: u64, stride: u64) -> Self {
-        let steps = (m / stride) as usize;
-        Factor {
-            m,
-            steps,
-            ring: vec![0.0; 2 * steps + 1],
-            head: 0,
-            drawn: 0,
-            sum: 0.0,
-            terms: 0,
-        }
-    }
+/// The ring of a level's last phases: 4·SPAN + 1 of them suffice, rounded up to a power of
+/// two so that an index wraps by a mask.
+const RING: usize = (4 * SPAN as usize + 1).next_power_of_two();
 
-    /// Draws the phase x_n (n a multiple of the stride); once 2m/s + 1 are held, adds
-    /// `(x_n − 2x_{n−m} + x_{n−2m})²`.
-    fn draw(&mut self, x: f64) {
-        let len = self.ring.len();
-        self.ring[self.head] = x;
-        self.drawn += 1;
-        if self.drawn >= len as u64 {
-            // The ring holds x_{n−2m} … x_n; x_n at head, x_{n−2m} just after it.
-            let oldest = self.ring[(self.head + 1) % len];
-            let middle = self.ring[(self.head + len - self.steps) % len];
-            let d = (x - middle) - (middle - oldest);
-            self.sum += d * d;
-            self.terms += 1;
-        }
-        self.head = (self.head + 1) % len;
-    }
-}
-
-/// Factors sharing one stride 2^level.
+/// Factors sharing one stride 2^level, and the level's last [`RING`] phases drawn every stride.
 #[derive(Clone, Debug)]
 struct Level {
+    ring: Vec<f64>,
+    /// Where the last phase went.
+    head: usize,
+    /// How many phases have been drawn.
+    drawn: u64,
     factors: Vec<Factor>,
+}
+
+impl Level {
+    fn new() -> Self {
+        Level {
+            ring: vec![0.0; RING],
+            head: RING - 1,
+            drawn: 0,
+            factors: Vec::new(),
+        }
+    }
+
+    /// Draws the phase x_n (n a multiple of the stride); each factor that holds 2m/s + 1
+    /// phases adds `(x_n − 2x_{n−m} + x_{n−2m})²`.
+    fn draw(&mut self, x: f64) {
+        let mask = RING - 1;
+        self.head = (self.head + 1) & mask;
+        self.ring[self.head] = x;
+        self.drawn += 1;
+        for f in &mut self.factors {
+            if self.drawn > 2 * f.steps as u64 {
+                let middle = self.ring[(self.head + RING - f.steps) & mask];
+                let oldest = self.ring[(self.head + RING - 2 * f.steps) & mask];
+                let d = (x - middle) - (middle - oldest);
+                f.sum += d * d;
+                f.terms += 1;
+            }
+        }
+    }
 }
 
 /// The stride of factor m: the largest power of two s with s·SPAN ≤ m (1 for m < 2·SPAN).
@@ -145,13 +146,17 @@ impl Stream {
             let s = stride(m);
             let level = s.trailing_zeros() as usize;
             while levels.len() <= level {
-                levels.push(Level {
-                    factors: Vec::new(),
-                });
+                levels.push(Level::new());
             }
-            let mut factor = Factor::new(m, s);
-            factor.draw(0.0);
-            levels[level].factors.push(factor);
+            levels[level].factors.push(Factor {
+                m,
+                steps: (m / s) as usize,
+                sum: 0.0,
+                terms: 0,
+            });
+        }
+        for level in &mut levels {
+            level.draw(0.0);
         }
         Stream {
             dt,
@@ -171,9 +176,7 @@ impl Stream {
         let x = self.phase + self.carry;
         let top = (self.count.trailing_zeros() as usize).min(self.levels.len() - 1);
         for level in &mut self.levels[..=top] {
-            for factor in &mut level.factors {
-                factor.draw(x);
-            }
+            level.draw(x);
         }
     }
 
