@@ -146,3 +146,102 @@ fn the_terms_intervals_hold_their_truth() {
     );
     assert!(false_seen as f64 <= 0.04 * n, "{false_seen}");
 }
+
+/// Closed forms, through the stream:
+/// - a rate ramp `y_k = R·k·dt`: the phase is quadratic, its second difference `R·τ²` at
+///   every start, so `σ(τ) = R·τ/√2` exactly (IEEE 952's rate-ramp line);
+/// - a square wave of amplitude a and period 2p samples at m = p (half the period): each
+///   p-average is `a·(p − 2j)/p` for the start j within the half period, and the next one its
+///   negative, so `σ² = 2·a²·(1/3 + 2/(3p²))` (the mean square of a discrete triangle, twice);
+///   at m = 2p (a whole period) every average is 0 and σ = 0.
+#[test]
+fn the_stream_meets_closed_forms() {
+    let dt = 0.01;
+    let r = 3e-7;
+    let mut s = Stream::new(dt, 10);
+    for k in 0..30_000 {
+        s.push(r * k as f64 * dt);
+    }
+    for p in s.points() {
+        let expected = r * p.tau / 2f64.sqrt();
+        assert!(
+            (p.deviation / expected - 1.0).abs() < 1e-6,
+            "ramp at τ = {}: {} against {expected}",
+            p.tau,
+            p.deviation
+        );
+    }
+    let (a, half) = (2.0, 100usize);
+    let mut s = Stream::new(dt, 10);
+    // M − 2m + 1 starts at m = p: a whole number of periods, so that every phase of the wave
+    // starts as many differences.
+    for k in 0..(200 * half + 2 * half - 1) {
+        s.push(if (k / half) % 2 == 0 { a } else { -a });
+    }
+    let points = s.points();
+    let at = |m: usize| points.iter().find(|p| p.factor == m).unwrap().deviation;
+    let p = half as f64;
+    let expected = (2.0 * a * a * (1.0 / 3.0 + 2.0 / (3.0 * p * p))).sqrt();
+    assert!(
+        (at(100) / expected - 1.0).abs() < 1e-9,
+        "{} against {expected}",
+        at(100)
+    );
+    assert!(at(200) < 1e-12, "a whole period: {}", at(200));
+}
+
+/// The degrees of freedom of white rate noise against their exact value. For white y of
+/// variance σ², the second differences `d_j = Σ_{i<m} (y_{j+m+i} − y_{j+i})` have covariance
+/// `σ²·c(k)` at lag k, `c = 2m − 3|k|` for |k| ≤ m, `|k| − 2m` for m < |k| ≤ 2m, 0 beyond;
+/// then (Gaussian) `Var(Σ d_j²) = 2σ⁴ Σ_{j,j'} c(j − j')²` and `ν = 2·E[Σd²]²/Var[Σd²]`. NIST SP
+/// 1065's approximation ([`edf`], white FM) is within 2% of it from m = 1 to M/10 (its own
+/// stated accuracy is "a few percent").
+#[test]
+fn white_rate_edf_against_its_exact_value() {
+    let len = 10_000usize;
+    for m in [1usize, 2, 5, 10, 100, 1000] {
+        let terms = (len + 1 - 2 * m) as i64;
+        let c = |k: i64| -> f64 {
+            let (k, m) = (k.abs(), m as i64);
+            if k <= m {
+                (2 * m - 3 * k) as f64
+            } else if k <= 2 * m {
+                (k - 2 * m) as f64
+            } else {
+                0.0
+            }
+        };
+        // Σ_{j,j'} c(j − j')² = Σ_k (J − |k|)·c(k)².
+        let sum: f64 = (-(2 * m as i64)..=2 * m as i64)
+            .map(|k| (terms - k.abs()) as f64 * c(k).powi(2))
+            .sum();
+        let mean = terms as f64 * c(0);
+        let exact = 2.0 * mean * mean / (2.0 * sum);
+        let approx = edf(Noise::WhiteRate, len, m);
+        assert!(
+            (approx / exact - 1.0).abs() < 0.02,
+            "m = {m}: SP 1065 {approx:.1} against exact {exact:.1}"
+        );
+    }
+}
+
+/// A log of white rate noise only: N is read, within 4 of its standard errors; every other
+/// term is reported as not seen (None), not as zero.
+#[test]
+fn white_noise_alone_shows_only_its_term() {
+    use northfinder_sim::study::allan::terms::{fit, Term};
+    let y = white(1_000_000, 77, 0.0);
+    let fit = fit(&streamed(&y, 0.01), y.len());
+    // Samples of σ = 1e-6 every 0.01 s: N = 1e-6·√0.01 = 1e-7.
+    let n = fit.term(Term::RandomWalk).expect("white noise is seen");
+    let sigma = (n.hi - n.lo) / (2.0 * 1.96);
+    assert!((n.value - 1e-7).abs() < 4.0 * sigma, "{n:?}");
+    for t in [
+        Term::Quantization,
+        Term::BiasInstability,
+        Term::RateRandomWalk,
+        Term::RateRamp,
+    ] {
+        assert_eq!(fit.term(t), None, "{t:?}");
+    }
+}
