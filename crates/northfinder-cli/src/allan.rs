@@ -334,6 +334,15 @@ fn table(name: &str, a: &Analysis, fits: &[Fit]) -> String {
     out
 }
 
+/// Four significant digits, without an exponent for the values a data sheet shows.
+fn significant(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let decimals = (3 - v.abs().log10().floor() as i32).clamp(0, 12) as usize;
+    format!("{v:.decimals$}")
+}
+
 fn format_tau(tau: f64) -> String {
     if tau >= 100.0 {
         format!("{tau:.0}")
@@ -418,7 +427,7 @@ fn plot(name: &str, a: &Analysis, fits: &[Fit]) -> Panels {
             let line = taus.iter().map(|&tau| (tau, (c2 * t.shape(tau)).sqrt()));
             chart.push(
                 Series::dashed(
-                    format!("{k} = {:.4} (slope {})", r.value * f, t.slope_text()),
+                    format!("{k} = {} (slope {})", significant(r.value * f), t.slope_text()),
                     line,
                 )
                 .colour(i + 1),
