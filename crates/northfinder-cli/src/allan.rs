@@ -427,7 +427,11 @@ fn plot(name: &str, a: &Analysis, fits: &[Fit]) -> Panels {
             let line = taus.iter().map(|&tau| (tau, (c2 * t.shape(tau)).sqrt()));
             chart.push(
                 Series::dashed(
-                    format!("{k} = {} (slope {})", significant(r.value * f), t.slope_text()),
+                    format!(
+                        "{k} = {} (slope {})",
+                        significant(r.value * f),
+                        t.slope_text()
+                    ),
                     line,
                 )
                 .colour(i + 1),

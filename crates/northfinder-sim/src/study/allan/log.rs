@@ -21,8 +21,9 @@
 
 use std::io::Read;
 
+use northfinder_core::earth::EARTH_RATE;
 use northfinder_core::lockin::LeastSquares;
-use northfinder_core::units::{DEG_PER_HOUR, MICRO_G};
+use northfinder_core::units::{DEG_PER_HOUR, MICRO_G, STANDARD_GRAVITY};
 
 use super::{stream::Stream, Point};
 
@@ -599,7 +600,8 @@ pub fn analyse_path(
         first_pass(open()?, &file, wanted, per_decade, &mut progress)?;
     let dt = (sampling.last - sampling.t0) / (sampling.rows - 1) as f64;
     let spinning = sampling.turn > STILL;
-    let streams = if spinning {
+    let means: Vec<f64> = still.iter().map(Stream::mean).collect();
+    let (streams, scales) = if spinning {
         if file == "-" {
             return Err(LogError::Record {
                 file,
@@ -609,7 +611,7 @@ pub fn analyse_path(
                     .into(),
             });
         }
-        residuals(
+        let streams = residuals(
             &open,
             &file,
             wanted,
@@ -617,11 +619,20 @@ pub fn analyse_path(
             &fits,
             per_decade,
             &mut progress,
-        )?
+        )?;
+        let scales: Vec<f64> = fits
+            .iter()
+            .map(|f| f.theta().map_or(0.0, |t| t[5]))
+            .collect();
+        (streams, Some(scales))
     } else {
-        still
+        (still, None)
     };
-    Ok(finish(&header, &sampling, dt, &streams, &scans, spinning))
+    let mut analysis = finish(&header, &sampling, dt, &streams, &scans, spinning);
+    analysis
+        .warnings
+        .extend(physics(&header, dt, &means, scales.as_deref()));
+    Ok(analysis)
 }
 
 /// The first pass: the streams as if the platform stood still, the lattices, and each
@@ -712,6 +723,58 @@ fn residuals(
     Ok(streams)
 }
 
+/// What the readings' levels say of their units. On a still platform a gyro reads at most the
+/// Earth's rate (plus its bias): a mean beyond 10 Ω_E (7.3·10⁻⁴ rad/s) is more likely a rate
+/// in °/s (57.3× the rad/s value) or °/h (206 265×). An accelerometer reads at most gravity: a
+/// mean beyond 1.2 g is not in m/s². On a spinning one the gyro reads the platform's rate times
+/// the cosine of its skew: a fitted factor beyond ±1.02 is not a cosine (a unit, or an encoder
+/// scale, is wrong). Each finding is a warning naming the column: the curve is then in the
+/// wrong unit by that factor.
+fn physics(header: &Header, dt: f64, means: &[f64], scales: Option<&[f64]>) -> Vec<String> {
+    let mut out = Vec::new();
+    for (k, &(i, kind)) in header.picked.iter().enumerate() {
+        let name = &header.names[i];
+        if let Some(scales) = scales {
+            let s = scales[k];
+            if kind.is_gyro() && s.abs() > 1.02 {
+                out.push(format!(
+                    "column `{name}` reads the platform's rate (its encoder's) × {s:.4}, which \
+                     is not the cosine of a skew: check the column's unit (and the encoder's)"
+                ));
+            }
+            continue;
+        }
+        let mean = means[k];
+        match kind {
+            Kind::Rate | Kind::Increment => {
+                let rate = if kind == Kind::Increment {
+                    mean / dt
+                } else {
+                    mean
+                };
+                let ratio = rate.abs() / EARTH_RATE;
+                if ratio > 10.0 {
+                    out.push(format!(
+                        "column `{name}`: its mean rate, {rate:.4e} rad/s, is {ratio:.0}× the \
+                         Earth's, more than a still gyro reads: check its unit (a rate in °/s \
+                         reads 57.3×, in °/h 206 265× its value in rad/s); the curve is in \
+                         °/h only if the column is in rad/s"
+                    ));
+                }
+            }
+            Kind::Acceleration => {
+                if mean.abs() > 1.2 * STANDARD_GRAVITY {
+                    out.push(format!(
+                        "column `{name}`: its mean, {mean:.4} m/s², is beyond gravity: check its \
+                         unit (m/s²); the curve is in µg only if it is"
+                    ));
+                }
+            }
+        }
+    }
+    out
+}
+
 /// The columns' curves in their data-sheet units, and the sampling's warnings.
 fn finish(
     header: &Header,
@@ -800,7 +863,10 @@ pub fn analyse<R: Read>(
         });
     }
     let dt = (sampling.last - sampling.t0) / (sampling.rows - 1) as f64;
-    Ok(finish(&header, &sampling, dt, &streams, &scans, false))
+    let means: Vec<f64> = streams.iter().map(Stream::mean).collect();
+    let mut analysis = finish(&header, &sampling, dt, &streams, &scans, false);
+    analysis.warnings.extend(physics(&header, dt, &means, None));
+    Ok(analysis)
 }
 
 fn csv_error(file: &str, e: csv::Error) -> LogError {
@@ -821,6 +887,7 @@ fn csv_error(file: &str, e: csv::Error) -> LogError {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use northfinder_core::units::DEG;
 
     fn run(text: &str) -> Result<Analysis, LogError> {
         analyse(text.as_bytes(), "log.csv", &[], 10, |_| {})
@@ -911,6 +978,39 @@ mod tests {
         let lattice = a.columns[0].lattice.unwrap();
         assert_eq!(lattice.pulse, 1e-6);
         assert_eq!(a.columns[1].lattice, None);
+    }
+
+    /// A gyro logged in °/s on a still platform (the Earth's 15 °/h is 0.0042 °/s, 57× its
+    /// rad/s value) and an accelerometer in ft/s² (32.2 for 1 g) are warned of; the same log in
+    /// rad/s and m/s² is not.
+    #[test]
+    fn units_that_break_the_physics_are_warned_of() {
+        let log = |rate: f64, accel: f64| {
+            let mut text = String::from("time_s,gyro_rad_s,accel_m_s2\n");
+            for k in 0..100 {
+                let w = ((k * 7) % 5) as f64 - 2.0;
+                text += &format!(
+                    "{},{},{}\n",
+                    k as f64 * 0.1,
+                    rate + 1e-7 * w,
+                    accel + 1e-5 * w
+                );
+            }
+            run(&text).unwrap().warnings
+        };
+        let earth = 7.292115e-5 * 0.7;
+        assert!(log(earth, 9.8).is_empty());
+        let w = log(earth / DEG, 9.8 / 0.3048);
+        assert_eq!(w.len(), 2, "{w:?}");
+        // 0.7 Ω_E in °/s: 0.7 × 57.2958 = 40.1 × Ω_E.
+        assert!(
+            w[0].contains("`gyro_rad_s`") && w[0].contains("40× the Earth's"),
+            "{w:?}"
+        );
+        assert!(
+            w[1].contains("`accel_m_s2`") && w[1].contains("beyond gravity"),
+            "{w:?}"
+        );
     }
 
     #[test]

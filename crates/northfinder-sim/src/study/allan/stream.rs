@@ -191,6 +191,14 @@ impl Stream {
         self.phase = t;
     }
 
+    /// The mean of the samples taken (0 for none): `y₀ + x_n/n`.
+    pub fn mean(&self) -> f64 {
+        match self.reference {
+            Some(y0) if self.count > 0 => y0 + (self.phase + self.carry) / self.count as f64,
+            _ => 0.0,
+        }
+    }
+
     /// The samples taken.
     pub fn len(&self) -> u64 {
         self.count
