@@ -894,6 +894,14 @@ mod tests {
         analyse(text.as_bytes(), "log.csv", &[], 10, |_| {})
     }
 
+    /// Spaces around names and values are the CSV writer's, not the data's.
+    #[test]
+    fn padded_fields_are_read() {
+        let a = run("time_s , gyro_rad_s\n 0 , 1e-5\n0.01, 2e-5 \n0.02 ,1e-5\n").unwrap();
+        assert_eq!(a.columns[0].name, "gyro_rad_s");
+        assert_eq!(a.rows, 3);
+    }
+
     #[test]
     fn kinds_by_name() {
         assert_eq!(Kind::of("gyro_rad_s"), Some(Kind::Rate));
