@@ -776,6 +776,26 @@ fn physics(header: &Header, dt: f64, means: &[f64], scales: Option<&[f64]>) -> V
     out
 }
 
+/// A step between two samples beyond this many times their scatter `√2·σ(dt)` is a spike:
+/// white Gaussian noise reaches 6.1 over 10⁸ samples, 10 with a chance of 10⁻¹⁵.
+pub const SPIKE: f64 = 10.0;
+
+/// A spike's warning: the stream's largest step against `√2·σ(dt)`, at its time. (A pulse
+/// counter's steps are whole pulses, whatever its scatter: the caller leaves it out.)
+fn spike(stream: &Stream, t0: f64, dt: f64) -> Option<String> {
+    let (step, at) = stream.largest_step();
+    let first = stream.points().into_iter().find(|p| p.factor == 1)?;
+    let ratio = step / (2f64.sqrt() * first.deviation);
+    (first.deviation > 0.0 && ratio > SPIKE).then(|| {
+        format!(
+            "a step of {step:.4e} (its reading's unit) at time_s ≈ {:.6}, {ratio:.0}× the \
+             sample-to-sample scatter: a spike? It inflates the deviation at the shortest τ and \
+             the terms read there; remove it and analyse again",
+            t0 + at as f64 * dt
+        )
+    })
+}
+
 /// The columns' curves in their data-sheet units, and the sampling's warnings.
 fn finish(
     header: &Header,
@@ -808,6 +828,12 @@ fn finish(
              residual holds the encoder's noise too (white angle noise, slope −1)"
                 .to_string(),
         );
+    }
+    for ((&(i, kind), stream), scan) in header.picked.iter().zip(streams).zip(scans) {
+        let counted = kind == Kind::Increment && scan.lattice(rows).is_some();
+        if let (Some(w), false) = (spike(stream, sampling.t0, dt), counted) {
+            warnings.push(format!("column `{}`: {w}", header.names[i]));
+        }
     }
     let columns = header
         .picked
@@ -900,6 +926,30 @@ mod tests {
         let a = run("time_s , gyro_rad_s\n 0 , 1e-5\n0.01, 2e-5 \n0.02 ,1e-5\n").unwrap();
         assert_eq!(a.columns[0].name, "gyro_rad_s");
         assert_eq!(a.rows, 3);
+    }
+
+    /// One spike of 50σ in white noise is warned of, with its time (the step into it or out of
+    /// it, whichever is larger); the same noise without it is not.
+    #[test]
+    fn a_spike_is_warned_of() {
+        let log = |spike: f64| {
+            let mut text = String::from("time_s,accel_m_s2\n");
+            for k in 0..1000u64 {
+                let w = ((k.wrapping_mul(2654435761) % 1000) as f64 / 1000.0 - 0.5) * 1e-4;
+                let s = if k == 600 { spike } else { 0.0 };
+                text += &format!("{},{}\n", k as f64 * 0.1, 9.8 + w + s);
+            }
+            run(&text).unwrap().warnings
+        };
+        assert!(log(0.0).is_empty(), "{:?}", log(0.0));
+        // Uniform noise of width 1e-4 has σ = 2.9e-5; a spike of 50σ.
+        let w = log(50.0 * 2.9e-5);
+        assert_eq!(w.len(), 1, "{w:?}");
+        assert!(
+            w[0].contains("`accel_m_s2`")
+                && (w[0].contains("time_s ≈ 60.0") || w[0].contains("time_s ≈ 60.1")),
+            "{w:?}"
+        );
     }
 
     #[test]

@@ -133,6 +133,10 @@ pub struct Stream {
     carry: f64,
     /// n, the samples taken.
     count: u64,
+    /// The last sample, and the largest step between two samples with the index of the later.
+    last: f64,
+    largest_step: f64,
+    largest_at: u64,
     /// Level L holds the factors of stride 2^L.
     levels: Vec<Level>,
 }
@@ -164,12 +168,21 @@ impl Stream {
             phase: 0.0,
             carry: 0.0,
             count: 0,
+            last: 0.0,
+            largest_step: 0.0,
+            largest_at: 0,
             levels,
         }
     }
 
     /// Takes the next rate sample y_n (finite; the caller checks).
     pub fn push(&mut self, y: f64) {
+        let step = (y - self.last).abs();
+        if self.count > 0 && step > self.largest_step {
+            self.largest_step = step;
+            self.largest_at = self.count;
+        }
+        self.last = y;
         let y0 = *self.reference.get_or_insert(y);
         self.add(y - y0);
         self.count += 1;
@@ -197,6 +210,12 @@ impl Stream {
             Some(y0) if self.count > 0 => y0 + (self.phase + self.carry) / self.count as f64,
             _ => 0.0,
         }
+    }
+
+    /// The largest step between consecutive samples, `|y_k − y_{k−1}|`, and its k (0, 0 for
+    /// fewer than two samples): what a spike leaves.
+    pub fn largest_step(&self) -> (f64, u64) {
+        (self.largest_step, self.largest_at)
     }
 
     /// The samples taken.
