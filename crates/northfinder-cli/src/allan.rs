@@ -6,9 +6,9 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use northfinder_core::units::{ARCSEC, DEG_PER_HOUR};
-use northfinder_plot::{Chart, Panels, Series};
+use northfinder_plot::{Chart, Panels, Series, Style};
 use northfinder_sim::study::allan::log::{analyse_path, Analysis, Column, Kind};
-use northfinder_sim::study::allan::terms::{self, Fit, Reading, Term};
+use northfinder_sim::study::allan::terms::{self, Band, Fit, Reading, Term};
 use northfinder_solve::output::write_atomic;
 use serde_json::{json, Value};
 
@@ -383,43 +383,24 @@ fn plot(name: &str, a: &Analysis, fits: &[Fit]) -> Panels {
     let mut panels = Panels::new(format!("Allan deviation of `{name}`"), "τ (s)").log_x(true);
     for (c, fit) in a.columns.iter().zip(fits) {
         let taus: Vec<f64> = fit.bands.iter().map(|b| b.point.tau).collect();
-        let positive = |v: f64| v > 0.0;
+        // One of the curve's values at every τ where it is positive (a log axis), in colour 0.
+        let curve = |label: &str, style: Style, value: fn(&Band) -> f64| {
+            let points = fit
+                .bands
+                .iter()
+                .map(|b| (b.point.tau, value(b)))
+                .filter(|&(_, v)| v > 0.0);
+            Series::new(label, points, style).colour(0)
+        };
         let mut chart = Chart::new(
             c.name.clone(),
             "τ (s)",
             format!("Allan deviation ({})", c.kind.unit()),
         )
         .log_y(true)
-        .series(
-            Series::line(
-                "ADEV",
-                fit.bands
-                    .iter()
-                    .filter(|b| positive(b.point.deviation))
-                    .map(|b| (b.point.tau, b.point.deviation)),
-            )
-            .colour(0),
-        )
-        .series(
-            Series::dashed(
-                "95% band",
-                fit.bands
-                    .iter()
-                    .filter(|b| positive(b.lo))
-                    .map(|b| (b.point.tau, b.lo)),
-            )
-            .colour(0),
-        )
-        .series(
-            Series::dashed(
-                "",
-                fit.bands
-                    .iter()
-                    .filter(|b| positive(b.hi))
-                    .map(|b| (b.point.tau, b.hi)),
-            )
-            .colour(0),
-        );
+        .series(curve("ADEV", Style::Line, |b| b.point.deviation))
+        .series(curve("95% band", Style::Dashed, |b| b.lo))
+        .series(curve("", Style::Dashed, |b| b.hi));
         for (i, t) in Term::ALL.into_iter().enumerate() {
             let Some(r) = fit.term(t) else { continue };
             let (k, f) = key(c.kind, t);

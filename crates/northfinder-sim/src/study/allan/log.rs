@@ -358,6 +358,13 @@ struct Sampling {
     turn: f64,
 }
 
+impl Sampling {
+    /// The mean sampling interval, s.
+    fn dt(&self) -> f64 {
+        (self.last - self.t0) / (self.rows - 1) as f64
+    }
+}
+
 /// Reads every row, checking the sampling and the values, and hands each to `visit`.
 fn scan<R: Read>(
     reader: R,
@@ -599,7 +606,6 @@ pub fn analyse_path(
     };
     let (header, sampling, still, scans, fits) =
         first_pass(open()?, &file, wanted, per_decade, &mut progress)?;
-    let dt = (sampling.last - sampling.t0) / (sampling.rows - 1) as f64;
     let spinning = sampling.turn > STILL;
     let means: Vec<f64> = still.iter().map(Stream::mean).collect();
     let (streams, scales) = if spinning {
@@ -629,11 +635,14 @@ pub fn analyse_path(
     } else {
         (still, None)
     };
-    let mut analysis = finish(&header, &sampling, dt, &streams, &scans, spinning);
-    analysis
-        .warnings
-        .extend(physics(&header, dt, &means, scales.as_deref()));
-    Ok(analysis)
+    Ok(finish(
+        &header,
+        &sampling,
+        &streams,
+        &scans,
+        &means,
+        scales.as_deref(),
+    ))
 }
 
 /// The first pass: the streams as if the platform stood still, the lattices, and each
@@ -796,16 +805,18 @@ fn spike(stream: &Stream, t0: f64, dt: f64) -> Option<String> {
     })
 }
 
-/// The columns' curves in their data-sheet units, and the sampling's warnings.
+/// The columns' curves in their data-sheet units, and the warnings: the sampling's, the
+/// spikes', and the [`physics`] of the first pass's `means` (and, for a spinning record, the
+/// gyros' fitted platform-rate `scales`).
 fn finish(
     header: &Header,
     sampling: &Sampling,
-    dt: f64,
     streams: &[Stream],
     scans: &[LatticeScan],
-    spinning: bool,
+    means: &[f64],
+    scales: Option<&[f64]>,
 ) -> Analysis {
-    let rows = sampling.rows;
+    let (rows, dt, spinning) = (sampling.rows, sampling.dt(), scales.is_some());
     let mut warnings = Vec::new();
     let rms = (sampling.jitter_sq / (rows - 2) as f64).sqrt();
     if rms > 0.01 * dt {
@@ -829,6 +840,7 @@ fn finish(
                 .to_string(),
         );
     }
+    warnings.extend(physics(header, dt, means, scales));
     for ((&(i, kind), stream), scan) in header.picked.iter().zip(streams).zip(scans) {
         let counted = kind == Kind::Increment && scan.lattice(rows).is_some();
         if let (Some(w), false) = (spike(stream, sampling.t0, dt), counted) {
@@ -889,11 +901,8 @@ pub fn analyse<R: Read>(
             ),
         });
     }
-    let dt = (sampling.last - sampling.t0) / (sampling.rows - 1) as f64;
     let means: Vec<f64> = streams.iter().map(Stream::mean).collect();
-    let mut analysis = finish(&header, &sampling, dt, &streams, &scans, false);
-    analysis.warnings.extend(physics(&header, dt, &means, None));
-    Ok(analysis)
+    Ok(finish(&header, &sampling, &streams, &scans, &means, None))
 }
 
 fn csv_error(file: &str, e: csv::Error) -> LogError {

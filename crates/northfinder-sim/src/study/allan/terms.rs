@@ -374,9 +374,9 @@ pub fn fit_with(points: &[Point], len: usize, from_tau: f64, known: [f64; 5]) ->
     }
 }
 
-/// The term's share of the fitted variance at a point.
+/// The term's share of the fitted variance at a point ([`part`]).
 fn share(term: Term, c: &[f64; 5], b: &Band) -> f64 {
-    c[term as usize] * term.shape(b.point.tau) / model(c, b.point.tau)
+    part(c, term as usize, b.point.tau)
 }
 
 /// Where a term is seen best: the point where its reading is the most certain, of least
