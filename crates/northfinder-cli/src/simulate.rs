@@ -111,6 +111,7 @@ fn campaign(scenario: &Scenario, name: &str, dir: &Path, seed: u64) -> Result<()
         seed,
         truth: TRUTH.to_owned(),
         sample_rate_hz: scenario.sampling.rate_hz,
+        headings: campaign::HeadingsSpec::Absolute,
         position: entries,
     };
     let manifest_text = format!(

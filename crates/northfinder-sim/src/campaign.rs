@@ -40,7 +40,13 @@
 //!   at two or more positions fix its offset and skew the same way as the headings fix the
 //!   gyro's, and level positions at opposite headings cancel the instrument's tilt.
 
+use northfinder_core::units::DEG;
+use northfinder_core::Attitude;
+use northfinder_solve::calibration::fit::{self, Fit, Headings, Position};
+use northfinder_solve::Method;
+
 use crate::scenario::{PositionSpec, Scenario, ScenarioError};
+use crate::simulate::{rng, Simulator};
 
 /// One position's scenario: the campaign's scenario with the position's keys set, checked.
 pub fn position(sc: &Scenario, index: usize, p: &PositionSpec) -> Result<Scenario, ScenarioError> {
@@ -113,6 +119,10 @@ pub struct Manifest {
     pub truth: String,
     /// The sample rate of every record, Hz.
     pub sample_rate_hz: f64,
+    /// How the headings are known: `"absolute"` (true headings, the default) or `"relative"`
+    /// (each relative to the first position's).
+    #[serde(default)]
+    pub headings: HeadingsSpec,
     /// The positions, in order.
     pub position: Vec<Entry>,
 }
@@ -150,4 +160,72 @@ impl Entry {
             duration_s: s.sampling.duration_s,
         }
     }
+}
+
+/// How a manifest's headings are known.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum HeadingsSpec {
+    /// True headings.
+    #[default]
+    Absolute,
+    /// Each relative to the first position's.
+    Relative,
+}
+
+impl From<HeadingsSpec> for Headings {
+    fn from(h: HeadingsSpec) -> Self {
+        match h {
+            HeadingsSpec::Absolute => Headings::Absolute,
+            HeadingsSpec::Relative => Headings::Relative,
+        }
+    }
+}
+
+impl Entry {
+    /// The attitude the entry says the instrument was set to.
+    pub fn attitude(&self) -> Attitude {
+        Attitude {
+            azimuth: self.heading_deg.rem_euclid(360.0) * DEG,
+            pitch: self.pitch_deg * DEG,
+            roll: self.roll_deg * DEG,
+        }
+    }
+}
+
+/// The scenario's campaign simulated (position k as trial k of `seed`, as `simulate
+/// --campaign` writes it) and fitted by each of `methods`; the message of the first position
+/// that cannot be simulated or solved.
+pub fn simulate_fit(
+    sc: &Scenario,
+    seed: u64,
+    methods: &[Method],
+    headings: Headings,
+) -> Result<Vec<(Method, Fit)>, String> {
+    let scenarios = positions(sc).map_err(|e| e.to_string())?;
+    let mut by_method: Vec<Vec<Position>> = vec![Vec::new(); methods.len()];
+    for (k, s) in scenarios.iter().enumerate() {
+        let sim = Simulator::new(s);
+        let attitude = sim.truth().attitude;
+        for (m, solved) in sim
+            .solve_each(methods, rng(seed, k as u64))
+            .into_iter()
+            .enumerate()
+        {
+            let solution = solved.map_err(|e| format!("position {}: {e}", k + 1))?;
+            by_method[m].push(Position { attitude, solution });
+        }
+    }
+    let sim = Simulator::new(&scenarios[0]);
+    let setup = sim.setup().map_err(|e| e.to_string())?;
+    methods
+        .iter()
+        .zip(by_method)
+        .map(|(&method, positions)| {
+            let problem = setup.config(method).map_err(|e| e.to_string())?.problem;
+            fit::fit(&problem, headings, &positions)
+                .map(|f| (method, f))
+                .map_err(|e| e.to_string())
+        })
+        .collect()
 }

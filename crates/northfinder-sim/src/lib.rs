@@ -7,6 +7,7 @@
 //! solved by `northfinder-solve`, as a user's are.
 #![warn(missing_docs)]
 
+pub mod calibration;
 pub mod campaign;
 pub mod instrument;
 pub mod scenario;

@@ -40,6 +40,22 @@ pub enum SolveError {
         /// One revolution, s.
         revolution: f64,
     },
+    /// A calibration was given for a triad record.
+    CalibratedTriad,
+    /// The calibration was made against another nominal skew than the solve is told.
+    CalibrationSkew {
+        /// "gyro" or "accelerometer".
+        sensor: &'static str,
+        /// The skew the solve is told, rad.
+        told: f64,
+        /// The skew the calibration was made against, rad.
+        calibrated: f64,
+    },
+    /// The calibration has no correction for the method.
+    NotCalibrated {
+        /// The method.
+        method: Method,
+    },
     /// A pairing of channels the triad does not have.
     NoSuchPair {
         /// The gyro's channel, 0-based.
@@ -110,6 +126,29 @@ impl fmt::Display for SolveError {
                  revolution, {revolution:.1} s: the record's steady part is only {steady:.1} s \
                  (record at least {:.0} s, or solve with the paper method)",
                 (settle + revolution).ceil()
+            ),
+            SolveError::CalibratedTriad => f.write_str(
+                "a calibration applies to one gyro–accelerometer pair; this record is a triad \
+                 (calibrate and solve each pairing with --pair)",
+            ),
+            SolveError::CalibrationSkew {
+                sensor,
+                told,
+                calibrated,
+            } => write!(
+                f,
+                "the calibration was made against a nominal {sensor} skew of {:.4}°, and this \
+                 solve is told {:.4}°: solve with the skew it was made against, or calibrate \
+                 again",
+                calibrated / northfinder_core::units::DEG,
+                told / northfinder_core::units::DEG
+            ),
+            SolveError::NotCalibrated { method } => write!(
+                f,
+                "the calibration has no terms for the {} method (each method sees the \
+                 platform's once-per-revolution terms its own way): calibrate with --method {}",
+                method.name(),
+                method.name()
             ),
             SolveError::PairNeedsTriad => f.write_str(
                 "a pairing of channels needs a triad record (columns gyro1…3, accel1…3); this \

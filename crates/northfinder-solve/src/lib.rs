@@ -11,6 +11,7 @@
 //! - [`Session`]: the streaming session, one row at a time, that the batch solve and `solve
 //!   --follow` both are.
 //! - [`solve`](solve()), [`solve_path`], [`solve_rows`]: the one way in for a whole record.
+//! - [`calibration`]: a campaign's calibration fitted ([`calibration::fit`]) and applied.
 //! - [`triad`]: the paper's three channels combined.
 //! - [`checks`]: the screen of the rows and the physics every answer is checked against.
 //! - [`output`]: files written whole or not at all.
@@ -28,6 +29,7 @@
 #![warn(missing_docs)]
 
 pub mod bandpass;
+pub mod calibration;
 pub mod checks;
 pub mod error;
 pub mod indexed;

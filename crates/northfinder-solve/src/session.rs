@@ -142,6 +142,7 @@ impl Session {
         if !method.streams() {
             return Err(SolveError::CannotStream { method });
         }
+        setup.check_calibration(method, layout.channels)?;
         let geometries = setup.channels(layout.channels);
         let channels = pairing
             .pairs(layout.channels)?
@@ -266,7 +267,9 @@ impl Session {
             .iter()
             .map(|c| c.finder.estimate())
             .collect::<Result<Vec<_>, _>>()?;
-        let solution = combined(solutions, &self.problem)?;
+        let solution = self
+            .setup
+            .calibrated(self.method, combined(solutions, &self.problem)?)?;
         let slip = self.phase.slip(solution.demodulation.mean_rate);
         assess(
             &self.setup,
@@ -285,12 +288,13 @@ impl Session {
         screen.finish(&mut |i, r| self.feed(i, r))?;
         let problem = self.problem;
         let (setup, gyro, phase) = (self.setup, self.layout.gyro, self.phase);
+        let method = self.method;
         let solutions = self
             .channels
             .into_iter()
             .map(|c| c.finder.finish())
             .collect::<Result<Vec<_>, _>>()?;
-        let solution = combined(solutions, &problem)?;
+        let solution = setup.calibrated(method, combined(solutions, &problem)?)?;
         let slip = phase.slip(solution.demodulation.mean_rate);
         assess(&setup, gyro, solution, screen.screened(), slip)
     }

@@ -4,10 +4,12 @@
 use northfinder_core::finder::Config;
 use northfinder_core::solve::{check_setup, DEFAULT_MAX_TILT};
 use northfinder_core::window::Window;
-use northfinder_core::{Error, Geometry, Site};
+use northfinder_core::{Error, Geometry, Site, Solution};
 
+use crate::calibration::Calibration;
 use crate::method::Method;
 use crate::record::Channels;
+use crate::SolveError;
 
 /// The site, the sensors' nominal geometry and the solver's options: everything a record is
 /// solved with besides its rows and the method.
@@ -31,6 +33,9 @@ pub struct Setup {
     /// every estimate, the one whose heading σ the record shows to be the smaller; the paper's
     /// method is always rectangular.
     pub window: Option<Window>,
+    /// The instrument's calibration, applied to every answer ([`crate::calibration`]); None
+    /// (the default) for the nominal instrument.
+    pub calibration: Option<Calibration>,
 }
 
 impl Setup {
@@ -44,6 +49,7 @@ impl Setup {
             max_tilt: DEFAULT_MAX_TILT,
             linear_drift: false,
             window: None,
+            calibration: None,
         })
     }
 
@@ -64,6 +70,49 @@ impl Setup {
     /// The north finder's configuration for `method` (channel 1's sensors).
     pub fn config(&self, method: Method) -> Result<Config, Error> {
         self.config_for(method, self.geometry)
+    }
+
+    /// Whether this setup's calibration can be applied to records of `channels` solved by
+    /// `method`: made against the same nominal skews, with a correction for the method, of
+    /// one pair (a triad's channels are each their own instrument). Nothing to check without
+    /// one.
+    pub fn check_calibration(&self, method: Method, channels: Channels) -> Result<(), SolveError> {
+        let Some(c) = &self.calibration else {
+            return Ok(());
+        };
+        if channels == Channels::Triad {
+            return Err(SolveError::CalibratedTriad);
+        }
+        let told = [self.geometry.gyro.skew, self.geometry.accel.skew];
+        for (sensor, (&told, &made)) in ["gyro", "accelerometer"]
+            .into_iter()
+            .zip(told.iter().zip(&c.skews))
+        {
+            if (told - made).abs() > 1e-12 {
+                return Err(SolveError::CalibrationSkew {
+                    sensor,
+                    told,
+                    calibrated: made,
+                });
+            }
+        }
+        if c.correction(method).is_none() {
+            return Err(SolveError::NotCalibrated { method });
+        }
+        Ok(())
+    }
+
+    /// `solution` with this setup's calibration applied ([`crate::calibration::Correction::apply`])
+    /// for `method`; as it is without one.
+    pub fn calibrated(&self, method: Method, solution: Solution) -> Result<Solution, SolveError> {
+        let Some(c) = &self.calibration else {
+            return Ok(solution);
+        };
+        let correction = c
+            .correction(method)
+            .ok_or(SolveError::NotCalibrated { method })?;
+        let problem = self.config(method)?.problem;
+        Ok(correction.apply(&problem, &solution)?)
     }
 
     /// Each channel's geometry: one, or the triad's three.

@@ -85,6 +85,7 @@ fn whole<J: Iterator<Item = (Row, u64)>>(
     pairing: Pairing,
     mut pass: impl FnMut() -> J,
 ) -> Result<Assessed, SolveError> {
+    setup.check_calibration(method, layout.channels)?;
     let report = Cell::new(Screened::default());
     let (channels, repair) = (
         layout.channels.count(),
@@ -119,6 +120,7 @@ fn whole<J: Iterator<Item = (Row, u64)>>(
             )?,
         },
     };
+    let solution = setup.calibrated(method, solution)?;
     let screened = report.get();
     let warnings = physics::check(setup, layout.gyro, &solution, &screened, None)
         .map_err(SolveError::Implausible)?;

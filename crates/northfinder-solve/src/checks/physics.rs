@@ -170,6 +170,14 @@ pub enum Warning {
         /// The latitude given, rad.
         latitude: f64,
     },
+    /// The calibration's spin terms were measured at one rate and the record spins at
+    /// another ([`crate::calibration::Calibration::spin_separated`]).
+    CalibrationRate {
+        /// The record's |ω|, rad/s.
+        rate: f64,
+        /// The campaign's |ω|, rad/s.
+        campaign: f64,
+    },
 }
 
 /// Checks a solution against the physics; the warnings it stands with, or why it is refused.
@@ -233,6 +241,13 @@ pub fn check(
             sigma,
             latitude,
         });
+    }
+    if let Some(c) = &setup.calibration {
+        let (rate, campaign) = (d.mean_rate.abs(), c.rates[0]);
+        let elsewhere = (rate - campaign).abs() > 1e-3 * campaign;
+        if !c.spin_separated && campaign.is_finite() && spinning && elsewhere {
+            warnings.push(Warning::CalibrationRate { rate, campaign });
+        }
     }
     if let Some(slip) = slip {
         if slip.scale.abs() > SCALE_WARN && slip.scale.abs() > SIGMAS * slip.sigma {
@@ -404,6 +419,14 @@ impl fmt::Display for Warning {
                  ripples) into the lock-in's window beyond what its taper rejects; the σ \
                  counts it, and a steadier base, a longer record (leakage falls as 1/T, white \
                  noise as 1/√T) or the triad's three gyros would shrink it"
+            ),
+            Warning::CalibrationRate { rate, campaign } => write!(
+                f,
+                "calibration: its campaign spun at {:.3} °/s only and this record at {:.3} °/s, \
+                 where its spin terms (the scale and the lock-in, measured as one) do not hold: \
+                 the gyro drift carries the difference; calibrate with positions at two rates",
+                campaign / DEG,
+                rate / DEG
             ),
             Warning::CoarsePulses { pulse } => write!(
                 f,
