@@ -44,6 +44,7 @@ use crate::instrument::pendulous::Pendulous;
 use crate::instrument::platform::{Platform, Spin, Tone};
 use crate::instrument::rlg::{simpson, Counter, Rlg};
 use crate::scenario::{Scenario, Truth};
+use northfinder_solve::calibration::Calibration;
 use northfinder_solve::{
     Channels, GyroOutput, Layout, Method, Pairing, Record, Row, Setup, SolveError,
 };
@@ -117,6 +118,8 @@ pub struct Simulator {
     jitter: f64,
     sample_rate: f64,
     samples: usize,
+    /// The calibration every trial is solved with ([`Simulator::with_calibration`]).
+    calibration: Option<Calibration>,
 }
 
 impl Simulator {
@@ -248,7 +251,19 @@ impl Simulator {
             sample_rate: fs,
             samples: scenario.samples(),
             truth,
+            calibration: None,
         }
+    }
+
+    /// The same simulator, its trials solved with `calibration` applied (as `--calibration`).
+    pub fn with_calibration(mut self, calibration: Option<Calibration>) -> Self {
+        self.calibration = calibration;
+        self
+    }
+
+    /// The calibration its trials are solved with, if any.
+    pub fn calibration(&self) -> Option<&Calibration> {
+        self.calibration.as_ref()
     }
 
     /// The truth the samples are made from (with the nominal geometry the solver is given).
@@ -318,7 +333,9 @@ impl Simulator {
 
     /// What the solver is told: the site and the nominal geometry (channel 1's), checked.
     pub fn setup(&self) -> Result<Setup, northfinder_core::Error> {
-        Setup::new(self.truth.site, self.truth.geometry)
+        let mut setup = Setup::new(self.truth.site, self.truth.geometry)?;
+        setup.calibration = self.calibration;
+        Ok(setup)
     }
 
     /// A trial's readings, drawn from `rng`, solved by `method` as a user would solve its

@@ -419,7 +419,13 @@ impl Plan {
     /// record is longer than [`MAX_SAMPLES`], or the noise-free record cannot be solved (the
     /// unfused trials then report why).
     pub fn new(sim: &Simulator, method: Method) -> Option<Self> {
-        if !sim.white_only() || !Method::DYNAMIC.contains(&method) || sim.len() > MAX_SAMPLES {
+        // A calibrated solve is not fused: its correction is applied to each answer.
+        let calibrated = sim.calibration().is_some();
+        if calibrated
+            || !sim.white_only()
+            || !Method::DYNAMIC.contains(&method)
+            || sim.len() > MAX_SAMPLES
+        {
             return None;
         }
         let config = sim.setup().ok()?.config(method).ok()?;

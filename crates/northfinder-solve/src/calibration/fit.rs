@@ -221,8 +221,14 @@ impl Design {
     /// Adds the columns if together they are separated from those kept; false (and nothing
     /// added) if not.
     fn try_add(&mut self, columns: &[Vec<f64>]) -> bool {
+        self.try_add_judged(columns, columns)
+    }
+
+    /// Adds `columns` if `judged`, their structure without small known terms that would
+    /// separate them only by those terms, are separated from those kept.
+    fn try_add_judged(&mut self, columns: &[Vec<f64>], judged: &[Vec<f64>]) -> bool {
         let mut basis = self.basis.clone();
-        for column in columns {
+        for column in judged {
             let mut v: Vec<f64> = column
                 .iter()
                 .zip(&self.weights)
@@ -520,7 +526,13 @@ fn gyro_mean(problem: &Problem, positions: &[Position], out: &mut Fit) {
     let both = [Direction::Forward, Direction::Reverse]
         .iter()
         .all(|&d| rows.iter().any(|r| Direction::of(r.0) == d));
-    let linear = both && design.try_add(&[rows.iter().map(|r| r.1).collect()]);
+    // ℓ's column ω + W_z is judged as ω: W_z (10⁻³ of ω) would make ω and 1/ω look apart at
+    // one rate.
+    let linear = both
+        && design.try_add_judged(
+            &[rows.iter().map(|r| r.1).collect()],
+            &[rows.iter().map(|r| r.0).collect()],
+        );
     let inverse = linear && design.try_add(&[rows.iter().map(|r| 1.0 / r.0).collect()]);
     let absolute = linear && design.try_add(&[rows.iter().map(|r| r.0.abs()).collect()]);
     let one_way = "every position spins the same way: the spin's scale and skew, the lock-in and \
