@@ -6,6 +6,7 @@ mod text;
 
 mod allan;
 mod budget;
+mod calibrate;
 mod design;
 mod follow;
 mod montecarlo;
@@ -41,6 +42,7 @@ enum Command {
     Solve(solve::Args),
     Montecarlo(montecarlo::Args),
     Budget(budget::Args),
+    Calibrate(calibrate::Args),
     Design(design::Args),
     Sweep(sweep::Args),
     Table3(table3::Args),
@@ -112,6 +114,7 @@ fn main() -> ExitCode {
         Command::Solve(args) => solve::run(args),
         Command::Montecarlo(args) => montecarlo::run(args),
         Command::Budget(args) => budget::run(args),
+        Command::Calibrate(args) => calibrate::run(args),
         Command::Design(args) => design::run(args),
         Command::Sweep(args) => sweep::run(args),
         Command::Table3(args) => table3::run(args),

@@ -379,3 +379,54 @@ fn correction(m: &MethodCalibration) -> Result<Correction, String> {
         accel_mean: get("accel.mean_scale").unwrap_or(0.0),
     })
 }
+
+/// The true value (SI) of each parameter of the model that a scenario's instrument has, by the
+/// names of [`unit`]: from its installed axes ([`crate::simulate::installed`]), scale factors,
+/// lock-in and constant drift and bias. The once-per-revolution terms, which each method sees
+/// its own way, and the centripetal term have none here.
+///
+/// A campaign at one rate r (`one_rate`, rad/s) measures what holds at r: the gain with the
+/// lock-in's slope `1 + Ω_L²/(2 cos²β·r²)`, ℓ with `v/r²` and the drift with `a·r` folded in.
+pub fn truth(sc: &crate::Scenario, one_rate: Option<f64>) -> Vec<(&'static str, f64)> {
+    let sim = crate::simulate::Simulator::new(sc);
+    let (axes, nominal) = (sim.true_axes(), sim.truth().geometry);
+    let (k, kappa) = (
+        sc.gyro.scale_factor_ppm * 1e-6,
+        sc.gyro.scale_factor_asymmetry_ppm * 1e-6,
+    );
+    let lock_in = sc.gyro.lock_in_deg_s * DEG;
+    let (b, b0) = (axes.gyro.skew, nominal.gyro.skew);
+    let ka = sc.accelerometer.scale_factor_ppm * 1e-6;
+    let (ba, ba0) = (axes.accel.skew, nominal.accel.skew);
+    let (v, a) = (-lock_in * lock_in / (2.0 * b.cos()), kappa / 2.0 * b.cos());
+    let (slope, folded, even) = match one_rate {
+        Some(r) => (1.0 - v / (b.cos() * r * r), v / (r * r), a * r),
+        None => (1.0, 0.0, 0.0),
+    };
+    vec![
+        (
+            "gyro.azimuth_offset",
+            axes.gyro.azimuth_offset - nominal.gyro.azimuth_offset,
+        ),
+        ("gyro.gain", (1.0 + k) * b.sin() / b0.sin() * slope - 1.0),
+        ("gyro.spin.linear", (1.0 + k) * b.cos() - b0.cos() + folded),
+        ("gyro.spin.absolute", a),
+        ("gyro.spin.inverse", v),
+        ("gyro.skew_error", b - b0),
+        ("gyro.scale_factor", k),
+        ("gyro.lock_in_squared", lock_in * lock_in),
+        ("gyro.asymmetry", kappa),
+        (
+            "gyro.drift",
+            sc.gyro.constant_drift_deg_h * DEG_PER_HOUR + even,
+        ),
+        (
+            "accel.azimuth_offset",
+            axes.accel.azimuth_offset - nominal.accel.azimuth_offset,
+        ),
+        ("accel.gain", (1.0 + ka) * ba.sin() / ba0.sin() - 1.0),
+        ("accel.mean_scale", (1.0 + ka) * ba.cos() / ba0.cos() - 1.0),
+        ("accel.skew_error", ba - ba0),
+        ("accel.bias", sc.accelerometer.constant_bias_ug * MICRO_G),
+    ]
+}

@@ -24,9 +24,11 @@
 //! - the skew and the scale factor follow from |g| and ℓ (`(1 + k)·sin β = |g|·sin β₀`,
 //!   `(1 + k)·cos β = cos β₀ + ℓ`) only when ℓ is free of v.
 //!
-//! Each covariance is the weighted fit's `(AᵀWA)⁻¹`, the weights the records' own σ; for the
-//! means, whose σ the records do not give, the white-noise σ `√(σ_I² + σ_Q²)/2` scaled by the
-//! fit's χ²/dof when that exceeds 1 with three or more degrees of freedom.
+//! Each covariance is the weighted fit's `(AᵀWA)⁻¹`, the weights the records' own σ (for the
+//! means, whose σ the records do not give, the white-noise σ `√(σ_I² + σ_Q²)/2`), scaled by
+//! the fit's χ²/dof as [`fitted`] says: a campaign of many positions knows its own scatter
+//! better than any one record's σ (the paper's square wave, whose σ a pulse counter's rounding
+//! inflates, is the case in point).
 
 use northfinder_core::model::Inputs;
 use northfinder_core::solve::Problem;
@@ -414,7 +416,7 @@ fn gyro_phasor(
         }
         directions.push(dir);
     }
-    let Some((theta, cov, chi2)) = design.solve() else {
+    let Some((theta, cov, chi2, dof)) = fitted(&design) else {
         refuse(
             out,
             "gyro.azimuth_offset",
@@ -422,7 +424,7 @@ fn gyro_phasor(
         );
         return Ok(());
     };
-    out.chi2 = (chi2, design.y.len().saturating_sub(theta.len()));
+    out.chi2 = (chi2, dof);
     let g = Phasor::new(theta[0], theta[1]);
     let (crr, cri, cii) = (cov[0][0], cov[0][1], cov[1][1]);
     let n2 = g.norm_sqr();
@@ -489,17 +491,26 @@ fn mean_sigma(n: &northfinder_core::solve::Noise) -> f64 {
     n.in_phase.hypot(n.quadrature) / 2.0
 }
 
-/// Fits `design`, scaling the covariance by χ²/dof when that exceeds 1 on 3+ dof.
-fn fitted(design: &Design) -> Option<(Vec<f64>, Vec<Vec<f64>>)> {
+/// The degrees of freedom from which the scatter about the fit, rather than the records' own
+/// σ, scales the covariance either way ([`fitted`]): χ²/dof is then known to √(2/dof), 32%.
+pub const SCATTER_DOF: usize = 20;
+
+/// Fits `design`. The covariance is scaled by the Birge ratio χ²/dof, which says how far the
+/// records' σ are from their scatter about the fit: either way from [`SCATTER_DOF`] degrees of
+/// freedom, only up from 3 (too few to trust a σ made smaller); as it is below.
+fn fitted(design: &Design) -> Option<(Vec<f64>, Vec<Vec<f64>>, f64, usize)> {
     let (theta, mut cov, chi2) = design.solve()?;
     let dof = design.y.len().saturating_sub(theta.len());
-    if dof >= 3 {
-        let s = chi2 / dof as f64;
-        if s > 1.0 {
-            cov.iter_mut().flatten().for_each(|x| *x *= s);
-        }
-    }
-    Some((theta, cov))
+    let ratio = chi2 / dof.max(1) as f64;
+    let scale = if dof >= SCATTER_DOF {
+        ratio
+    } else if dof >= 3 {
+        ratio.max(1.0)
+    } else {
+        1.0
+    };
+    cov.iter_mut().flatten().for_each(|x| *x *= scale);
+    Some((theta, cov, chi2, dof))
 }
 
 /// The gyro mean block: the turn-on drift b, then ℓ, v and a as the campaign separates them.
@@ -555,7 +566,7 @@ fn gyro_mean(problem: &Problem, positions: &[Position], out: &mut Fit) {
             refuse(out, "gyro.spin.absolute", one_rate);
         }
     }
-    let Some((theta, cov)) = fitted(&design) else {
+    let Some((theta, cov, _, _)) = fitted(&design) else {
         return;
     };
     estimate(out, "gyro.drift", theta[0], cov[0][0].sqrt());
@@ -678,7 +689,7 @@ fn accel_phasor(problem: &Problem, positions: &[Position], out: &mut Fit) {
         refuse(out, "accel.gain", why);
         return;
     }
-    let Some((theta, cov, _)) = design.solve() else {
+    let Some((theta, cov, _, _)) = fitted(&design) else {
         return;
     };
     let g = Phasor::new(theta[0], theta[1]);
@@ -720,7 +731,7 @@ fn accel_mean(problem: &Problem, positions: &[Position], out: &mut Fit) {
         .iter()
         .map(|p| p.solution.demodulation.mean_rate.powi(2))
         .collect()]);
-    let Some((theta, cov)) = fitted(&design) else {
+    let Some((theta, cov, _, _)) = fitted(&design) else {
         return;
     };
     estimate(out, "accel.bias", theta[0], cov[0][0].sqrt());
