@@ -491,6 +491,9 @@ fn mean_sigma(n: &northfinder_core::solve::Noise) -> f64 {
     n.in_phase.hypot(n.quadrature) / 2.0
 }
 
+/// A block's estimates, their covariance, χ² and degrees of freedom.
+type Fitted = (Vec<f64>, Vec<Vec<f64>>, f64, usize);
+
 /// The degrees of freedom from which the scatter about the fit, rather than the records' own
 /// σ, scales the covariance either way ([`fitted`]): χ²/dof is then known to √(2/dof), 32%.
 pub const SCATTER_DOF: usize = 20;
@@ -498,7 +501,7 @@ pub const SCATTER_DOF: usize = 20;
 /// Fits `design`. The covariance is scaled by the Birge ratio χ²/dof, which says how far the
 /// records' σ are from their scatter about the fit: either way from [`SCATTER_DOF`] degrees of
 /// freedom, only up from 3 (too few to trust a σ made smaller); as it is below.
-fn fitted(design: &Design) -> Option<(Vec<f64>, Vec<Vec<f64>>, f64, usize)> {
+fn fitted(design: &Design) -> Option<Fitted> {
     let (theta, mut cov, chi2) = design.solve()?;
     let dof = design.y.len().saturating_sub(theta.len());
     let ratio = chi2 / dof.max(1) as f64;
