@@ -184,7 +184,7 @@ fn position_lines(text: &str) -> Vec<usize> {
 fn check_repeats(manifest: &Manifest, file: &str, line: &dyn Fn(usize) -> usize) -> Result<()> {
     let same = |a: &Entry, b: &Entry| {
         let turn = (a.heading_deg - b.heading_deg).rem_euclid(360.0);
-        (turn < 1e-6 || turn > 360.0 - 1e-6)
+        !(1e-6..=360.0 - 1e-6).contains(&turn)
             && a.pitch_deg == b.pitch_deg
             && a.roll_deg == b.roll_deg
             && a.rate_deg_s == b.rate_deg_s
@@ -228,7 +228,8 @@ fn check_record(
         );
     }
     let rate = solved.solution.demodulation.mean_rate / DEG;
-    if !((rate - entry.rate_deg_s).abs() <= RATE_MISMATCH * entry.rate_deg_s.abs()) {
+    let agrees = (rate - entry.rate_deg_s).abs() <= RATE_MISMATCH * entry.rate_deg_s.abs();
+    if !agrees {
         bail!(
             "{at}: `{name}` spins at {rate:+.4} °/s, the manifest says {:+} °/s: a record of \
              another position (or the spin direction mistyped)",
