@@ -62,15 +62,33 @@ pub struct ScenarioArgs {
     /// `base.motion.0.frequency_hz=0.7`, `base.sway.0.frequency_hz=0.6`); repeatable.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
+    /// Solve every trial with this calibration applied (`northfinder calibrate`'s file): the
+    /// budget then shows what it leaves of the fixed errors it covers, and its own σ.
+    #[arg(long, value_name = "FILE")]
+    pub calibration: Option<std::path::PathBuf>,
 }
 
 impl ScenarioArgs {
-    /// The scenario, read, overridden and checked.
+    /// The scenario, read, overridden and checked, with `--calibration`'s calibration.
     pub fn read(&self) -> anyhow::Result<northfinder_sim::Scenario> {
-        Ok(northfinder_sim::Scenario::read_path_with(
-            &self.scenario,
-            &self.set,
-        )?)
+        let mut s = northfinder_sim::Scenario::read_path_with(&self.scenario, &self.set)?;
+        s.calibration = self.calibration()?;
+        Ok(s)
+    }
+
+    /// The scenario's source, for a sweep, with `--calibration`'s calibration.
+    pub fn source(&self) -> anyhow::Result<northfinder_sim::study::sweep::Source> {
+        Ok(
+            northfinder_sim::study::sweep::Source::read_path(&self.scenario, self.set.clone())?
+                .with_calibration(self.calibration()?),
+        )
+    }
+
+    /// `--calibration`'s calibration, read and checked.
+    pub fn calibration(
+        &self,
+    ) -> anyhow::Result<Option<northfinder_solve::calibration::Calibration>> {
+        Ok(solve::read_calibration(self.calibration.as_deref())?.map(|c| c.calibration))
     }
 }
 

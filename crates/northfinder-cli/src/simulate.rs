@@ -36,6 +36,12 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> Result<()> {
+    if args.input.calibration.is_some() {
+        anyhow::bail!(
+            "simulate writes records as the instrument makes them: --calibration applies to \
+             solving them (solve, montecarlo, sweep, budget, report, design)"
+        );
+    }
     let scenario = args.input.read()?;
     if let Some(dir) = &args.campaign {
         let name = args.input.scenario.display().to_string();

@@ -52,6 +52,52 @@ pub struct SolverArgs {
     /// always rectangular.
     #[arg(long, value_enum, default_value_t = WindowArg::Auto)]
     pub window: WindowArg,
+    /// Apply this calibration (`northfinder calibrate`'s file; see the README): the gyro's and
+    /// accelerometer's offsets and gains and the platform's once-per-revolution terms come off
+    /// before the heading is solved, the spin terms off the drift, and the heading's σ gains the
+    /// calibration's own.
+    #[arg(long, value_name = "FILE")]
+    pub calibration: Option<PathBuf>,
+}
+
+/// A calibration file read and checked, with what the solver applies.
+pub struct Calibrated {
+    /// The file as given.
+    pub path: String,
+    /// Its contents.
+    pub file: northfinder_sim::calibration::CalibrationFile,
+    /// What the solver applies.
+    pub calibration: northfinder_solve::calibration::Calibration,
+}
+
+/// Reads `--calibration FILE`, if given.
+pub fn read_calibration(path: Option<&std::path::Path>) -> Result<Option<Calibrated>> {
+    let Some(path) = path else {
+        return Ok(None);
+    };
+    let name = path.display().to_string();
+    let file = northfinder_sim::calibration::CalibrationFile::read_path(path)?;
+    let calibration = file.calibration(&name)?;
+    Ok(Some(Calibrated {
+        path: name,
+        file,
+        calibration,
+    }))
+}
+
+impl Calibrated {
+    /// What `--json` says of it.
+    pub fn to_json(calibrated: Option<&Self>) -> serde_json::Value {
+        calibrated.map_or(serde_json::Value::Null, |c| {
+            json!({
+                "file": c.path,
+                "serial": c.file.serial,
+                "date": c.file.date,
+                "campaign": c.file.campaign,
+                "version": c.file.version,
+            })
+        })
+    }
 }
 
 /// The lock-ins' window ([`northfinder_core::window`]).
@@ -94,6 +140,7 @@ impl SolverArgs {
             },
         )?;
         setup.max_tilt = self.max_tilt_deg * DEG;
+        setup.calibration = read_calibration(self.calibration.as_deref())?.map(|c| c.calibration);
         setup.window = match self.window {
             WindowArg::Auto => None,
             WindowArg::Rectangular => Some(Window::Rectangular),
@@ -167,7 +214,16 @@ pub fn run(args: Args) -> Result<()> {
         };
         emit(&format!("{json}\n"))
     } else {
-        emit(&table(&solved, method, pairing, &file))
+        let mut text = table(&solved, method, pairing, &file);
+        if let Some(c) = read_calibration(args.solver.calibration.as_deref())? {
+            let serial = if c.file.serial.is_empty() {
+                String::new()
+            } else {
+                format!(", serial {}", c.file.serial)
+            };
+            text += &format!("  calibration  {}{serial}\n", c.path);
+        }
+        emit(&text)
     }
 }
 
@@ -236,6 +292,9 @@ fn to_json(solved: &Solved, method: Method, pairing: Pairing, args: &Args) -> se
         },
         "outliers": solved.screened.outliers.count,
         "sampling_interval_s": solved.screened.interval,
+        "calibration": Calibrated::to_json(
+            read_calibration(args.solver.calibration.as_deref()).ok().flatten().as_ref()
+        ),
     });
     if solved.layout.channels == Channels::Triad {
         v["channels"] = json!(3);

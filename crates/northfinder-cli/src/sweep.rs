@@ -6,7 +6,7 @@ use anyhow::{anyhow, Context, Result};
 use northfinder_core::units::{ARCMIN, ARCSEC};
 use northfinder_sim::scenario::keys;
 use northfinder_sim::study::stats::Stats;
-use northfinder_sim::study::sweep::{self, Point, Source, Sweep, SweepOutcome};
+use northfinder_sim::study::sweep::{self, Point, Sweep, SweepOutcome};
 use northfinder_solve::Method;
 use serde_json::json;
 
@@ -69,7 +69,7 @@ pub fn run(args: Args) -> Result<()> {
         (None, Some(range)) => sweep::parse_range(range, args.log)?,
         (None, None) => unreachable!("clap requires --values or --range"),
     };
-    let source = Source::read_path(&args.input.scenario, args.input.set.clone())?;
+    let source = args.input.source()?;
     let sweep = Sweep {
         key: args.param.trim().to_owned(),
         values,

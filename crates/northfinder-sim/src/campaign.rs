@@ -52,6 +52,8 @@ use crate::simulate::{rng, Simulator};
 pub fn position(sc: &Scenario, index: usize, p: &PositionSpec) -> Result<Scenario, ScenarioError> {
     let mut s = sc.clone();
     s.campaign = Default::default();
+    // A campaign is taken to calibrate the instrument: its records are solved without one.
+    s.calibration = None;
     let set = |value: Option<f64>, to: &mut f64| {
         if let Some(v) = value {
             *to = v;

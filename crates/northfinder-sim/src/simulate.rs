@@ -251,7 +251,7 @@ impl Simulator {
             sample_rate: fs,
             samples: scenario.samples(),
             truth,
-            calibration: None,
+            calibration: scenario.calibration,
         }
     }
 

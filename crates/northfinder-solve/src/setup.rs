@@ -38,6 +38,12 @@ pub struct Setup {
     pub calibration: Option<Calibration>,
 }
 
+/// The largest difference between the nominal skew a solve is told and the one its calibration
+/// was made against, rad (0.01°: a skew written to fewer digits): within it the calibration is
+/// re-referenced exactly ([`crate::calibration::Correction::referenced`]); beyond it the solve
+/// is refused, for it is another instrument's.
+pub const SKEW_TOLERANCE: f64 = 0.01 * northfinder_core::units::DEG;
+
 impl Setup {
     /// A setup with the default options, checked: a latitude beyond ±89°, a height outside the
     /// normal-gravity formula's range or a skew outside (0°, 90°] is refused.
@@ -88,7 +94,7 @@ impl Setup {
             .into_iter()
             .zip(told.iter().zip(&c.skews))
         {
-            if (told - made).abs() > 1e-12 {
+            if (told - made).abs() > SKEW_TOLERANCE {
                 return Err(SolveError::CalibrationSkew {
                     sensor,
                     told,
@@ -108,9 +114,11 @@ impl Setup {
         let Some(c) = &self.calibration else {
             return Ok(solution);
         };
+        let told = [self.geometry.gyro.skew, self.geometry.accel.skew];
         let correction = c
             .correction(method)
-            .ok_or(SolveError::NotCalibrated { method })?;
+            .ok_or(SolveError::NotCalibrated { method })?
+            .referenced(c.skews, told);
         let problem = self.config(method)?.problem;
         Ok(correction.apply(&problem, &solution)?)
     }

@@ -24,7 +24,6 @@ use std::time::Instant;
 use anyhow::{anyhow, Context, Result};
 use northfinder_sim::study;
 use northfinder_sim::study::budget::{Budget, BudgetError};
-use northfinder_sim::study::sweep::Source;
 use northfinder_sim::Scenario;
 use northfinder_solve::Method;
 
@@ -73,7 +72,7 @@ pub fn run(args: Args) -> Result<()> {
     study::montecarlo::check_trials(args.sweep_trials)?;
     let scenario = args.input.read()?;
     let methods = methods(&args, &scenario);
-    let source = Source::read_path(&args.input.scenario, args.input.set.clone())?;
+    let source = args.input.source()?;
     let sweeps = sweeps::sweeps(&scenario, &methods, &args);
     // Every point of every sweep is checked before the first trial runs.
     for s in &sweeps {

@@ -98,6 +98,10 @@ pub struct Scenario {
     /// A calibration campaign: positions of the whole instrument ([`crate::campaign`]).
     #[serde(default, skip_serializing_if = "CampaignSpec::is_empty")]
     pub campaign: CampaignSpec,
+    /// The calibration every record of the scenario is solved with (`--calibration FILE`):
+    /// the solver's, not the instrument's, so never a key of the file. None by default.
+    #[serde(skip)]
+    pub calibration: Option<northfinder_solve::calibration::Calibration>,
 }
 
 /// `[campaign]`: a calibration campaign, the whole instrument set on a turntable or an indexing

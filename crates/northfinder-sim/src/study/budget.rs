@@ -112,15 +112,101 @@ pub fn budget(scenario: &Scenario, method: Method) -> Result<Budget, BudgetError
 
 /// The budgets of `scenario` for each of `methods`, in their order: [`budget`] of each, each
 /// noise-free record made once for all of them, the records in parallel.
+///
+/// With a calibration ([`Scenario::calibration`]), the biases of the groups it covers
+/// ([`CALIBRATED`]) give way to what is left of them: the bias of one noise-free record with all
+/// of them on, solved with the calibration ("fixed terms after calibration"), and the
+/// calibration's own σ at the scenario's heading ("calibration's own σ",
+/// [`northfinder_solve::calibration::Correction::azimuth_variance`]).
 pub fn budgets(scenario: &Scenario, methods: &[Method]) -> Vec<Result<Budget, BudgetError>> {
-    let deterministic = deterministic_terms(scenario, methods);
+    let mut plain = scenario.clone();
+    plain.calibration = None;
+    let deterministic = deterministic_terms(&plain, methods);
+    let mut after: Vec<Option<Result<Vec<Term>, BudgetError>>> = match &scenario.calibration {
+        Some(c) => calibrated_terms(&plain, c, methods)
+            .into_iter()
+            .map(Some)
+            .collect(),
+        None => methods.iter().map(|_| None).collect(),
+    };
     methods
         .iter()
         .zip(deterministic)
-        .map(|(&method, fixed)| {
-            let mut terms = random(scenario, method);
-            terms.extend(fixed?);
+        .zip(after.iter_mut())
+        .map(|((&method, fixed), after)| {
+            let mut terms = random(&plain, method);
+            match after.take() {
+                None => terms.extend(fixed?),
+                Some(after) => {
+                    let covered = |t: &Term| CALIBRATED.iter().any(|g| g.name() == t.name);
+                    terms.extend(fixed?.into_iter().filter(|t| !(t.bias && covered(t))));
+                    terms.extend(after?);
+                }
+            }
             Ok(Budget { method, terms })
+        })
+        .collect()
+}
+
+/// The groups whose biases a calibration removes: the instrument's fixed errors its model holds
+/// ([`northfinder_solve::calibration`]).
+pub const CALIBRATED: [BudgetGroup; 6] = [
+    BudgetGroup::GyroInstallation,
+    BudgetGroup::AccelInstallation,
+    BudgetGroup::HarmonicRipple,
+    BudgetGroup::Encoder,
+    BudgetGroup::GyroScaleLockIn,
+    BudgetGroup::AccelScaleLsbRadius,
+];
+
+/// What a calibration leaves of the fixed errors it covers, for each method: the noise-free
+/// record with every one of them on (the encoder's and the accelerometer's counts off: they are
+/// random terms), solved with the calibration, against the truth; and the calibration's σ.
+fn calibrated_terms(
+    plain: &Scenario,
+    calibration: &northfinder_solve::calibration::Calibration,
+    methods: &[Method],
+) -> Vec<Result<Vec<Term>, BudgetError>> {
+    let mut s = noise_free(plain);
+    for group in CALIBRATED {
+        group.copy(&mut s, plain);
+    }
+    (
+        s.encoder.bits,
+        s.encoder.noise_arcsec,
+        s.accelerometer.lsb_ug,
+    ) = (0, 0.0, 0.0);
+    let uncalibrated = Simulator::new(&s);
+    let truth = uncalibrated.truth().attitude.azimuth;
+    let calibrated = uncalibrated.clone().with_calibration(Some(*calibration));
+    let plain_solutions = uncalibrated.solve_each(methods, rng(0, 0));
+    let solutions = calibrated.solve_each(methods, rng(0, 0));
+    let name = "fixed terms after calibration";
+    let wrong = move |error| BudgetError { term: name, error };
+    methods
+        .iter()
+        .zip(solutions.into_iter().zip(plain_solutions))
+        .map(|(&method, (solved, plain_solved))| {
+            let solution = solved.map_err(wrong)?;
+            let before = plain_solved.map_err(wrong)?;
+            let mut terms = vec![Term {
+                name,
+                azimuth: northfinder_core::angle::wrap_pi(solution.attitude.azimuth - truth),
+                bias: true,
+            }];
+            if let Some(c) = calibration.correction(method) {
+                let problem = calibrated
+                    .setup()
+                    .map_err(|e| wrong(e.into()))?
+                    .config(method);
+                let problem = problem.map_err(|e| wrong(e.into()))?.problem;
+                terms.push(Term {
+                    name: "calibration's own σ",
+                    azimuth: c.azimuth_sigma(&problem, &before),
+                    bias: false,
+                });
+            }
+            Ok(terms)
         })
         .collect()
 }

@@ -52,11 +52,12 @@ use northfinder_solve::Method;
 
 /// Where a sweep's scenario comes from: its TOML text, the name used for it in messages, and
 /// the base overrides (`table.key=value`, as for [`Scenario::read_path_with`]).
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Source {
     text: String,
     file: String,
     overrides: Vec<String>,
+    calibration: Option<northfinder_solve::calibration::Calibration>,
 }
 
 impl Source {
@@ -66,7 +67,17 @@ impl Source {
             text: text.into(),
             file: file.into(),
             overrides,
+            calibration: None,
         }
+    }
+
+    /// The same source, its scenarios solved with `calibration` ([`Scenario::calibration`]).
+    pub fn with_calibration(
+        mut self,
+        calibration: Option<northfinder_solve::calibration::Calibration>,
+    ) -> Self {
+        self.calibration = calibration;
+        self
     }
 
     /// A source from a scenario file.
@@ -91,7 +102,9 @@ impl Source {
 
     /// The scenario with its base overrides, checked.
     pub fn base(&self) -> Result<Scenario, ScenarioError> {
-        Scenario::from_toml_with(&self.text, &self.file, &self.overrides)
+        let mut s = Scenario::from_toml_with(&self.text, &self.file, &self.overrides)?;
+        s.calibration = self.calibration;
+        Ok(s)
     }
 }
 

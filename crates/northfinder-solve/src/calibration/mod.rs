@@ -220,6 +220,26 @@ impl Default for Correction {
 }
 
 impl Correction {
+    /// The same correction for a solver told the nominal skews `told` (gyro, accelerometer)
+    /// rather than the `made` it was made against: the gains and the means' terms are against
+    /// the nominal axis, so `g' = g·sin β₀/sin β₁`, `ℓ' = ℓ + cos β₀ − cos β₁`,
+    /// `g'_a = g_a·sin β₀/sin β₁`, `1 + m' = (1 + m)·cos β₀/cos β₁`, exactly.
+    pub fn referenced(&self, made: [f64; 2], told: [f64; 2]) -> Self {
+        let mut c = *self;
+        let ratio = made[0].sin() / told[0].sin();
+        c.gyro_gain = self.gyro_gain.scale(ratio);
+        c.spin.linear = self.spin.linear + made[0].cos() - told[0].cos();
+        c.accel_gain = self.accel_gain.scale(made[1].sin() / told[1].sin());
+        c.accel_mean = (1.0 + self.accel_mean) * made[1].cos() / told[1].cos() - 1.0;
+        for i in 0..2 {
+            for j in 0..6 {
+                c.covariance[i][j] *= ratio;
+                c.covariance[j][i] *= ratio;
+            }
+        }
+        c
+    }
+
     /// The solution of `solution`'s lock-in outputs with this correction applied (see the
     /// module docs): the attitude solved again from the corrected phasors, the drifts
     /// corrected, the heading's σ with the calibration's own added.
@@ -251,6 +271,18 @@ impl Correction {
         let extra = self.azimuth_variance(gyro_gain, residual, rate);
         out.sigma.azimuth = (out.sigma.azimuth * out.sigma.azimuth + extra).sqrt();
         Ok(out)
+    }
+
+    /// The heading's σ from the calibration's own uncertainty, rad, for `solution` (solved
+    /// without the calibration).
+    pub fn azimuth_sigma(&self, problem: &Problem, solution: &Solution) -> f64 {
+        let d = &solution.demodulation;
+        let rate = d.mean_rate;
+        let once = self.once[Direction::of(rate).index()].scale(rate);
+        let residual = Phasor::new(d.gyro.in_phase, d.gyro.quadrature) - once;
+        let skew = problem.geometry.gyro.skew;
+        let gain = self.gyro_gain.scale(self.spin.lock_in_gain(rate, skew));
+        self.azimuth_variance(gain, residual, rate).sqrt()
     }
 
     /// The heading's variance from the calibration's own uncertainty, rad², for a record whose
