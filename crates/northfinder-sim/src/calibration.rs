@@ -374,6 +374,7 @@ fn correction(m: &MethodCalibration) -> Result<Correction, String> {
             linear: get("gyro.spin.linear").unwrap_or(0.0),
             absolute: get("gyro.spin.absolute").unwrap_or(0.0),
             inverse: get("gyro.spin.inverse").unwrap_or(0.0),
+            separated: get("gyro.spin.inverse").is_some(),
         },
         accel_gain: gain(get("accel.azimuth_offset"), get("accel.gain")),
         accel_mean: get("accel.mean_scale").unwrap_or(0.0),
@@ -386,7 +387,8 @@ fn correction(m: &MethodCalibration) -> Result<Correction, String> {
 /// its own way, and the centripetal term have none here.
 ///
 /// A campaign at one rate r (`one_rate`, rad/s) measures what holds at r: the gain with the
-/// lock-in's slope `1 + Ω_L²/(2 cos²β·r²)`, ℓ with `v/r²` and the drift with `a·r` folded in.
+/// lock-in's slope `1 + Ω_L²/(2 cos²β·r²)`, ℓ with `v/r²` and the drift with the even parts
+/// `a·r + (ℓ − v/r²)·W_z` folded in (W_z at the scenario's own attitude).
 pub fn truth(sc: &crate::Scenario, one_rate: Option<f64>) -> Vec<(&'static str, f64)> {
     let sim = crate::simulate::Simulator::new(sc);
     let (axes, nominal) = (sim.true_axes(), sim.truth().geometry);
@@ -399,8 +401,16 @@ pub fn truth(sc: &crate::Scenario, one_rate: Option<f64>) -> Vec<(&'static str, 
     let ka = sc.accelerometer.scale_factor_ppm * 1e-6;
     let (ba, ba0) = (axes.accel.skew, nominal.accel.skew);
     let (v, a) = (-lock_in * lock_in / (2.0 * b.cos()), kappa / 2.0 * b.cos());
+    let w_z = northfinder_core::model::Inputs::at(&sim.truth().site, &sim.truth().attitude)
+        .earth_rate
+        .z;
+    let linear = (1.0 + k) * b.cos() - b0.cos();
     let (slope, folded, even) = match one_rate {
-        Some(r) => (1.0 - v / (b.cos() * r * r), v / (r * r), a * r),
+        Some(r) => (
+            1.0 - v / (b.cos() * r * r),
+            v / (r * r),
+            a * r + (linear - v / (r * r)) * w_z,
+        ),
         None => (1.0, 0.0, 0.0),
     };
     vec![
@@ -409,7 +419,7 @@ pub fn truth(sc: &crate::Scenario, one_rate: Option<f64>) -> Vec<(&'static str, 
             axes.gyro.azimuth_offset - nominal.gyro.azimuth_offset,
         ),
         ("gyro.gain", (1.0 + k) * b.sin() / b0.sin() * slope - 1.0),
-        ("gyro.spin.linear", (1.0 + k) * b.cos() - b0.cos() + folded),
+        ("gyro.spin.linear", linear + folded),
         ("gyro.spin.absolute", a),
         ("gyro.spin.inverse", v),
         ("gyro.skew_error", b - b0),

@@ -159,6 +159,23 @@ pub const CALIBRATED: [BudgetGroup; 6] = [
     BudgetGroup::AccelScaleLsbRadius,
 ];
 
+/// The noise-free scenario with every fixed error a calibration covers on ([`CALIBRATED`]), the
+/// encoder's and the accelerometer's counts off (their rounding falls anew each record: random
+/// terms).
+pub fn calibrated_errors(sc: &Scenario) -> Scenario {
+    let mut s = noise_free(sc);
+    for group in CALIBRATED {
+        group.copy(&mut s, sc);
+    }
+    (
+        s.encoder.bits,
+        s.encoder.noise_arcsec,
+        s.accelerometer.lsb_ug,
+    ) = (0, 0.0, 0.0);
+    s.calibration = None;
+    s
+}
+
 /// What a calibration leaves of the fixed errors it covers, for each method: the noise-free
 /// record with every one of them on (the encoder's and the accelerometer's counts off: they are
 /// random terms), solved with the calibration, against the truth; and the calibration's σ.

@@ -5,6 +5,7 @@
 
 pub mod allan;
 pub mod budget;
+pub mod calibration;
 pub mod design;
 pub mod fused;
 pub mod montecarlo;

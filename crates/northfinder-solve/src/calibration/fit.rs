@@ -173,6 +173,19 @@ pub fn calibration(problem: &Problem, fits: &[(Method, Fit)]) -> Calibration {
     c
 }
 
+/// A position's rate as the campaign's structure sees it: its distinct |ω| ([`distinct_rates`])
+/// with its sign. A platform's rate wanders by its ripple (10⁻⁵ of it): were the measured
+/// rates judged, ω and 1/ω at one nominal rate would look apart by that much.
+fn nominal_rate(rate: f64, rates: &[f64]) -> f64 {
+    let r = rate.abs();
+    let at = rates
+        .iter()
+        .copied()
+        .min_by(|a, b| (a - r).abs().total_cmp(&(b - r).abs()))
+        .unwrap_or(r);
+    at.copysign(rate)
+}
+
 /// The distinct |ω| of the positions, ascending.
 fn distinct_rates(positions: &[Position]) -> Vec<f64> {
     let mut rates: Vec<f64> = Vec::new();
@@ -530,25 +543,44 @@ fn gyro_mean(problem: &Problem, positions: &[Position], out: &mut Fit) {
             (d.mean_rate, d.mean_rate + w_z, drift)
         })
         .collect();
-    let y = rows.iter().map(|r| r.2).collect();
-    let sigma = positions
+    let y: Vec<f64> = rows.iter().map(|r| r.2).collect();
+    let sigma: Vec<f64> = positions
         .iter()
         .map(|p| mean_sigma(&p.solution.demodulation.gyro_noise))
         .collect();
-    let mut design = Design::new(y, sigma);
-    design.try_add(&[rows.iter().map(|_| 1.0).collect()]);
     let both = [Direction::Forward, Direction::Reverse]
         .iter()
         .all(|&d| rows.iter().any(|r| Direction::of(r.0) == d));
-    // ℓ's column ω + W_z is judged as ω: W_z (10⁻³ of ω) would make ω and 1/ω look apart at
-    // one rate.
-    let linear = both
-        && design.try_add_judged(
-            &[rows.iter().map(|r| r.1).collect()],
-            &[rows.iter().map(|r| r.0).collect()],
-        );
-    let inverse = linear && design.try_add(&[rows.iter().map(|r| 1.0 / r.0).collect()]);
-    let absolute = linear && design.try_add(&[rows.iter().map(|r| r.0.abs()).collect()]);
+    // What the campaign separates, judged at the nominal rates: the rates wander by the ripple
+    // and W_z is 10⁻³ of ω, either of which would make ω and 1/ω look apart at one rate.
+    let nominal: Vec<f64> = rows.iter().map(|r| nominal_rate(r.0, &out.rates)).collect();
+    let mut probe = Design::new(y.iter().map(|_| 0.0).collect(), sigma.clone());
+    probe.try_add(&[rows.iter().map(|_| 1.0).collect()]);
+    let linear = both && probe.try_add(&[nominal.clone()]);
+    let inverse = linear && probe.try_add(&[nominal.iter().map(|r| 1.0 / r).collect()]);
+    let absolute = linear && probe.try_add(&[nominal.iter().map(|r| r.abs()).collect()]);
+    // The model's columns: ℓ·(ω + W_z) and v/(ω + W_z) where both are fitted; where v is not,
+    // ℓ·ω alone takes the odd part (v/ω folded in), and the even parts (ℓ·W_z and v's
+    // −v·W_z/ω², of opposite signs) stay in the drift, as they are at that rate.
+    let mut design = Design::new(y, sigma);
+    design.try_add(&[rows.iter().map(|_| 1.0).collect()]);
+    if linear {
+        let column = rows
+            .iter()
+            .map(|r| if inverse { r.1 } else { r.0 })
+            .collect();
+        design.columns.push(column);
+    }
+    if inverse {
+        design
+            .columns
+            .push(rows.iter().map(|r| 1.0 / r.1).collect());
+    }
+    if absolute {
+        design
+            .columns
+            .push(rows.iter().map(|r| r.0.abs()).collect());
+    }
     let one_way = "every position spins the same way: the spin's scale and skew, the lock-in and \
                    the scale's asymmetry cannot be told from the drift; positions spinning the \
                    other way separate them";
@@ -578,6 +610,7 @@ fn gyro_mean(problem: &Problem, positions: &[Position], out: &mut Fit) {
     }
     let mut spin = Spin {
         linear: theta[1],
+        separated: inverse,
         ..Spin::default()
     };
     estimate(out, "gyro.spin.linear", theta[1], cov[1][1].sqrt());
@@ -730,10 +763,17 @@ fn accel_mean(problem: &Problem, positions: &[Position], out: &mut Fit) {
     design.try_add(&[positions.iter().map(|_| 1.0).collect()]);
     let level: Vec<f64> = positions.iter().map(|p| level(&p.attitude)).collect();
     let scale = design.try_add(&[level]);
-    let centripetal = design.try_add(&[positions
-        .iter()
-        .map(|p| p.solution.demodulation.mean_rate.powi(2))
-        .collect()]);
+    let rates = distinct_rates(positions);
+    let centripetal = design.try_add_judged(
+        &[positions
+            .iter()
+            .map(|p| p.solution.demodulation.mean_rate.powi(2))
+            .collect()],
+        &[positions
+            .iter()
+            .map(|p| nominal_rate(p.solution.demodulation.mean_rate, &rates).powi(2))
+            .collect()],
+    );
     let Some((theta, cov, _, _)) = fitted(&design) else {
         return;
     };

@@ -8,7 +8,7 @@
 //!
 //! ```text
 //! gyro phasor    P = I + iQ = g·(1 − v/(cos β₀·ω²))·sin β₀·(W_y − i·W_x) + ω·c_s
-//! gyro mean      b₀ = D − cos β₀·(ω + W_z) = ℓ·(ω + W_z) + a·|ω| + v/ω + b
+//! gyro mean      b₀ = D − cos β₀·(ω + W_z) = ℓ·(ω + W_z) + a·|ω| + v/(ω + W_z) + b
 //! accel phasor   P_a = g_a·g·sin β₀·(sin θ + i·sin γ·cos θ)
 //! accel mean     b₀ₐ = Dₐ − g·cos β₀·cos γ·cos θ = m·g·cos β₀·cos γ·cos θ + bₐ
 //! ```
@@ -154,7 +154,8 @@ impl Direction {
 }
 
 /// The spin-dependent terms of the gyro's mean beyond the nominal `cos β₀·(ω + W_z)`:
-/// `ℓ·(ω + W_z) + a·|ω| + v/ω` (see the module docs), rad/s.
+/// `ℓ·(ω + W_z) + a·|ω| + v/(ω + W_z)` (see the module docs), rad/s; where the campaign had one
+/// rate, `ℓ·ω` alone (v/ω folded into ℓ, the even parts left in the drift).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Spin {
     /// ℓ, the spin's scale and skew beyond cos β₀.
@@ -163,6 +164,9 @@ pub struct Spin {
     pub absolute: f64,
     /// v, −Ω_L²/(2 cos β), rad²/s².
     pub inverse: f64,
+    /// Whether ℓ and v were fitted apart (two rates, both directions), so that ℓ multiplies
+    /// ω + W_z; else ω alone.
+    pub separated: bool,
 }
 
 impl Spin {
