@@ -556,7 +556,7 @@ fn gyro_mean(problem: &Problem, positions: &[Position], out: &mut Fit) {
     let nominal: Vec<f64> = rows.iter().map(|r| nominal_rate(r.0, &out.rates)).collect();
     let mut probe = Design::new(y.iter().map(|_| 0.0).collect(), sigma.clone());
     probe.try_add(&[rows.iter().map(|_| 1.0).collect()]);
-    let linear = both && probe.try_add(&[nominal.clone()]);
+    let linear = both && probe.try_add(std::slice::from_ref(&nominal));
     let inverse = linear && probe.try_add(&[nominal.iter().map(|r| 1.0 / r).collect()]);
     let absolute = linear && probe.try_add(&[nominal.iter().map(|r| r.abs()).collect()]);
     // The model's columns: ℓ·(ω + W_z) and v/(ω + W_z) where both are fitted; where v is not,
