@@ -146,7 +146,7 @@ pub fn run(args: Args) -> Result<()> {
         w.write_all(body.as_bytes())
     })
     .with_context(|| format!("cannot write `{}`", args.output.display()))?;
-    let truth = truth_of(&manifest, dir, &fits);
+    let truth = truth_of(&manifest, dir, &fits, skew);
     if args.json {
         emit(&(serde_json::to_string_pretty(&to_json(&args, &fits, &truth))? + "\n"))
     } else {
@@ -258,7 +258,12 @@ fn check_record(
 
 /// The truth of a simulated campaign (its manifest's `truth` file), by parameter, in the
 /// file's units; empty for a real campaign.
-fn truth_of(manifest: &Manifest, dir: &Path, fits: &[(Method, Fit)]) -> Vec<(&'static str, f64)> {
+fn truth_of(
+    manifest: &Manifest,
+    dir: &Path,
+    fits: &[(Method, Fit)],
+    skew: f64,
+) -> Vec<(&'static str, f64)> {
     let path = dir.join(&manifest.truth);
     let Ok(sc) = Scenario::read_path(&path) else {
         return Vec::new();
@@ -267,7 +272,7 @@ fn truth_of(manifest: &Manifest, dir: &Path, fits: &[(Method, Fit)]) -> Vec<(&'s
         .first()
         .filter(|(_, f)| !f.spin_separated && f.rates.len() == 1)
         .map(|(_, f)| f.rates[0]);
-    calibration::truth(&sc, one_rate)
+    calibration::truth(&sc, one_rate, Some([skew, skew]))
         .into_iter()
         .map(|(name, v)| (name, v / calibration::unit(name).map_or(1.0, |u| u.1)))
         .collect()

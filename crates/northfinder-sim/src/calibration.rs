@@ -389,9 +389,19 @@ fn correction(m: &MethodCalibration) -> Result<Correction, String> {
 /// A campaign at one rate r (`one_rate`, rad/s) measures what holds at r: the gain with the
 /// lock-in's slope `1 + Ω_L²/(2 cos²β·r²)`, ℓ with `v/r²` and the drift with the even parts
 /// `a·r + (ℓ − v/r²)·W_z` folded in (W_z at the scenario's own attitude).
-pub fn truth(sc: &crate::Scenario, one_rate: Option<f64>) -> Vec<(&'static str, f64)> {
+///
+/// The offsets, gains and ℓ are against the nominal axes the solver is told: the scenario's,
+/// or the skews `told` (gyro, accelerometer, rad) a calibration was made against.
+pub fn truth(
+    sc: &crate::Scenario,
+    one_rate: Option<f64>,
+    told: Option<[f64; 2]>,
+) -> Vec<(&'static str, f64)> {
     let sim = crate::simulate::Simulator::new(sc);
-    let (axes, nominal) = (sim.true_axes(), sim.truth().geometry);
+    let (axes, mut nominal) = (sim.true_axes(), sim.truth().geometry);
+    if let Some([gyro, accel]) = told {
+        (nominal.gyro.skew, nominal.accel.skew) = (gyro, accel);
+    }
     let (k, kappa) = (
         sc.gyro.scale_factor_ppm * 1e-6,
         sc.gyro.scale_factor_asymmetry_ppm * 1e-6,

@@ -123,3 +123,41 @@ fn two_hundred_campaigns() {
     .unwrap();
     print(&c, campaigns);
 }
+
+/// The lab campaign with `headings` headings equally spaced, each spun both ways, `duration`
+/// s a record.
+fn campaign_of(headings: usize, duration: f64) -> Scenario {
+    let mut sc = lab();
+    sc.campaign.position = (0..headings)
+        .flat_map(|k| {
+            [5.0, -5.0].map(|rate| northfinder_sim::scenario::PositionSpec {
+                heading_deg: Some(360.0 / headings as f64 * k as f64),
+                rate_deg_s: Some(rate),
+                duration_s: Some(duration),
+                ..Default::default()
+            })
+        })
+        .collect();
+    sc
+}
+
+#[test]
+#[ignore = "the closing note's figure: how many positions, how long each (a minute)"]
+fn positions_needed() {
+    println!("the calibration's own σ at the lab's heading (optimal; mean of 4 campaigns), arcmin");
+    println!(
+        "  {:>9} {:>8} {:>8} {:>8}",
+        "positions", "72 s", "144 s", "288 s"
+    );
+    for headings in [2, 4, 8, 16] {
+        let row: Vec<String> = [72.0, 144.0, 288.0]
+            .iter()
+            .map(|&d| {
+                let c =
+                    coverage(&campaign_of(headings, d), 4, 7, &[Method::Optimal], &|| {}).unwrap();
+                format!("{:>8.3}", c.left[0].sigma / ARCMIN)
+            })
+            .collect();
+        println!("  {:>9} {}", 2 * headings, row.join(" "));
+    }
+}

@@ -87,7 +87,7 @@ pub fn coverage(
     let mut at = sc.clone();
     at.campaign = Default::default();
     at.calibration = None;
-    let parameters = truth(&at, one_rate)
+    let parameters = truth(&at, one_rate, None)
         .into_iter()
         .filter_map(|(name, truth)| {
             let seen: Vec<(f64, f64)> = fits
