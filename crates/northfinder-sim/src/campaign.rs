@@ -18,7 +18,11 @@
 //! - **The once-per-revolution phasor.** The lock-in's phasor of the gyro against the encoder
 //!   angle is `Z = A·e^{i(δ − ψ)} + C`. Here `A = (1 + k)·sin β·Ω cos φ` is the Earth's, and `C` is
 //!   the instrument's own once-per-revolution term (rate ripple at 1×, and the encoder's
-//!   eccentricity through the spin removal), fixed in the platform and blind to the heading.
+//!   eccentricity through the spin removal), fixed in the platform and blind to the heading:
+//!   `C = ω·c_s`, proportional to the spin rate, with its own `c_s` for each direction of spin
+//!   (the ripple's phase runs the other way). The estimator is
+//!   [`northfinder_solve::calibration::fit`]; the tests of `tests/calibration.rs` check each
+//!   case below on noise-free campaigns.
 //!   - One record sees only `δ − ψ`: a known heading fixes δ, and nothing else can.
 //!   - Two headings 180° apart give `Z(ψ) + Z(ψ + π) = 2C` and `Z(ψ) − Z(ψ + π) = 2A·e^{i(δ−ψ)}`.
 //!     They cancel the Earth's term and leave the instrument's.
@@ -28,11 +32,13 @@
 //!     difference, but not the common offset `δ − ψ₀`. The gyro's azimuth offset from the encoder
 //!     zero is then unobservable, and a position at a known absolute heading is what fixes it.
 //! - **The mean reading.** The mean of the gyro's rate is
-//!   `M = (1 + k)·ω·cos β + d + Ω sin φ·cos β − Ω_L²/(2ω)`. The lock-in term is odd in ω, like the
-//!   spin's.
+//!   `M = (1 + k)·cos β·(ω + W_z) + d − Ω_L²/(2 cos β·(ω + W_z))`, W_z the vertical Earth rate
+//!   in the body (Ω sin φ when level). The lock-in term is odd in ω, like the spin's, but for its
+//!   share of W_z, `Ω_L²·W_z/(2 cos β·ω²)`, which is even.
 //!   - One spin direction cannot split `(1 + k)·cos β` (skew and scale) from the drift d.
-//!   - Both directions at one |ω| split the odd part `(1 + k)·|ω|·cos β − Ω_L²/(2|ω|)` from the
-//!     even part `d + Ω sin φ·cos β`.
+//!   - Both directions at one |ω| split the odd part `((1 + k)·cos β − Ω_L²/(2 cos β·ω²))·ω` from
+//!     the even part (the drift, the scale's asymmetry `(κ/2)·cos β·|ω|` and the terms in W_z),
+//!     which then stays in the drift: exact at that rate, not at another.
 //!   - Two rates then split the part ∝ |ω| from the part ∝ 1/|ω| (the lock-in).
 //!   - With φ known, `(1 + k)·cos β` from the means and `(1 + k)·sin β` from `A` give β and k
 //!     apart.

@@ -153,6 +153,15 @@ pub fn fit(problem: &Problem, headings: Headings, positions: &[Position]) -> Res
     // The mean first: its lock-in term also sets the gyro's gain at each rate.
     gyro_mean(problem, positions, &mut out);
     gyro_phasor(problem, headings, positions, &mut out)?;
+    for name in ["gyro.tilt", "accel.tilt"] {
+        refuse(
+            &mut out,
+            name,
+            "a tilt of the axis out of its plane with the spin axis turns its horizontal part \
+             as an azimuth offset does (exactly: another offset and skew); no campaign of a \
+             single-axis instrument tells them apart, and the azimuth offset holds both",
+        );
+    }
     gyro_derived(problem, &mut out);
     accel_phasor(problem, positions, &mut out);
     accel_mean(problem, positions, &mut out);
@@ -512,12 +521,14 @@ type Fitted = (Vec<f64>, Vec<Vec<f64>>, f64, usize);
 pub const SCATTER_DOF: usize = 20;
 
 /// Fits `design`. The covariance is scaled by the Birge ratio χ²/dof, which says how far the
-/// records' σ are from their scatter about the fit: either way from [`SCATTER_DOF`] degrees of
-/// freedom, only up from 3 (too few to trust a σ made smaller); as it is below.
+/// records' σ are from their scatter about the fit, times ν/(ν − 2) for ν = dof: an error over
+/// a σ that is itself estimated from ν degrees of freedom is Student-t, whose variance that is.
+/// Either way from [`SCATTER_DOF`] degrees of freedom, only up from 3 (too few to trust a σ made
+/// smaller); as it is below.
 fn fitted(design: &Design) -> Option<Fitted> {
     let (theta, mut cov, chi2) = design.solve()?;
     let dof = design.y.len().saturating_sub(theta.len());
-    let ratio = chi2 / dof.max(1) as f64;
+    let ratio = chi2 / dof.max(1) as f64 * dof as f64 / (dof as f64 - 2.0).max(1.0);
     let scale = if dof >= SCATTER_DOF {
         ratio
     } else if dof >= 3 {
