@@ -24,7 +24,8 @@
 //! - the skew and the scale factor follow from |g| and ℓ (`(1 + k)·sin β = |g|·sin β₀`,
 //!   `(1 + k)·cos β = cos β₀ + ℓ`) only when ℓ is free of v.
 //!
-//! Each covariance is the weighted fit's `(AᵀWA)⁻¹`, the weights the records' own σ (for the
+//! Each covariance is the weighted fit's `(AᵀWA)⁻¹`, the weights the records' own σ pooled
+//! over records alike ([`pooled`]) (for the
 //! means, whose σ the records do not give, the white-noise σ `√(σ_I² + σ_Q²)/2`), scaled by
 //! the fit's χ²/dof as [`fitted`] says: a campaign of many positions knows its own scatter
 //! better than any one record's σ (the paper's square wave, whose σ a pulse counter's rounding
@@ -398,7 +399,7 @@ fn gyro_phasor(
             d.mean_rate,
         ));
     }
-    let mut design = Design::new(y, sigma);
+    let mut design = Design::new(y, pooled(&sigma, positions, &out.rates, 2));
     let interleave = |f: &dyn Fn(Phasor, f64) -> Phasor| -> Vec<f64> {
         v.iter()
             .flat_map(|&(s, rate)| {
@@ -508,6 +509,32 @@ fn gyro_phasor(
     Ok(())
 }
 
+/// Each row's σ pooled over the records alike (the same samples used and the same nominal
+/// rate): the RMS of their σ. A record's own σ is estimated from its residuals (to 20% or so);
+/// weighing each row by it would lean on the records whose σ came out small, and leave the
+/// fit's covariance optimistic. Records alike have the same true σ, and the fit's scatter
+/// ([`fitted`]) scales what is left. `rows` is the rows a position has (2: I and Q; 1: a mean).
+fn pooled(sigma: &[f64], positions: &[Position], rates: &[f64], rows: usize) -> Vec<f64> {
+    let key = |p: &Position| {
+        let d = &p.solution.demodulation;
+        (
+            d.samples_used,
+            nominal_rate(d.mean_rate, rates).abs().to_bits(),
+        )
+    };
+    let keys: Vec<_> = positions.iter().map(key).collect();
+    (0..sigma.len())
+        .map(|r| {
+            let (k, part) = (keys[r / rows], r % rows);
+            let alike: Vec<f64> = (0..sigma.len())
+                .filter(|&q| keys[q / rows] == k && q % rows == part)
+                .map(|q| sigma[q] * sigma[q])
+                .collect();
+            (alike.iter().sum::<f64>() / alike.len() as f64).sqrt()
+        })
+        .collect()
+}
+
 /// The σ of a channel's mean from its I and Q σ, were its noise white: `√(σ_I² + σ_Q²)/2`.
 fn mean_sigma(n: &northfinder_core::solve::Noise) -> f64 {
     n.in_phase.hypot(n.quadrature) / 2.0
@@ -559,6 +586,7 @@ fn gyro_mean(problem: &Problem, positions: &[Position], out: &mut Fit) {
         .iter()
         .map(|p| mean_sigma(&p.solution.demodulation.gyro_noise))
         .collect();
+    let sigma = pooled(&sigma, positions, &out.rates, 1);
     let both = [Direction::Forward, Direction::Reverse]
         .iter()
         .all(|&d| rows.iter().any(|r| Direction::of(r.0) == d));
@@ -718,7 +746,7 @@ fn accel_phasor(problem: &Problem, positions: &[Position], out: &mut Fit) {
         sigma.extend([d.accel_noise.in_phase, d.accel_noise.quadrature]);
         t.push(tilt_phasor(problem, &p.attitude));
     }
-    let mut design = Design::new(y, sigma);
+    let mut design = Design::new(y, pooled(&sigma, positions, &out.rates, 2));
     let column = |turn: Phasor| -> Vec<f64> {
         t.iter()
             .flat_map(|&z| {
@@ -766,11 +794,11 @@ fn accel_mean(problem: &Problem, positions: &[Position], out: &mut Fit) {
         .iter()
         .map(|p| p.solution.accel_bias + level(&p.solution.attitude) - level(&p.attitude))
         .collect();
-    let sigma = positions
+    let sigma: Vec<f64> = positions
         .iter()
         .map(|p| mean_sigma(&p.solution.demodulation.accel_noise))
         .collect();
-    let mut design = Design::new(y, sigma);
+    let mut design = Design::new(y, pooled(&sigma, positions, &out.rates, 1));
     design.try_add(&[positions.iter().map(|_| 1.0).collect()]);
     let level: Vec<f64> = positions.iter().map(|p| level(&p.attitude)).collect();
     let scale = design.try_add(&[level]);
