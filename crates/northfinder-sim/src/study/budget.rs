@@ -184,16 +184,7 @@ fn calibrated_terms(
     calibration: &northfinder_solve::calibration::Calibration,
     methods: &[Method],
 ) -> Vec<Result<Vec<Term>, BudgetError>> {
-    let mut s = noise_free(plain);
-    for group in CALIBRATED {
-        group.copy(&mut s, plain);
-    }
-    (
-        s.encoder.bits,
-        s.encoder.noise_arcsec,
-        s.accelerometer.lsb_ug,
-    ) = (0, 0.0, 0.0);
-    let uncalibrated = Simulator::new(&s);
+    let uncalibrated = Simulator::new(&calibrated_errors(plain));
     let truth = uncalibrated.truth().attitude.azimuth;
     let calibrated = uncalibrated.clone().with_calibration(Some(*calibration));
     let plain_solutions = uncalibrated.solve_each(methods, rng(0, 0));

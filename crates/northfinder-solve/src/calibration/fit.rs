@@ -449,12 +449,7 @@ fn gyro_phasor(
     };
     out.chi2 = (chi2, dof);
     let g = Phasor::new(theta[0], theta[1]);
-    let (crr, cri, cii) = (cov[0][0], cov[0][1], cov[1][1]);
-    let n2 = g.norm_sqr();
-    let offset_sigma =
-        ((g.im * g.im * crr - 2.0 * g.re * g.im * cri + g.re * g.re * cii) / (n2 * n2)).sqrt();
-    let gain_sigma =
-        ((g.re * g.re * crr + 2.0 * g.re * g.im * cri + g.im * g.im * cii) / n2).sqrt();
+    let (offset_sigma, gain_sigma) = polar_sigma(g, &cov);
     let c = &mut out.correction;
     // Parameters' places in the 6-vector (g, c₊, c₋).
     let mut place = vec![0, 1];
@@ -533,6 +528,17 @@ fn pooled(sigma: &[f64], positions: &[Position], rates: &[f64], rows: usize) -> 
             (alike.iter().sum::<f64>() / alike.len() as f64).sqrt()
         })
         .collect()
+}
+
+/// The σ of a gain's angle (rad) and of its modulus, from the covariance of (re, im) in
+/// `cov`'s first two rows: `σ²_arg = (im²·C_rr − 2·re·im·C_ri + re²·C_ii)/|g|⁴`,
+/// `σ²_|g| = (re²·C_rr + 2·re·im·C_ri + im²·C_ii)/|g|²`.
+fn polar_sigma(g: Phasor, cov: &[Vec<f64>]) -> (f64, f64) {
+    let (crr, cri, cii) = (cov[0][0], cov[0][1], cov[1][1]);
+    let n2 = g.norm_sqr();
+    let arg = (g.im * g.im * crr - 2.0 * g.re * g.im * cri + g.re * g.re * cii) / (n2 * n2);
+    let modulus = (g.re * g.re * crr + 2.0 * g.re * g.im * cri + g.im * g.im * cii) / n2;
+    (arg.sqrt(), modulus.sqrt())
 }
 
 /// The σ of a channel's mean from its I and Q σ, were its noise white: `√(σ_I² + σ_Q²)/2`.
@@ -768,20 +774,9 @@ fn accel_phasor(problem: &Problem, positions: &[Position], out: &mut Fit) {
         return;
     };
     let g = Phasor::new(theta[0], theta[1]);
-    let (crr, cri, cii) = (cov[0][0], cov[0][1], cov[1][1]);
-    let n2 = g.norm_sqr();
-    estimate(
-        out,
-        "accel.azimuth_offset",
-        -g.arg(),
-        ((g.im * g.im * crr - 2.0 * g.re * g.im * cri + g.re * g.re * cii) / (n2 * n2)).sqrt(),
-    );
-    estimate(
-        out,
-        "accel.gain",
-        g.norm() - 1.0,
-        ((g.re * g.re * crr + 2.0 * g.re * g.im * cri + g.im * g.im * cii) / n2).sqrt(),
-    );
+    let (offset_sigma, gain_sigma) = polar_sigma(g, &cov);
+    estimate(out, "accel.azimuth_offset", -g.arg(), offset_sigma);
+    estimate(out, "accel.gain", g.norm() - 1.0, gain_sigma);
     out.correction.accel_gain = g;
 }
 
