@@ -26,26 +26,26 @@ use crate::emit;
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// The log (CSV; `-` reads standard input).
-    log: PathBuf,
+    pub log: PathBuf,
     /// Analyse only this column (repeatable; default: every sensor column).
     #[arg(long, value_name = "NAME")]
-    column: Vec<String>,
+    pub column: Vec<String>,
     /// Averaging times per decade.
     #[arg(long, default_value_t = 10, value_name = "N",
           value_parser = clap::value_parser!(u16).range(1..=100))]
-    per_decade: u16,
+    pub per_decade: u16,
     /// Print one JSON object instead of tables.
     #[arg(long)]
-    json: bool,
+    pub json: bool,
     /// Write the curves to this CSV file (column, tau_s, adev, lo, hi, edf, unit).
     #[arg(long, value_name = "FILE")]
-    csv: Option<PathBuf>,
+    pub csv: Option<PathBuf>,
     /// Plot the curves, their bands and the fitted terms (SVG or PNG by extension).
     #[arg(long, value_name = "FILE")]
-    plot: Option<PathBuf>,
+    pub plot: Option<PathBuf>,
     /// Write the fitted terms as a scenario's `[gyro]` and `[accelerometer]` keys (TOML).
     #[arg(long, value_name = "FILE")]
-    scenario_out: Option<PathBuf>,
+    pub scenario_out: Option<PathBuf>,
 }
 
 /// A term as a scenario spells it: its key and the factor from the curve's unit (°/h or µg,
@@ -101,11 +101,46 @@ pub fn run(args: Args) -> Result<()> {
             bar.set_position(rows);
         }
     };
-    let per_decade = usize::from(args.per_decade);
-    let analysis = analyse_path(&args.log, &args.column, per_decade, tick)?;
+    let (analysis, fits) = analyse(&args.log, &args.column, args.per_decade, tick)?;
     if let Some(bar) = &bar {
         bar.finish_and_clear();
     }
+    if let Some(path) = &args.csv {
+        write_csv(path, &analysis, &fits)?;
+    }
+    if let Some(path) = &args.plot {
+        plot(&name, &analysis, &fits).write(path)?;
+    }
+    if let Some(path) = &args.scenario_out {
+        let text = scenario_text(&name, &analysis, &fits)?;
+        write_atomic(path, |w| w.write_all(text.as_bytes()))
+            .with_context(|| format!("cannot write `{}`", path.display()))?;
+    }
+    for w in &analysis.warnings {
+        if !args.json {
+            eprintln!("northfinder: warning: {w}");
+        }
+    }
+    if args.json {
+        emit(&format!(
+            "{}\n",
+            serde_json::to_string_pretty(&allan_json(&name, &analysis, &fits))?
+        ))
+    } else {
+        emit(&table(&name, &analysis, &fits))
+    }
+}
+
+/// The Allan deviation of the log at `log` (its `columns`, or every sensor column), at
+/// `per_decade` τ a decade, with the terms fitted to each column's curve; `tick(rows)` is told
+/// of the rows read so far.
+pub fn analyse(
+    log: &Path,
+    columns: &[String],
+    per_decade: u16,
+    tick: impl FnMut(u64),
+) -> Result<(Analysis, Vec<Fit>)> {
+    let analysis = analyse_path(log, columns, usize::from(per_decade), tick)?;
     let mut warnings = analysis.warnings.clone();
     let fits: Vec<Fit> = analysis
         .columns
@@ -148,30 +183,7 @@ pub fn run(args: Args) -> Result<()> {
         warnings,
         ..analysis
     };
-    if let Some(path) = &args.csv {
-        write_csv(path, &analysis, &fits)?;
-    }
-    if let Some(path) = &args.plot {
-        plot(&name, &analysis, &fits).write(path)?;
-    }
-    if let Some(path) = &args.scenario_out {
-        let text = scenario_text(&name, &analysis, &fits)?;
-        write_atomic(path, |w| w.write_all(text.as_bytes()))
-            .with_context(|| format!("cannot write `{}`", path.display()))?;
-    }
-    for w in &analysis.warnings {
-        if !args.json {
-            eprintln!("northfinder: warning: {w}");
-        }
-    }
-    if args.json {
-        emit(&format!(
-            "{}\n",
-            serde_json::to_string_pretty(&to_json(&name, &analysis, &fits))?
-        ))
-    } else {
-        emit(&table(&name, &analysis, &fits))
-    }
+    Ok((analysis, fits))
 }
 
 /// Where a pulse counter's rounding stops shaping the curve: above the last τ at which its
@@ -244,7 +256,8 @@ fn column_json(c: &Column, fit: &Fit) -> Value {
 
 /// The JSON: `columns` (each `{column, unit, adev, terms}`), and, where one column is
 /// analysed, its `adev` and `terms` at the top level too.
-fn to_json(name: &str, a: &Analysis, fits: &[Fit]) -> Value {
+/// (`allan --json`, and what the Python package's `allan` returns.)
+pub fn allan_json(name: &str, a: &Analysis, fits: &[Fit]) -> Value {
     let columns: Vec<Value> = a
         .columns
         .iter()

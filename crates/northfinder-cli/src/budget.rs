@@ -25,39 +25,46 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<()> {
     let scenario = args.input.read()?;
+    let budgets = budgets(&scenario, &args.input.scenario.display().to_string())?;
+    if args.json {
+        let out = budgets_json(&budgets, &args.input.scenario.display().to_string());
+        emit(&format!("{}\n", serde_json::to_string_pretty(&out)?))
+    } else {
+        emit(&table(&budgets, &args))
+    }
+}
+
+/// The budget of every method the scenario (named `name`) allows that can solve it; refused,
+/// with the first method's reason, when none can.
+pub fn budgets(scenario: &northfinder_sim::Scenario, name: &str) -> Result<Vec<Budget>> {
     let mut refusal = None;
-    let budgets: Vec<Budget> = methods_for(&scenario)
+    let budgets: Vec<Budget> = methods_for(scenario)
         .into_iter()
         .filter_map(|m| {
-            budget(&scenario, m)
+            budget(scenario, m)
                 .map_err(|e| refusal.get_or_insert(e))
                 .ok()
         })
         .collect();
     if budgets.is_empty() {
         // The first method's refusal is the cause.
-        let context = format!(
-            "no method can solve the noise-free record of `{}`",
-            args.input.scenario.display()
-        );
+        let context = format!("no method can solve the noise-free record of `{name}`");
         return Err(match refusal {
             Some(e) => anyhow::Error::new(e).context(context),
             None => anyhow::anyhow!(context),
         });
     }
-    if args.json {
-        let methods: serde_json::Map<String, serde_json::Value> = budgets
-            .iter()
-            .map(|b| (b.method.name().to_owned(), to_json(b)))
-            .collect();
-        let out = json!({
-            "scenario": args.input.scenario.display().to_string(),
-            "methods": methods,
-        });
-        emit(&format!("{}\n", serde_json::to_string_pretty(&out)?))
-    } else {
-        emit(&table(&budgets, &args))
-    }
+    Ok(budgets)
+}
+
+/// What `budget --json` prints (and the Python package's `budget` returns): each method's
+/// terms and totals, arcmin.
+pub fn budgets_json(budgets: &[Budget], name: &str) -> serde_json::Value {
+    let methods: serde_json::Map<String, serde_json::Value> = budgets
+        .iter()
+        .map(|b| (b.method.name().to_owned(), to_json(b)))
+        .collect();
+    json!({ "scenario": name, "methods": methods })
 }
 
 /// Every method the scenario's platform allows: the lock-ins for a spinning platform, the

@@ -28,31 +28,31 @@ use crate::emit;
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// The campaign's manifest (`manifest.toml`); its records beside it.
-    manifest: PathBuf,
+    pub manifest: PathBuf,
     /// Latitude of the campaign's site, degrees.
     #[arg(long, allow_hyphen_values = true)]
-    latitude_deg: f64,
+    pub latitude_deg: f64,
     /// Height above the ellipsoid, m.
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-    height_m: f64,
+    pub height_m: f64,
     /// The sensors' nominal skew from the spin axis, degrees (default arccos(1/√3) = 54.7356°).
     #[arg(long)]
-    skew_deg: Option<f64>,
+    pub skew_deg: Option<f64>,
     /// Calibrate for this method (repeatable; default: paper, sine and optimal).
     #[arg(long, value_enum)]
-    method: Vec<crate::MethodArg>,
+    pub method: Vec<crate::MethodArg>,
     /// Where to write the calibration (TOML).
     #[arg(short, long, value_name = "FILE")]
-    output: PathBuf,
+    pub output: PathBuf,
     /// The instrument's serial number, written into the file.
     #[arg(long, default_value = "")]
-    serial: String,
+    pub serial: String,
     /// The campaign's date, written into the file.
     #[arg(long, default_value = "")]
-    date: String,
+    pub date: String,
     /// Print one JSON object instead of a table.
     #[arg(long)]
-    json: bool,
+    pub json: bool,
 }
 
 /// The largest difference between a record's heading (solved without calibration) and the
@@ -64,6 +64,36 @@ const HEADING_MISMATCH_DEG: f64 = 2.0;
 const RATE_MISMATCH: f64 = 0.02;
 
 pub fn run(args: Args) -> Result<()> {
+    let bar = progress(args.json);
+    let tick = |done: usize, total: usize| {
+        if let Some(b) = &bar {
+            b.set_length(total as u64);
+            b.set_position(done as u64);
+        }
+    };
+    let made = calibrate(&args, &tick)?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    if args.json {
+        emit(&(serde_json::to_string_pretty(&made_json(&args, &made))? + "\n"))
+    } else {
+        emit(&table(&args, &made.fits, &made.truth))
+    }
+}
+
+/// A calibration made: each method's fit, and the truth of a simulated campaign (by parameter,
+/// in the file's units; empty for a real one).
+pub struct Made {
+    /// Each method's fit.
+    pub fits: Vec<(Method, Fit)>,
+    /// The truth, where the manifest names one.
+    pub truth: Vec<(&'static str, f64)>,
+}
+
+/// Reads and checks the campaign, fits it and writes the calibration file; `tick(done, total)`
+/// is told of each record solved.
+pub fn calibrate(args: &Args, tick: &dyn Fn(usize, usize)) -> Result<Made> {
     let file = args.manifest.display().to_string();
     let text = std::fs::read_to_string(&args.manifest)
         .with_context(|| format!("cannot read the manifest `{file}`"))?;
@@ -90,7 +120,6 @@ pub fn run(args: Args) -> Result<()> {
         },
     )?;
     let dir = args.manifest.parent().unwrap_or(Path::new("."));
-    let bar = progress(args.json, manifest.position.len());
     let mut by_method: Vec<Vec<Position>> = vec![Vec::new(); methods.len()];
     for (k, entry) in manifest.position.iter().enumerate() {
         let at = format!("{file} line {} (position {})", line(k), k + 1);
@@ -114,12 +143,7 @@ pub fn run(args: Args) -> Result<()> {
                 solution: solved.solution,
             });
         }
-        if let Some(b) = &bar {
-            b.inc(1);
-        }
-    }
-    if let Some(b) = bar {
-        b.finish_and_clear();
+        tick(k + 1, manifest.position.len());
     }
     let headings = manifest.headings.into();
     let fits: Vec<(Method, Fit)> = methods
@@ -147,11 +171,7 @@ pub fn run(args: Args) -> Result<()> {
     })
     .with_context(|| format!("cannot write `{}`", args.output.display()))?;
     let truth = truth_of(&manifest, dir, &fits, skew);
-    if args.json {
-        emit(&(serde_json::to_string_pretty(&to_json(&args, &fits, &truth))? + "\n"))
-    } else {
-        emit(&table(&args, &fits, &truth))
-    }
+    Ok(Made { fits, truth })
 }
 
 /// Reads and checks a manifest.
@@ -278,16 +298,18 @@ fn truth_of(
         .collect()
 }
 
-fn progress(json: bool, positions: usize) -> Option<ProgressBar> {
+fn progress(json: bool) -> Option<ProgressBar> {
     if json || !std::io::stderr().is_terminal() {
         return None;
     }
     let style = ProgressStyle::with_template("{bar:30} {pos}/{len} records [{elapsed_precise}]")
         .unwrap_or_else(|_| ProgressStyle::default_bar());
-    Some(ProgressBar::new(positions as u64).with_style(style))
+    Some(ProgressBar::new(0).with_style(style))
 }
 
-fn to_json(args: &Args, fits: &[(Method, Fit)], truth: &[(&str, f64)]) -> Value {
+/// What `calibrate --json` prints (and the Python package's `calibrate` returns).
+pub fn made_json(args: &Args, made: &Made) -> Value {
+    let (fits, truth) = (&made.fits, &made.truth);
     let of = |name: &str| truth.iter().find(|t| t.0 == name).map(|t| t.1);
     json!({
         "manifest": args.manifest.display().to_string(),

@@ -67,17 +67,21 @@ pub fn run(args: Args) -> Result<()> {
         histogram(&outcome, &args.input.scenario).write(path)?;
     }
     if args.json {
-        let json = serde_json::to_string_pretty(&to_json(&outcome, &predicted, &args))?;
+        let name = args.input.scenario.display().to_string();
+        let json =
+            serde_json::to_string_pretty(&summary_json(&outcome, predicted.as_ref(), &name))?;
         emit(&format!("{json}\n"))
     } else {
         emit(&table(&outcome, &predicted, &args, &scenario))
     }
 }
 
-fn to_json(o: &Outcome, b: &Option<Budget>, args: &Args) -> serde_json::Value {
+/// What `montecarlo --json` prints of a Monte Carlo of the scenario named `scenario` (and the
+/// Python package's `montecarlo` returns as its summary), with the budget's prediction.
+pub fn summary_json(o: &Outcome, b: Option<&Budget>, scenario: &str) -> serde_json::Value {
     let crlb = o.azimuth_crlb / ARCMIN;
     json!({
-        "scenario": args.input.scenario.display().to_string(),
+        "scenario": scenario,
         "trials": o.trials.len(),
         "method": o.method.name(),
         "seed": o.seed,
@@ -89,8 +93,8 @@ fn to_json(o: &Outcome, b: &Option<Budget>, args: &Args) -> serde_json::Value {
         "azimuth_crlb_arcmin": crlb,
         "azimuth_expected_sigma_arcmin": expected_sigma(o.method, crlb),
         "azimuth_reported_sigma_arcmin": o.azimuth_reported_sigma / ARCMIN,
-        "azimuth_budget_sigma_arcmin": b.as_ref().map(|b| b.sigma() / ARCMIN),
-        "azimuth_budget_bias_arcmin": b.as_ref().map(|b| b.bias() / ARCMIN + 0.0),
+        "azimuth_budget_sigma_arcmin": b.map(|b| b.sigma() / ARCMIN),
+        "azimuth_budget_bias_arcmin": b.map(|b| b.bias() / ARCMIN + 0.0),
         "azimuth_within_2sigma_fraction": o.azimuth_within_2sigma,
         "base_motion_warned_fraction": o.base_motion_warned,
         "tapered_fraction": o.tapered,

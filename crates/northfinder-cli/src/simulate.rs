@@ -56,20 +56,7 @@ pub fn run(args: Args) -> Result<()> {
             .context("cannot write the record to standard output")?,
     }
     if let Some(path) = &args.truth {
-        // The truth in the scenario's own units, as written in the file.
-        let (v, g, a) = (&scenario.vehicle, &scenario.gyro, &scenario.accelerometer);
-        let truth = json!({
-            "azimuth_deg": v.azimuth_deg,
-            "pitch_deg": v.pitch_deg,
-            "roll_deg": v.roll_deg,
-            "gyro_bias_deg_h": g.constant_drift_deg_h,
-            "accel_bias_ug": a.constant_bias_ug,
-            "latitude_deg": scenario.site.latitude_deg,
-            "height_m": scenario.site.height_m,
-            "gyro_skew_deg": g.skew_deg,
-            "accel_skew_deg": a.skew_deg,
-            "seed": args.seed,
-        });
+        let truth = truth_json(&scenario, args.seed);
         write_atomic(path, |w| {
             serde_json::to_writer_pretty(&mut *w, &truth)?;
             writeln!(w)
@@ -77,6 +64,24 @@ pub fn run(args: Args) -> Result<()> {
         .with_context(|| format!("cannot write truth file `{}`", path.display()))?;
     }
     Ok(())
+}
+
+/// What `simulate --truth` writes (and the Python package's `simulate` returns beside the
+/// record): the truth in the scenario's own units, as written in its file.
+pub fn truth_json(scenario: &Scenario, seed: u64) -> serde_json::Value {
+    let (v, g, a) = (&scenario.vehicle, &scenario.gyro, &scenario.accelerometer);
+    json!({
+        "azimuth_deg": v.azimuth_deg,
+        "pitch_deg": v.pitch_deg,
+        "roll_deg": v.roll_deg,
+        "gyro_bias_deg_h": g.constant_drift_deg_h,
+        "accel_bias_ug": a.constant_bias_ug,
+        "latitude_deg": scenario.site.latitude_deg,
+        "height_m": scenario.site.height_m,
+        "gyro_skew_deg": g.skew_deg,
+        "accel_skew_deg": a.skew_deg,
+        "seed": seed,
+    })
 }
 
 /// `--campaign DIR`: every position's record, the manifest and the truth.

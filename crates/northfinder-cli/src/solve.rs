@@ -119,6 +119,11 @@ impl SolverArgs {
 
     /// The method and the setup these options ask for, checked.
     pub fn setup(&self) -> Result<(Method, Setup)> {
+        self.prepare().map(|(method, setup, _)| (method, setup))
+    }
+
+    /// [`SolverArgs::setup`], with the calibration file read (once) for what reports say of it.
+    pub fn prepare(&self) -> Result<(Method, Setup, Option<Calibrated>)> {
         let method = Method::from(self.method);
         let skew = self.skew_deg.map_or(MAGIC_SKEW, |s| s * DEG);
         let axis = SensorAxis::skewed(skew);
@@ -140,7 +145,8 @@ impl SolverArgs {
             },
         )?;
         setup.max_tilt = self.max_tilt_deg * DEG;
-        setup.calibration = read_calibration(self.calibration.as_deref())?.map(|c| c.calibration);
+        let calibrated = read_calibration(self.calibration.as_deref())?;
+        setup.calibration = calibrated.as_ref().map(|c| c.calibration);
         setup.window = match self.window {
             WindowArg::Auto => None,
             WindowArg::Rectangular => Some(Window::Rectangular),
@@ -154,7 +160,7 @@ impl SolverArgs {
             }
             setup.linear_drift = true;
         }
-        Ok((method, setup))
+        Ok((method, setup, calibrated))
     }
 }
 
@@ -182,7 +188,7 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<()> {
     let file = args.solver.file();
-    let (method, setup) = args.solver.setup()?;
+    let (method, setup, calibrated) = args.solver.prepare()?;
     let pairing = pairing(args.pair.as_deref())?;
     let solved = if args.follow {
         if !(args.idle_s.is_finite() && (0.0..=MAX_IDLE_S).contains(&args.idle_s)) {
@@ -205,7 +211,13 @@ pub fn run(args: Args) -> Result<()> {
     };
     warn(&solved);
     if args.json {
-        let v = to_json(&solved, method, pairing, &args);
+        let v = solution_json(
+            &solved,
+            method,
+            pairing,
+            (args.solver.latitude_deg, args.solver.height_m),
+            calibrated.as_ref(),
+        );
         // Following, one object a line, like the revolutions' before it.
         let json = if args.follow {
             serde_json::to_string(&v)?
@@ -215,7 +227,7 @@ pub fn run(args: Args) -> Result<()> {
         emit(&format!("{json}\n"))
     } else {
         let mut text = table(&solved, method, pairing, &file);
-        if let Some(c) = read_calibration(args.solver.calibration.as_deref())? {
+        if let Some(c) = &calibrated {
             let serial = if c.file.serial.is_empty() {
                 String::new()
             } else {
@@ -238,7 +250,7 @@ pub fn warn(solved: &Solved) {
 }
 
 /// The pairing `--pair G,A` asks for (1-based on the command line).
-fn pairing(text: Option<&str>) -> Result<Pairing> {
+pub fn pairing(text: Option<&str>) -> Result<Pairing> {
     let Some(text) = text else {
         return Ok(Pairing::All);
     };
@@ -256,7 +268,15 @@ fn pairing(text: Option<&str>) -> Result<Pairing> {
     }
 }
 
-fn to_json(solved: &Solved, method: Method, pairing: Pairing, args: &Args) -> serde_json::Value {
+/// What `solve --json` prints of a solved record (and the Python package's `solve` returns):
+/// `site` is the latitude (°) and height (m) as given, `calibrated` the calibration applied.
+pub fn solution_json(
+    solved: &Solved,
+    method: Method,
+    pairing: Pairing,
+    site: (f64, f64),
+    calibrated: Option<&Calibrated>,
+) -> serde_json::Value {
     let (s, total, gyro) = (&solved.solution, solved.rows, solved.layout.gyro);
     let d = &s.demodulation;
     let mut v = json!({
@@ -276,8 +296,8 @@ fn to_json(solved: &Solved, method: Method, pairing: Pairing, args: &Args) -> se
             Window::Tapered => "tapered",
             _ => "rectangular",
         },
-        "latitude_deg": args.solver.latitude_deg,
-        "height_m": args.solver.height_m,
+        "latitude_deg": site.0,
+        "height_m": site.1,
         "gyro_column": gyro.column(),
         "first_sample": d.first_sample,
         "start_time_s": d.start_time,
@@ -292,9 +312,7 @@ fn to_json(solved: &Solved, method: Method, pairing: Pairing, args: &Args) -> se
         },
         "outliers": solved.screened.outliers.count,
         "sampling_interval_s": solved.screened.interval,
-        "calibration": Calibrated::to_json(
-            read_calibration(args.solver.calibration.as_deref()).ok().flatten().as_ref()
-        ),
+        "calibration": Calibrated::to_json(calibrated),
     });
     if solved.layout.channels == Channels::Triad {
         v["channels"] = json!(3);
