@@ -148,31 +148,55 @@ pub fn solve(
     method: Method,
     pairing: Pairing,
 ) -> Result<Solved, Error> {
-    let assessed = if method.streams() {
-        // Each row with its line, so that the warnings name the file's lines.
-        let mut session = Session::new(setup, method, record.layout, pairing)
-            .map_err(|e| Error::solve(name, |i| record.line(i), e))?;
-        for (k, row) in record.rows.iter().enumerate() {
-            session
-                .push_line(*row, record.line(k))
-                .map_err(|e| Error::solve(name, |i| record.line(i), e))?;
-        }
-        session.finish()
-    } else {
-        solve_rows(
-            setup,
-            method,
-            record.layout,
-            pairing,
-            record.rows.iter().copied(),
-        )
-    }
-    .map_err(|e| Error::solve(name, |i| record.line(i), e))?;
-    let mut solved = Solved::new(assessed, record.layout, record.len());
+    let rows = record.rows.iter().copied();
+    let mut solved = solve_located(
+        rows,
+        |k| record.line(k),
+        record.layout,
+        name,
+        setup,
+        method,
+        pairing,
+    )?;
     if let Some(line) = record.unterminated {
         solved.warnings.push(Warning::Unterminated { line });
     }
     Ok(solved)
+}
+
+/// Solves rows held anywhere (a [`Record`], the columns of arrays that a front end lends),
+/// read in place: `line(k)` is the line that errors and warnings give for row `k`, `name` the
+/// record's name in errors.
+pub fn solve_located<I>(
+    rows: I,
+    line: impl Fn(usize) -> u64,
+    layout: Layout,
+    name: &str,
+    setup: &Setup,
+    method: Method,
+    pairing: Pairing,
+) -> Result<Solved, Error>
+where
+    I: IntoIterator<Item = Row>,
+    I::IntoIter: Clone + ExactSizeIterator,
+{
+    let rows = rows.into_iter();
+    let count = rows.len();
+    let assessed = if method.streams() {
+        // Each row with its line, so that the warnings name the file's lines.
+        let mut session = Session::new(setup, method, layout, pairing)
+            .map_err(|e| Error::solve(name, &line, e))?;
+        for (k, row) in rows.enumerate() {
+            session
+                .push_line(row, line(k))
+                .map_err(|e| Error::solve(name, &line, e))?;
+        }
+        session.finish()
+    } else {
+        solve_rows(setup, method, layout, pairing, rows)
+    }
+    .map_err(|e| Error::solve(name, &line, e))?;
+    Ok(Solved::new(assessed, layout, count))
 }
 
 /// Solves the record file at `path`. The lock-in methods read it a line at a time through the
