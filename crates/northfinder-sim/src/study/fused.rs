@@ -280,12 +280,22 @@ pub struct Plan {
 /// revolutions, of the start ramp and of the last whole revolution's end ramp, each sample's
 /// index, the seeds of its regressors x ([`northfinder_core::trace::Traced::side`]) and its
 /// weight (1, or the taper's w − 1); the noise-free sums and each set's `Σ weight·x`.
+///
+/// Each set's regressors are built once, sample by sample ([`SidePlan::bases`]), where they fit
+/// in [`BASES_MAX`] samples: a trial then reads them rather than running the harmonics'
+/// recurrence again (the same numbers, so the same sums to the bit).
 #[derive(Clone, Debug, Default)]
 struct SidePlan {
     sets: [Vec<(usize, [f64; 3], f64)>; 3],
+    /// Each set's regressors `x`, in its order; empty where the set is longer than
+    /// [`BASES_MAX`] (a trial then builds them as it goes).
+    bases: [Vec<Terms>; 3],
     clean: SideValues,
     totals: [Terms; 3],
 }
+
+/// The most samples whose side-fit regressors a plan keeps (128 bytes each: 32 MiB).
+const BASES_MAX: usize = 1 << 18;
 
 impl SidePlan {
     fn new(seen: &[Seen], whole: usize, readings: &[Pair], origin: Pair) -> Self {
@@ -312,13 +322,26 @@ impl SidePlan {
             .sets
             .clone()
             .map(|set| side_dot(&set, |_| [1.0, 1.0])[0]);
+        plan.bases = plan.sets.clone().map(|set| {
+            if set.len() > BASES_MAX {
+                return Vec::new();
+            }
+            set.iter()
+                .map(|&(_, [c, s, tau], _)| beside::basis(c, s, tau))
+                .collect()
+        });
         plan
     }
 
     /// The side fit's value sums of a trial's draws: `clean + σ·(Σ weight·x·w_k − w_o·Σ weight·x)`.
     fn values(&self, white: &[Pair], w_o: Pair, sigma: Pair) -> SideValues {
         let sums: [[Terms; 2]; 3] = core::array::from_fn(|s| {
-            let noise = side_dot(&self.sets[s], |k| white[k]);
+            let (set, bases) = (&self.sets[s], &self.bases[s]);
+            let noise = if bases.len() == set.len() {
+                side_dot_with(set, bases, |k| white[k])
+            } else {
+                side_dot(set, |k| white[k])
+            };
             let clean = [self.clean.whole, self.clean.start, self.clean.end][s];
             core::array::from_fn(|c| {
                 core::array::from_fn(|i| {
@@ -339,6 +362,51 @@ fn side_dot(set: &[(usize, [f64; 3], f64)], y: impl Fn(usize) -> Pair) -> [Terms
     let mut out = [[0.0; beside::TERMS]; 2];
     for &(k, [c, s, tau], weight) in set {
         let x = beside::basis(c, s, tau);
+        let [g, a] = mul([weight; 2], y(k));
+        for i in 0..beside::TERMS {
+            out[0][i] += x[i] * g;
+            out[1][i] += x[i] * a;
+        }
+    }
+    out
+}
+
+/// [`side_dot`] with each sample's regressors given (`bases`, in the set's order): the same
+/// operations in the same order, so the same sums to the bit. Where the processor has AVX, its
+/// sixteen 256-bit registers hold all 32 sums (SSE2's sixteen 128-bit ones spill them); AVX
+/// alone, without FMA, rounds every product and sum as SSE2 does.
+fn side_dot_with(
+    set: &[(usize, [f64; 3], f64)],
+    bases: &[Terms],
+    y: impl Fn(usize) -> Pair,
+) -> [Terms; 2] {
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx") {
+        // SAFETY: the processor has AVX, just checked.
+        return unsafe { side_dot_avx(set, bases, y) };
+    }
+    side_dot_kept(set, bases, y)
+}
+
+/// [`side_dot_kept`] compiled for AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn side_dot_avx(
+    set: &[(usize, [f64; 3], f64)],
+    bases: &[Terms],
+    y: impl Fn(usize) -> Pair,
+) -> [Terms; 2] {
+    side_dot_kept(set, bases, y)
+}
+
+#[inline(always)]
+fn side_dot_kept(
+    set: &[(usize, [f64; 3], f64)],
+    bases: &[Terms],
+    y: impl Fn(usize) -> Pair,
+) -> [Terms; 2] {
+    let mut out = [[0.0; beside::TERMS]; 2];
+    for (&(k, _, weight), x) in set.iter().zip(bases) {
         let [g, a] = mul([weight; 2], y(k));
         for i in 0..beside::TERMS {
             out[0][i] += x[i] * g;
@@ -620,5 +688,27 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// The side fit's sums from the kept regressors are the ones built as they go, to the bit
+    /// (what keeps a fused Monte Carlo's answers unchanged by the cache).
+    #[test]
+    fn kept_regressors_give_the_same_sums() {
+        let set: Vec<(usize, [f64; 3], f64)> = (0..500)
+            .map(|k| {
+                let a = 0.013 * k as f64;
+                (
+                    k * 2 + 1,
+                    [a.cos(), a.sin(), k as f64 / 500.0 - 0.5],
+                    1.0 - 1e-3 * k as f64,
+                )
+            })
+            .collect();
+        let bases: Vec<Terms> = set
+            .iter()
+            .map(|&(_, [c, s, tau], _)| beside::basis(c, s, tau))
+            .collect();
+        let y = |k: usize| [(k as f64 * 0.7).sin(), (k as f64 * 1.3).cos() * 1e-3];
+        assert_eq!(side_dot_with(&set, &bases, y), side_dot(&set, y));
     }
 }
