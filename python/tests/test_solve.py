@@ -153,3 +153,16 @@ def test_a_gap_warns_and_names_its_line(tmp_path):
     assert again.to_dict() == sol.to_dict() == cli_json("solve", path, "--latitude-deg", 30,
                                                          "--height-m", 50)
     assert sol.gaps["count"] == 1 and math.isclose(sol.gaps["longest_s"], 2.01, abs_tol=0.011)
+
+
+def test_solves_on_threads_equal_the_solves_in_turn():
+    """`solve` lets go of the GIL: records solved on a thread pool give the answers solved one
+    after another, in the same order."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    records = [nf.simulate(PAPER, seed=s)[0] for s in range(8)]
+    kw = dict(latitude_deg=30.0, height_m=50.0)
+    in_turn = [nf.solve(r, **kw).to_dict() for r in records]
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        on_threads = [s.to_dict() for s in pool.map(lambda r: nf.solve(r, **kw), records)]
+    assert on_threads == in_turn
