@@ -321,6 +321,7 @@ def solve(
     max_tilt_deg: float = 30.0,
     window: str = "auto",
     pair: Optional[Tuple[int, int]] = None,
+    progress: Progress = None,
 ) -> Solution:
     """Solves a record: azimuth, pitch and roll with their σ, and the sensors' constant drifts.
 
@@ -331,6 +332,9 @@ def solve(
     :func:`calibrate`, ``linear_drift`` (fit a drifting bias), ``max_tilt_deg`` (beyond it the
     answer is refused), ``window`` (``"auto"``, ``"rectangular"``, ``"tapered"``) and, for a
     triad, ``pair=(g, a)`` (1…3 each) to solve one gyro with one accelerometer.
+    ``progress(rows_read, rows)`` is told how far the solver has read a big record (every
+    65 536 rows, at most ten times a second; the band-pass reads it twice), then
+    ``(rows, rows)``.
 
     The answer equals the CLI's on the same data, bit for bit. Its warnings are also issued
     as :class:`Warning`.
@@ -355,6 +359,7 @@ def solve(
             max_tilt_deg=float(max_tilt_deg),
             window=window,
             pair=None if pair is None else (int(pair[0]), int(pair[1])),
+            progress=progress,
         )
     )
     solution = Solution._of(raw)

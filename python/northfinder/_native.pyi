@@ -43,6 +43,7 @@ def solve(
     max_tilt_deg: float,
     window: str,
     pair: Optional[Tuple[int, int]],
+    progress: Progress = None,
 ) -> str:
     """``solve --json``'s object, as JSON text."""
 

@@ -140,22 +140,35 @@ impl<'py> Columns<'py> {
     }
 }
 
-/// The rows of columns, read in place.
+/// The rows of columns, read in place; every [`Rows::EVERY`] rows it tells `progress` how far
+/// it has read (a method that reads the record twice reports each pass).
 #[derive(Clone)]
 struct Rows<'a> {
     columns: &'a [&'a [f64]],
     channels: usize,
     next: usize,
     len: usize,
+    progress: Option<&'a Progress>,
 }
 
 impl<'a> Rows<'a> {
+    /// Rows between two reports of progress.
+    const EVERY: usize = 1 << 16;
+
     fn new(columns: &'a [&'a [f64]], layout: Layout) -> Self {
         Self {
             columns,
             channels: layout.channels.count(),
             next: 0,
             len: columns[0].len(),
+            progress: None,
+        }
+    }
+
+    fn with_progress(self, progress: &'a Progress) -> Self {
+        Self {
+            progress: Some(progress),
+            ..self
         }
     }
 
@@ -178,6 +191,11 @@ impl Iterator for Rows<'_> {
     type Item = Row;
 
     fn next(&mut self) -> Option<Row> {
+        if let Some(p) = self.progress {
+            if self.next.is_multiple_of(Self::EVERY) || self.next == self.len {
+                p.report(self.next as u64, self.len as u64, false);
+            }
+        }
         (self.next < self.len).then(|| {
             self.next += 1;
             self.row(self.next - 1)
@@ -344,7 +362,7 @@ fn write_record(
 #[pyfunction]
 #[pyo3(signature = (
     columns, gyro, channels, name, lines, unterminated, *, latitude_deg, height_m, skew_deg,
-    method, calibration, linear_drift, max_tilt_deg, window, pair
+    method, calibration, linear_drift, max_tilt_deg, window, pair, progress=None
 ))]
 #[allow(clippy::too_many_arguments)]
 fn solve(
@@ -364,6 +382,7 @@ fn solve(
     max_tilt_deg: f64,
     window: &str,
     pair: Option<(usize, usize)>,
+    progress: Option<Py<PyAny>>,
 ) -> PyResult<String> {
     let args = SolverArgs {
         record: PathBuf::from(name),
@@ -385,8 +404,9 @@ fn solve(
         .map(|l| l.as_slice())
         .transpose()
         .map_err(refused)?;
-    check_values(name, &cols.names, &slices, lines)?;
-    let rows = Rows::new(&slices, cols.layout);
+    let count = check_values(name, &cols.names, &slices, lines)?;
+    let bar = Progress::new(progress, count as u64);
+    let rows = Rows::new(&slices, cols.layout).with_progress(&bar);
     // Warnings name a row by its file line, or, for arrays, by the line `Record.write` would
     // give it (header on line 1).
     let line = |k: usize| lines.map_or(k as u64 + 2, |l| l[k]);
@@ -410,6 +430,8 @@ fn solve(
             )),
             _ => refused(e),
         })?;
+    bar.report(count as u64, count as u64, true);
+    bar.finish()?;
     let mut solved = solved;
     if let Some(line) = unterminated {
         solved

@@ -166,3 +166,16 @@ def test_solves_on_threads_equal_the_solves_in_turn():
     with ThreadPoolExecutor(max_workers=4) as pool:
         on_threads = [s.to_dict() for s in pool.map(lambda r: nf.solve(r, **kw), records)]
     assert on_threads == in_turn
+
+
+def test_a_big_solve_reports_its_progress():
+    """A record of 20 revolutions (144 000 rows at 100 Hz): told how far the solver has read,
+    in order, ending with (rows, rows); the answer is the one solved without a callback."""
+    record, truth = nf.simulate(PAPER, seed=4, set={"sampling.duration_s": 1440})
+    seen = []
+    kw = dict(latitude_deg=truth.latitude_deg, height_m=truth.height_m)
+    sol = nf.solve(record, **kw, progress=lambda done, total: seen.append((done, total)))
+    assert sol.to_dict() == nf.solve(record, **kw).to_dict()
+    assert seen[-1] == (len(record), len(record)) and len(seen) >= 2
+    assert all(t == len(record) for _, t in seen)
+    assert [d for d, _ in seen] == sorted(d for d, _ in seen)
