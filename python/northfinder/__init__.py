@@ -189,6 +189,36 @@ class Record:
         _native.check_columns(columns, gyro, channels, name)
         return cls(columns, gyro_output=gyro, channels=channels, name=name)
 
+    @classmethod
+    def from_columns(cls, columns: Any, *, name: str = "columns") -> "Record":
+        """A record from any table of named columns: a dict of arrays, a pandas ``DataFrame``,
+        a NumPy structured array. Its columns are found by the record file's names (a pair's
+        or a triad's, rates or increments); other columns are ignored, as a record file's
+        extra columns are. Each is taken as ``numpy.ascontiguousarray(column, dtype=float)``:
+        no copy of a column that is already contiguous float64, a copy of any other; then the
+        values are checked as :meth:`from_arrays` checks them.
+        """
+        names = getattr(getattr(columns, "dtype", None), "names", None)
+        if names is None:
+            try:
+                names = list(columns.keys())
+            except AttributeError:
+                raise Error(
+                    f"record `{name}`: expected a table of named columns (a dict, a DataFrame, "
+                    f"a structured array), got {type(columns).__name__}"
+                ) from None
+        wanted = set(_column_names("rate", 1) + _column_names("increment", 1)
+                     + _column_names("rate", 3) + _column_names("increment", 3))
+        given = {}
+        for column in names:
+            if column not in wanted:
+                continue
+            try:
+                given[column] = np.ascontiguousarray(columns[column], dtype=np.float64)
+            except (TypeError, ValueError) as e:
+                raise Error(f"record `{name}`, column `{column}`: not numbers ({e})") from None
+        return cls.from_arrays(**given, name=name)
+
     def __len__(self) -> int:
         return len(self.columns[_TIME])
 

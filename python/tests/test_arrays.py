@@ -95,3 +95,23 @@ def test_a_solve_error_of_arrays_names_its_row(columns):
     short = {k: np.ascontiguousarray(v[:500]) for k, v in columns.items()}
     with pytest.raises(nf.Error, match="revolution"):
         nf.solve(nf.Record.from_arrays(**short), latitude_deg=30)
+
+
+def test_from_columns_takes_tables_and_ignores_extra_columns(columns):
+    """A dict with an extra column and a list for a column, and a structured array (its fields
+    are strided views): the same record as the float64 arrays; text is refused by column."""
+    plain = nf.Record.from_arrays(**columns)
+    table = dict(columns, note=np.arange(len(plain)), gyro_rad_s=list(columns["gyro_rad_s"]))
+    got = nf.Record.from_columns(table)
+    for name in plain.keys():
+        assert np.array_equal(got[name], plain[name]), name
+    assert "note" not in got and got["time_s"] is columns["time_s"]  # no copy where none is needed
+    structured = np.zeros(len(plain), dtype=[(n, "f8") for n in plain.keys()] + [("x", "i4")])
+    for name in plain.keys():
+        structured[name] = plain[name]
+    again = nf.Record.from_columns(structured)
+    assert all(np.array_equal(again[n], plain[n]) for n in plain.keys())
+    with pytest.raises(nf.Error, match=r"column `accel_m_s2`: not numbers"):
+        nf.Record.from_columns(dict(columns, accel_m_s2=np.array(["a"] * len(plain))))
+    with pytest.raises(nf.Error, match="table of named columns"):
+        nf.Record.from_columns([1, 2, 3])
