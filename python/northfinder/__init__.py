@@ -280,7 +280,8 @@ class _Answer:
 
     def to_dict(self) -> Dict[str, Any]:
         """The answer as ``--json`` prints it (a deep copy)."""
-        return json.loads(json.dumps(self._raw))
+        copy: Dict[str, Any] = json.loads(json.dumps(self._raw))
+        return copy
 
 
 def _fields_of(cls: type, raw: Mapping[str, Any]) -> Dict[str, Any]:
