@@ -400,13 +400,8 @@ impl Screen {
         if p < 2 || p + 3 > self.window.len() {
             return 0.0;
         }
-        let mut x = [0.0; 5];
-        for (slot, e) in x.iter_mut().zip(self.window.range(p - 2..p + 3)) {
-            *slot = self.reading(&e.row, k);
-        }
-        let here = x[2];
-        x.sort_by(f64::total_cmp);
-        here - x[2]
+        let x: [f64; 5] = core::array::from_fn(|i| self.reading(&self.window[p - 2 + i].row, k));
+        x[2] - median5(x)
     }
 
     /// Adds the |e| of the row at position p to the scales.
@@ -600,8 +595,49 @@ impl<I: Iterator<Item = (Row, u64)>> Iterator for Screening<'_, I> {
     }
 }
 
+/// The median of five numbers by six comparisons (the pairs ordered, then the least of four
+/// dropped twice): the same value as sorting them, for any order of the five.
+fn median5([a, b, c, d, e]: [f64; 5]) -> f64 {
+    let order = |x: f64, y: f64| if y < x { (y, x) } else { (x, y) };
+    let ((a, b), (c, d)) = (order(a, b), order(c, d));
+    // The least of a < b and c < d is below three others: not the median.
+    let (b, c, d) = if c < a { (d, a, b) } else { (b, c, d) };
+    let (a, b) = order(e, b);
+    // Again, of a < b and c < d, the least is out; the median is the lesser of the two left.
+    if c < a {
+        d.min(a)
+    } else {
+        b.min(c)
+    }
+}
+
 #[cfg(test)]
 mod tests {
+
+    /// The six-comparison median is the sorted middle, for every order of five values with
+    /// ties, and for random ones.
+    #[test]
+    fn median_of_five_is_the_sorted_middle() {
+        fn sorted(mut x: [f64; 5]) -> f64 {
+            x.sort_by(f64::total_cmp);
+            x[2]
+        }
+        // Every assignment of the values 0…4 (ties included) to five places: 5⁵ of them.
+        for n in 0..3125 {
+            let x: [f64; 5] = core::array::from_fn(|i| ((n / 5usize.pow(i as u32)) % 5) as f64);
+            assert_eq!(super::median5(x), sorted(x), "{x:?}");
+        }
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        for _ in 0..10_000 {
+            let x: [f64; 5] = core::array::from_fn(|_| {
+                state ^= state << 13;
+                state ^= state >> 7;
+                state ^= state << 17;
+                (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+            });
+            assert_eq!(super::median5(x), sorted(x), "{x:?}");
+        }
+    }
     use super::*;
 
     /// 300 rows at rest, then a coarse count: 100 counts of exactly 28 rows each. The rest is
