@@ -272,6 +272,11 @@ fn check_values(
     Ok(rows)
 }
 
+/// A record's file lines, lent by NumPy, as a slice.
+fn lines_of<'a>(lines: Option<&'a PyReadonlyArray1<'_, u64>>) -> PyResult<Option<&'a [u64]>> {
+    lines.map(|l| l.as_slice()).transpose().map_err(refused)
+}
+
 /// Checks the values of a record's columns (see `check_values`); gives its rows.
 #[pyfunction]
 #[pyo3(signature = (columns, gyro, channels, name, lines=None))]
@@ -284,11 +289,7 @@ fn check_columns(
 ) -> PyResult<usize> {
     let cols = Columns::of(columns, layout(gyro, channels)?)?;
     let slices = cols.slices()?;
-    let lines = lines
-        .as_ref()
-        .map(|l| l.as_slice())
-        .transpose()
-        .map_err(refused)?;
+    let lines = lines_of(lines.as_ref())?;
     check_values(name, &cols.names, &slices, lines)
 }
 
@@ -399,11 +400,7 @@ fn solve(
     let pairing = pairing(pair.map(|(g, a)| format!("{g},{a}")).as_deref()).map_err(refused)?;
     let cols = Columns::of(columns, layout(gyro, channels)?)?;
     let slices = cols.slices()?;
-    let lines = lines
-        .as_ref()
-        .map(|l| l.as_slice())
-        .transpose()
-        .map_err(refused)?;
+    let lines = lines_of(lines.as_ref())?;
     let count = check_values(name, &cols.names, &slices, lines)?;
     let bar = Progress::new(progress, count as u64);
     let rows = Rows::new(&slices, cols.layout).with_progress(&bar);

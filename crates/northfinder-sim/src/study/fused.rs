@@ -322,7 +322,8 @@ impl SidePlan {
             .sets
             .clone()
             .map(|set| side_dot(&set, |_| [1.0, 1.0])[0]);
-        plan.bases = plan.sets.clone().map(|set| {
+        plan.bases = core::array::from_fn(|i| {
+            let set = &plan.sets[i];
             if set.len() > BASES_MAX {
                 return Vec::new();
             }
@@ -357,11 +358,30 @@ impl SidePlan {
     }
 }
 
-/// `Σ weight·x_k·y_k` of both channels over a set of samples, `y(k)` sample k's pair.
+/// `Σ weight·x_k·y_k` of both channels over a set of samples, `y(k)` sample k's pair, its
+/// regressors built as it goes.
 fn side_dot(set: &[(usize, [f64; 3], f64)], y: impl Fn(usize) -> Pair) -> [Terms; 2] {
+    side_sums(
+        set,
+        |j| {
+            let [c, s, tau] = set[j].1;
+            beside::basis(c, s, tau)
+        },
+        y,
+    )
+}
+
+/// `Σ weight·x·y` over a set, `x(j)` its j-th sample's regressors: the one loop of
+/// [`side_dot`] and [`side_dot_with`].
+#[inline(always)]
+fn side_sums(
+    set: &[(usize, [f64; 3], f64)],
+    x: impl Fn(usize) -> Terms,
+    y: impl Fn(usize) -> Pair,
+) -> [Terms; 2] {
     let mut out = [[0.0; beside::TERMS]; 2];
-    for &(k, [c, s, tau], weight) in set {
-        let x = beside::basis(c, s, tau);
+    for (j, &(k, _, weight)) in set.iter().enumerate() {
+        let x = x(j);
         let [g, a] = mul([weight; 2], y(k));
         for i in 0..beside::TERMS {
             out[0][i] += x[i] * g;
@@ -405,15 +425,7 @@ fn side_dot_kept(
     bases: &[Terms],
     y: impl Fn(usize) -> Pair,
 ) -> [Terms; 2] {
-    let mut out = [[0.0; beside::TERMS]; 2];
-    for (&(k, _, weight), x) in set.iter().zip(bases) {
-        let [g, a] = mul([weight; 2], y(k));
-        for i in 0..beside::TERMS {
-            out[0][i] += x[i] * g;
-            out[1][i] += x[i] * a;
-        }
-    }
-    out
+    side_sums(&set[..bases.len()], |j| bases[j], y)
 }
 
 /// A traced sample's side-fit seeds ([`northfinder_core::trace::Traced`]).
