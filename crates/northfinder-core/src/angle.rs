@@ -1,4 +1,4 @@
-//! Angle wrapping, and the floor it needs.
+//! Angle wrapping, and the floor it needs; an angle held as its sine and cosine ([`Turn`]).
 
 use core::f64::consts::{PI, TAU};
 
@@ -71,5 +71,34 @@ mod tests {
         }
         assert!(floor(f64::NAN).is_nan());
         assert_eq!(floor(f64::INFINITY), f64::INFINITY);
+    }
+}
+
+/// An angle held as its sine and cosine: what rotation matrices and sensor axes are made of, so
+/// that a caller who already has them (a phasor, a sum of angles) need not take a sine again.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Turn {
+    /// sin a.
+    pub sin: f64,
+    /// cos a.
+    pub cos: f64,
+}
+
+impl Turn {
+    /// The turn of angle `a` (rad).
+    #[inline]
+    pub fn of(a: f64) -> Self {
+        let (sin, cos) = libm::sincos(a);
+        Self { sin, cos }
+    }
+
+    /// The turn of `a + b`: `sin(a+b) = sin a·cos b + cos a·sin b`,
+    /// `cos(a+b) = cos a·cos b − sin a·sin b`.
+    #[inline]
+    pub fn plus(self, b: Self) -> Self {
+        Self {
+            sin: self.sin * b.cos + self.cos * b.sin,
+            cos: self.cos * b.cos - self.sin * b.sin,
+        }
     }
 }

@@ -1,7 +1,7 @@
 //! The vehicle's attitude: azimuth, pitch and roll, and its attitude matrix `C_n^b`.
 
-use crate::angle::wrap_two_pi;
-use crate::frame::{rot_x, rot_y, rot_z, Body, Nav, Rotation};
+use crate::angle::{wrap_two_pi, Turn};
+use crate::frame::{rot_x_by, rot_y_by, rot_z_by, Body, Nav, Rotation};
 
 /// The vehicle's attitude, in radians, in the conventions of DESIGN.md §2.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -30,9 +30,18 @@ impl Attitude {
 
     /// The attitude matrix `C_n^b = R_y(γ) · R_x(θ) · R_z(ψ)`, with `v_b = C_n^b · v_n`.
     pub fn nav_to_body(&self) -> Rotation<Nav, Body> {
-        let yaw: Rotation<Nav, Yawed> = rot_z(self.yaw());
-        let pitch: Rotation<Yawed, Pitched> = rot_x(self.pitch);
-        let roll: Rotation<Pitched, Body> = rot_y(self.roll);
+        Self::nav_to_body_by(
+            Turn::of(self.yaw()),
+            Turn::of(self.pitch),
+            Turn::of(self.roll),
+        )
+    }
+
+    /// [`Attitude::nav_to_body`] of the turns of yaw ψ, pitch θ and roll γ.
+    pub fn nav_to_body_by(yaw: Turn, pitch: Turn, roll: Turn) -> Rotation<Nav, Body> {
+        let yaw: Rotation<Nav, Yawed> = rot_z_by(yaw);
+        let pitch: Rotation<Yawed, Pitched> = rot_x_by(pitch);
+        let roll: Rotation<Pitched, Body> = rot_y_by(roll);
         yaw.then(&pitch).then(&roll)
     }
 

@@ -5,6 +5,7 @@
 //!
 //! A [`Rotation<From, To>`] is the direction-cosine matrix `C_from^to` with `v_to = C · v_from`.
 
+use crate::angle::Turn;
 use core::marker::PhantomData;
 use core::ops::{Add, Mul, Sub};
 
@@ -151,18 +152,33 @@ impl<From, To> Rotation<From, To> {
 
 /// Passive elementary rotation about x: `R_x(a) = [[1,0,0],[0,c,s],[0,−s,c]]`.
 pub fn rot_x<From, To>(a: f64) -> Rotation<From, To> {
-    let (s, c) = libm::sincos(a);
+    rot_x_by(Turn::of(a))
+}
+
+/// [`rot_x`] of an angle given by its sine and cosine.
+pub fn rot_x_by<From, To>(a: Turn) -> Rotation<From, To> {
+    let (s, c) = (a.sin, a.cos);
     Rotation::from_matrix([[1.0, 0.0, 0.0], [0.0, c, s], [0.0, -s, c]])
 }
 
 /// Passive elementary rotation about y: `R_y(a) = [[c,0,−s],[0,1,0],[s,0,c]]`.
 pub fn rot_y<From, To>(a: f64) -> Rotation<From, To> {
-    let (s, c) = libm::sincos(a);
+    rot_y_by(Turn::of(a))
+}
+
+/// [`rot_y`] of an angle given by its sine and cosine.
+pub fn rot_y_by<From, To>(a: Turn) -> Rotation<From, To> {
+    let (s, c) = (a.sin, a.cos);
     Rotation::from_matrix([[c, 0.0, -s], [0.0, 1.0, 0.0], [s, 0.0, c]])
 }
 
 /// Passive elementary rotation about z: `R_z(a) = [[c,s,0],[−s,c,0],[0,0,1]]`.
 pub fn rot_z<From, To>(a: f64) -> Rotation<From, To> {
-    let (s, c) = libm::sincos(a);
+    rot_z_by(Turn::of(a))
+}
+
+/// [`rot_z`] of an angle given by its sine and cosine.
+pub fn rot_z_by<From, To>(a: Turn) -> Rotation<From, To> {
+    let (s, c) = (a.sin, a.cos);
     Rotation::from_matrix([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
 }

@@ -30,12 +30,22 @@ impl Inputs {
 
     /// An ideal gyro's reading `u(α) · (W + α̇·e_z)`, rad/s, with α̇ the platform rate (rad/s).
     pub fn gyro(&self, axis: &SensorAxis, alpha: f64, alpha_rate: f64) -> f64 {
+        self.gyro_along(axis.direction(alpha), alpha_rate)
+    }
+
+    /// [`Inputs::gyro`] along the sensitive axis `u` itself: `u · (W + α̇·e_z)`.
+    pub fn gyro_along(&self, u: Vector<Body>, alpha_rate: f64) -> f64 {
         let spin = Vector::rfu(0.0, 0.0, alpha_rate);
-        axis.direction(alpha).dot(self.earth_rate + spin)
+        u.dot(self.earth_rate + spin)
     }
 
     /// An ideal accelerometer's reading `u(α) · f^b`, m/s².
     pub fn accel(&self, axis: &SensorAxis, alpha: f64) -> f64 {
-        axis.direction(alpha).dot(self.specific_force)
+        self.accel_along(axis.direction(alpha))
+    }
+
+    /// [`Inputs::accel`] along the sensitive axis `u` itself: `u · f^b`.
+    pub fn accel_along(&self, u: Vector<Body>) -> f64 {
+        u.dot(self.specific_force)
     }
 }

@@ -1,5 +1,6 @@
 //! The instrument's geometry: where each sensor's sensitive axis points on the platform.
 
+use crate::angle::Turn;
 use crate::frame::{Body, Vector};
 
 /// The magic skew β = arccos(1/√3) = 54.7356°: the angle between each axis of an orthogonal triad
@@ -43,8 +44,12 @@ impl SensorAxis {
 
     /// The unit sensitive axis `u(α)` in the body frame.
     pub fn direction(&self, alpha: f64) -> Vector<Body> {
-        let (sa, ca) = libm::sincos(self.phase(alpha));
-        let (sb, cb) = libm::sincos(self.skew);
-        Vector::rfu(-sa * sb, ca * sb, cb)
+        Self::direction_by(Turn::of(self.phase(alpha)), Turn::of(self.skew))
+    }
+
+    /// `u = [−sin(α+δ)·sin β, cos(α+δ)·sin β, cos β]` from the turns of the phase α + δ and
+    /// of the skew β.
+    pub fn direction_by(phase: Turn, skew: Turn) -> Vector<Body> {
+        Vector::rfu(-phase.sin * skew.sin, phase.cos * skew.sin, skew.cos)
     }
 }

@@ -30,18 +30,19 @@
 
 use std::f64::consts::TAU;
 
+use northfinder_core::angle::Turn;
 use northfinder_core::model::Inputs;
 use northfinder_core::units::{ARCSEC, DEG, DEG_PER_HOUR, MICRO_G};
-use northfinder_core::{Geometry, Sample, SensorAxis, Site};
+use northfinder_core::{Geometry, Sample, SensorAxis};
 use rand::{Rng, RngCore, SeedableRng};
 use rand_distr::StandardNormal;
 use rand_xoshiro::{SplitMix64, Xoshiro256PlusPlus};
 
-use crate::instrument::base::{Base, RandomSway, Sway, Vibration};
+use crate::instrument::base::{self, Base, RandomSway, Sway, Vibration};
 use crate::instrument::drift::{Drift, DriftState};
 use crate::instrument::encoder::Encoder;
 use crate::instrument::pendulous::Pendulous;
-use crate::instrument::platform::{Platform, Spin, Tone};
+use crate::instrument::platform::{Platform, Spin, SpinBanks, Tone};
 use crate::instrument::rlg::{simpson, Counter, Rlg};
 use crate::scenario::{Scenario, Truth};
 use northfinder_solve::calibration::Calibration;
@@ -91,13 +92,20 @@ pub fn installed(nominal: SensorAxis, skew_error: f64, tilt: f64, offset_error: 
 #[derive(Clone, Debug)]
 pub struct Simulator {
     truth: Truth,
-    site: Site,
     /// The sensors' true axes, channel by channel (one, or three for a triad).
     channels: Vec<Geometry>,
     /// The solver's (nominal) geometry, channel by channel.
     nominal: Vec<Geometry>,
+    /// The true axes' fixed turns, channel by channel.
+    turns: Vec<Turns>,
+    /// The turn of the encoder's eccentricity phase.
+    eccentric: Turn,
     /// Earth rate and gravity in the body frame, for a still base.
     still: Inputs,
+    /// The Earth's rate `ω_ie^n` and the reaction to gravity `[0, 0, g]` in the navigation
+    /// frame, for a moving one.
+    earth_rate: northfinder_core::frame::Vector<northfinder_core::frame::Nav>,
+    gravity: northfinder_core::frame::Vector<northfinder_core::frame::Nav>,
     platform: Platform,
     encoder: Encoder,
     sway: Vec<Sway>,
@@ -139,7 +147,7 @@ impl Simulator {
             1 => vec![truth.geometry],
             _ => northfinder_solve::triad::channels(truth.geometry),
         };
-        let channels = nominal
+        let channels: Vec<Geometry> = nominal
             .iter()
             .map(|n| Geometry {
                 gyro: installed(
@@ -166,8 +174,11 @@ impl Simulator {
             phase: phase_deg * DEG,
         };
         Self {
-            site: truth.site,
             still: Inputs::at(&truth.site, &truth.attitude),
+            earth_rate: truth.site.earth_rate(),
+            gravity: northfinder_core::frame::Vector::enu(0.0, 0.0, truth.site.gravity()),
+            turns: channels.iter().map(Turns::of).collect(),
+            eccentric: Turn::of(e.eccentricity_phase_deg * DEG),
             channels,
             nominal,
             platform: Platform {
@@ -286,6 +297,13 @@ impl Simulator {
     /// [`Simulator::samples`] for channel 1).
     pub fn readings<R: Rng + Clone + Jump>(&self, rng: R) -> Readings<'_, R> {
         Readings(Stream::new(self, rng))
+    }
+
+    /// [`Simulator::readings`] with every instant evaluated by its own sines, not by the
+    /// phasors of [`crate::instrument::phasor`]: the same random numbers and the same physics,
+    /// the readings the same to rounding, slower. The reference the phasors are tested against.
+    pub fn direct_readings<R: Rng + Clone + Jump>(&self, rng: R) -> Readings<'_, R> {
+        Readings(Stream::new(self, rng).direct())
     }
 
     /// What the gyro column holds.
@@ -445,7 +463,53 @@ impl Jump for Xoshiro256PlusPlus {
 struct At {
     alpha: f64,
     rate: f64,
+    /// The turn of α, when the phasors gave it (else each sensor takes the sine of its phase).
+    turn: Option<Turn>,
     inputs: Inputs,
+}
+
+/// A channel's fixed turns, for the phasors' path: its sensors' azimuth offsets and skews.
+#[derive(Clone, Copy, Debug)]
+struct Turns {
+    gyro_offset: Turn,
+    gyro_skew: Turn,
+    accel_offset: Turn,
+    accel_skew: Turn,
+    /// sin β_a, as the centripetal term takes it.
+    accel_skew_sin: f64,
+}
+
+impl Turns {
+    fn of(g: &Geometry) -> Self {
+        Self {
+            gyro_offset: Turn::of(g.gyro.azimuth_offset),
+            gyro_skew: Turn::of(g.gyro.skew),
+            accel_offset: Turn::of(g.accel.azimuth_offset),
+            accel_skew: Turn::of(g.accel.skew),
+            accel_skew_sin: g.accel.skew.sin(),
+        }
+    }
+}
+
+/// A trial's tones as phasors on the grid `t_m = m·spacing` ([`crate::instrument::phasor`]):
+/// the grid is the sample times in rate mode, and their quarters in increment mode (every
+/// Simpson node and every sample instant is then a grid point, offset by the jitter and the
+/// delay).
+#[derive(Clone, Debug)]
+struct Grid {
+    spin: SpinBanks,
+    base: base::Banks,
+    spacing: f64,
+    /// m.
+    index: i64,
+}
+
+impl Grid {
+    fn advance(&mut self) {
+        self.spin.advance();
+        self.base.advance();
+        self.index += 1;
+    }
 }
 
 /// One trial of a simulator: an iterator over its samples.
@@ -461,6 +525,9 @@ pub struct Stream<'a, R> {
     channels: Vec<Channel<R>>,
     /// The start of the next gyro interval (increment mode).
     edge: Option<f64>,
+    /// The phasors, for a platform at speed ([`Spin::banks`]); `None`: every instant evaluated
+    /// directly.
+    phasors: Option<Grid>,
     k: usize,
 }
 
@@ -530,6 +597,17 @@ impl<'a, R: Rng + Clone + Jump> Stream<'a, R> {
         for ch in &mut channels {
             ch.counter = Counter::starting_at(Counter::phase(sim.rlg.pulse, &mut other));
         }
+        // Increment mode's first interval starts one sample before t = 0, at grid point −4.
+        let (spacing, first) = match sim.output {
+            GyroOutput::Increment => (0.25 / sim.sample_rate, -4),
+            GyroOutput::Rate => (1.0 / sim.sample_rate, 0),
+        };
+        let phasors = spin.banks(spacing, first).map(|spin| Grid {
+            spin,
+            base: base.banks(spacing, first),
+            spacing,
+            index: first,
+        });
         Self {
             sim,
             white: rng,
@@ -539,8 +617,16 @@ impl<'a, R: Rng + Clone + Jump> Stream<'a, R> {
             base,
             channels,
             edge: None,
+            phasors,
             k: 0,
         }
+    }
+
+    /// The same trial with every instant evaluated directly, not by phasors: the reference the
+    /// phasors are tested against.
+    fn direct(mut self) -> Self {
+        self.phasors = None;
+        self
     }
 
     /// Earth rate plus the base's rate, and the specific force, in the body frame at time `t`.
@@ -548,16 +634,14 @@ impl<'a, R: Rng + Clone + Jump> Stream<'a, R> {
         if self.base.is_still() {
             return self.sim.still;
         }
-        let state = self.base.state(t);
+        self.inputs_of(self.base.state(t))
+    }
+
+    /// The body-frame inputs of the base in `state`.
+    fn inputs_of(&self, state: base::State) -> Inputs {
         let at = Inputs {
-            earth_rate: state.nav_to_body.apply(self.sim.site.earth_rate()),
-            specific_force: state
-                .nav_to_body
-                .apply(northfinder_core::frame::Vector::enu(
-                    0.0,
-                    0.0,
-                    self.sim.site.gravity(),
-                )),
+            earth_rate: state.nav_to_body.apply(self.sim.earth_rate),
+            specific_force: state.nav_to_body.apply(self.sim.gravity),
         };
         Inputs {
             earth_rate: at.earth_rate + state.rate,
@@ -571,23 +655,83 @@ impl<'a, R: Rng + Clone + Jump> Stream<'a, R> {
         At {
             alpha,
             rate,
+            turn: None,
             inputs: self.inputs(t),
+        }
+    }
+
+    /// [`Stream::at`] at `t` near the phasors' current grid point, from the phasors when they
+    /// are on and the offset is small enough for their series (the same to rounding), else
+    /// directly.
+    fn near(&self, t: f64) -> At {
+        let Some(grid) = &self.phasors else {
+            return self.at(t);
+        };
+        let delta = t - grid.index as f64 * grid.spacing;
+        let Some((alpha, rate, turn)) = grid.spin.state(t, delta) else {
+            return self.at(t);
+        };
+        let inputs = if self.base.is_still() {
+            self.sim.still
+        } else {
+            match grid.base.state(delta) {
+                Some(state) => self.inputs_of(state),
+                None => return self.at(t),
+            }
+        };
+        At {
+            alpha,
+            rate,
+            turn: Some(turn),
+            inputs,
+        }
+    }
+
+    /// Steps the phasors to their next grid point.
+    fn advance(&mut self) {
+        if let Some(grid) = &mut self.phasors {
+            grid.advance();
         }
     }
 
     /// Channel `c`'s gyro output rate (no white noise) at an instant, with drift `drift`.
     fn gyro_rate(&self, c: usize, at: &At, drift: f64) -> f64 {
-        let omega = at
-            .inputs
-            .gyro(&self.sim.channels[c].gyro, at.alpha, at.rate);
+        let axis = &self.sim.channels[c].gyro;
+        let omega = match at.turn {
+            Some(turn) => {
+                let t = &self.sim.turns[c];
+                let u = SensorAxis::direction_by(turn.plus(t.gyro_offset), t.gyro_skew);
+                at.inputs.gyro_along(u, at.rate)
+            }
+            None => at.inputs.gyro(axis, at.alpha, at.rate),
+        };
         self.sim.rlg.rate(omega, drift)
     }
 
     /// Channel `c`'s accelerometer input at an instant.
     fn accel_input(&self, c: usize, at: &At) -> f64 {
         let axis = &self.sim.channels[c].accel;
-        let f = at.inputs.accel(axis, at.alpha);
-        f - at.rate * at.rate * self.sim.accel.radius * axis.skew.sin()
+        let t = &self.sim.turns[c];
+        let f = match at.turn {
+            Some(turn) => at.inputs.accel_along(SensorAxis::direction_by(
+                turn.plus(t.accel_offset),
+                t.accel_skew,
+            )),
+            None => at.inputs.accel(axis, at.alpha),
+        };
+        f - at.rate * at.rate * self.sim.accel.radius * t.accel_skew_sin
+    }
+
+    /// The encoder's reading at an instant.
+    fn encoder(&mut self, at: &At) -> f64 {
+        let e = &self.sim.encoder;
+        match at.turn {
+            Some(turn) if e.eccentricity != 0.0 => {
+                let eccentric = turn.plus(self.sim.eccentric).sin;
+                e.read_by(at.alpha, eccentric, self.grid, &mut self.other)
+            }
+            _ => e.read(at.alpha, self.grid, &mut self.other),
+        }
     }
 
     fn next_sample(&mut self) -> Sample {
@@ -612,22 +756,34 @@ impl<'a, R: Rng + Clone + Jump> Stream<'a, R> {
         } else {
             time
         };
-        // Everything the channels sampled at the instant share (the gyro too when undelayed).
-        let now = self.at(instant);
-        let encoder = sim.encoder.read(now.alpha, self.grid, &mut self.other);
         let end = instant - sim.gyro_delay;
+        // The increment's interval and its inner Simpson nodes, shared by the channels: on the
+        // phasors' grid, its start (first sample only) and the nodes are the points before the
+        // sample's.
+        let interval = if sim.output == GyroOutput::Increment {
+            let start = self.edge.unwrap_or(end - dt);
+            let h = end - start;
+            let first = self.edge.is_none().then(|| self.near(start));
+            let nodes = [0.25, 0.5, 0.75].map(|f| {
+                self.advance();
+                self.near(start + f * h)
+            });
+            self.advance();
+            Some((start, h, nodes, first))
+        } else {
+            None
+        };
+        // Everything the channels sampled at the instant share (the gyro too when undelayed).
+        let now = self.near(instant);
+        let encoder = self.encoder(&now);
         let end_at = if sim.gyro_delay == 0.0 {
             now
         } else {
-            self.at(end)
+            self.near(end)
         };
-        // The increment's interval and its inner Simpson nodes, shared by the channels.
-        let interval = (sim.output == GyroOutput::Increment).then(|| {
-            let start = self.edge.unwrap_or(end - dt);
-            let h = end - start;
-            let nodes = [0.25, 0.5, 0.75].map(|f| self.at(start + f * h));
-            (start, h, nodes)
-        });
+        if interval.is_none() {
+            self.advance();
+        }
         let mut reading = Row {
             time,
             encoder,
@@ -652,11 +808,10 @@ impl<'a, R: Rng + Clone + Jump> Stream<'a, R> {
             let at_end = self.gyro_rate(c, &end_at, gyro_drift);
             reading.gyro[c] = match interval {
                 None => at_end + sim.gyro_noise * white_g,
-                Some((start, h, nodes)) => {
-                    let at_start = if self.edge.is_some() {
-                        self.channels[c].edge_rate
-                    } else {
-                        self.gyro_rate(c, &self.at(start), gyro_drift)
+                Some((start, h, nodes, first)) => {
+                    let at_start = match &first {
+                        None => self.channels[c].edge_rate,
+                        Some(at) => self.gyro_rate(c, at, gyro_drift),
                     };
                     let inner = nodes.map(|n| self.gyro_rate(c, &n, gyro_drift));
                     let angle =
@@ -695,3 +850,133 @@ impl<R: Rng + Clone + Jump> Iterator for Stream<'_, R> {
 }
 
 impl<R: Rng + Clone + Jump> ExactSizeIterator for Stream<'_, R> {}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn navigation(overrides: &[&str]) -> Simulator {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../scenarios/navigation-grade.toml"
+        );
+        let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+        Simulator::new(&Scenario::read_path_with(path.as_ref(), &overrides).unwrap())
+    }
+
+    /// The quantizers off, so that readings compare as numbers, not as counts.
+    const UNQUANTIZED: [&str; 3] = [
+        "encoder.bits=0",
+        "gyro.pulse_arcsec=0.0",
+        "accelerometer.lsb_ug=0.0",
+    ];
+
+    /// A trial's rows by phasors and directly.
+    fn both(sim: &Simulator, seed: u64) -> (Vec<Row>, Vec<Row>) {
+        let fast: Vec<Row> = Readings(Stream::new(sim, rng(seed, 0))).collect();
+        let direct: Vec<Row> = sim.direct_readings(rng(seed, 0)).collect();
+        (fast, direct)
+    }
+
+    /// The largest difference of each column (encoder, gyro, accelerometer) over every row and
+    /// channel, relative to the column's largest magnitude.
+    fn worst(fast: &[Row], direct: &[Row]) -> [f64; 3] {
+        assert_eq!(fast.len(), direct.len());
+        let mut diff = [0.0f64; 3];
+        let mut scale = [0.0f64; 3];
+        for (a, b) in fast.iter().zip(direct) {
+            assert_eq!(a.time, b.time);
+            let columns = |r: &Row| [[r.encoder, r.encoder, r.encoder], r.gyro, r.accel];
+            for (i, (x, y)) in columns(a).iter().zip(columns(b)).enumerate() {
+                for (u, v) in x.iter().zip(y) {
+                    diff[i] = diff[i].max((u - v).abs());
+                    scale[i] = scale[i].max(v.abs());
+                }
+            }
+        }
+        [0, 1, 2].map(|i| {
+            if scale[i] > 0.0 {
+                diff[i] / scale[i]
+            } else {
+                diff[i]
+            }
+        })
+    }
+
+    /// The phasors give the direct evaluation's record to rounding. Both round the phase of
+    /// every tone, `ν·t + p`, to an ulp of |ν·t| ≤ 199 rad/s × 144 s ≈ 3·10⁴, i.e. 3.6·10⁻¹²
+    /// rad; the tones are perturbations of at most 10⁻⁴ of a reading (sway of 2″ = 10⁻⁵ rad,
+    /// ripple of 10⁻⁵), so a reading may move by ~10⁻¹⁵ of its scale. 10⁻¹² leaves room and is
+    /// still 10⁸ times below the white noise (the gyro's ≈ 10⁻⁴ of its reading per sample).
+    const ROUNDING: f64 = 1e-12;
+
+    fn assert_same(sim: &Simulator, what: &str) {
+        let (fast, direct) = both(sim, 7);
+        let w = worst(&fast, &direct);
+        assert!(w.iter().all(|&d| d < ROUNDING), "{what}: {w:?}");
+    }
+
+    #[test]
+    fn phasors_give_the_direct_record_in_increment_mode() {
+        assert_same(&navigation(&UNQUANTIZED), "navigation-grade");
+    }
+
+    #[test]
+    fn phasors_give_the_direct_record_in_rate_mode() {
+        let mut o = UNQUANTIZED.to_vec();
+        o.push("gyro.output=\"rate\"");
+        assert_same(&navigation(&o), "rate output");
+    }
+
+    /// A delay of 2 ms turns the 31.7-Hz sway by 0.4 rad from the grid, beyond the series: the
+    /// gyro's instants are then evaluated directly, the encoder's and accelerometer's not.
+    #[test]
+    fn phasors_fall_back_where_the_offset_is_large() {
+        let mut o = UNQUANTIZED.to_vec();
+        o.push("gyro.delay_s=0.002");
+        assert_same(&navigation(&o), "delayed gyro");
+        let mut o = UNQUANTIZED.to_vec();
+        o.push("sampling.jitter_s=1e-4");
+        assert_same(&navigation(&o), "100 µs jitter");
+        // 3° of sway: the attitude's turn is beyond the series.
+        let mut o = UNQUANTIZED.to_vec();
+        o.push("base.motion.0.amplitude_arcsec=10800.0");
+        assert_same(&navigation(&o), "3° of sway");
+    }
+
+    #[test]
+    fn phasors_give_the_direct_record_of_a_triad_still_and_reversed() {
+        let mut o = UNQUANTIZED.to_vec();
+        o.push("triad.enabled=true");
+        let sim = navigation(&o);
+        assert_eq!(sim.channels.len(), 3);
+        assert_same(&sim, "triad");
+        let mut o = UNQUANTIZED.to_vec();
+        o.extend([
+            "base.motion=[]",
+            "platform.rate_deg_s=-7.0",
+            "vehicle.azimuth_deg=300.0",
+        ]);
+        assert_same(&navigation(&o), "still base, reversed spin");
+    }
+
+    /// A spin-up is evaluated directly throughout: the records are the same to the bit.
+    #[test]
+    fn a_spin_up_is_evaluated_directly() {
+        let sim = navigation(&["platform.spin_up_s=5.0"]);
+        let (fast, direct) = both(&sim, 3);
+        assert_eq!(fast, direct);
+    }
+
+    /// With the quantizers on, a reading is a count: the phasors' rounding-level difference may
+    /// move a value across a count's edge, which happens with probability ~10⁻¹²/10⁻⁶ a row
+    /// (a difference of 10⁻¹² of a reading against a count of ~10⁻⁶ of it). Over 14 400 rows
+    /// and three columns the expected number of such rows is ~0.04: every row is the same.
+    #[test]
+    fn quantized_records_are_the_same_counts() {
+        let sim = navigation(&[]);
+        let (fast, direct) = both(&sim, 11);
+        let differing = fast.iter().zip(&direct).filter(|(a, b)| a != b).count();
+        assert_eq!(differing, 0);
+    }
+}

@@ -382,9 +382,13 @@ fn increment_record_solves_like_the_rate_record() {
                 "{c:?}, midpoint {k}: {} vs {want}",
                 s.gyro
             );
-            // Row 0's midpoint is extrapolated: off by ≈ h²·(the sinusoid's amplitude).
+            // Row 0's midpoint is extrapolated: off by ≈ h²·(the sinusoid's amplitude). Else
+            // the rounding of the phase α + δ (a few ulps of |α|, in the simulator's sines and
+            // in the signal's) times the reading's scale, |f| ≤ g < 10 m/s²: far below the
+            // h²·g ≈ 10⁻⁴ m/s² by which a wrong midpoint factor would miss.
             let want = a_a + (h / 2.0).cos() * (signal.accel(alpha) - a_a);
-            let tol = if k == 0 { 2.0 * h * h } else { 1e-14 };
+            let rounding = 8.0 * f64::EPSILON * (1.0 + alpha.abs()) * 10.0;
+            let tol = if k == 0 { 2.0 * h * h } else { rounding };
             assert!(
                 (s.accel - want).abs() < tol,
                 "{c:?}, midpoint {k}: accel {} vs {want}",

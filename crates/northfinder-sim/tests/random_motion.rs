@@ -340,10 +340,12 @@ fn random_motion_keys_are_set_by_index() {
     assert_eq!(Scenario::from_toml(&s.to_toml(), "s.toml").unwrap(), s);
 }
 
-/// FNV-1a over every bit of trial 0's rows of `seed` (each f64's bits, in order).
+/// FNV-1a over every bit of trial 0's rows of `seed` (each f64's bits, in order), every instant
+/// evaluated by its sines ([`Simulator::direct_readings`]; the phasors' readings are the same
+/// to rounding, checked in `simulate`'s unit tests).
 fn digest(s: &Scenario, seed: u64) -> u64 {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for row in Simulator::new(s).readings(rng(seed, 0)) {
+    for row in Simulator::new(s).direct_readings(rng(seed, 0)) {
         let values = [row.time, row.encoder]
             .into_iter()
             .chain(row.gyro)

@@ -33,8 +33,11 @@
 
 use std::f64::consts::{PI, TAU};
 
-use northfinder_core::frame::{rot_x, rot_y, Body, Rotation, Vector};
+use northfinder_core::angle::Turn;
+use northfinder_core::frame::{rot_x_by, rot_y_by, Body, Rotation, Vector};
 use northfinder_core::Attitude;
+
+use crate::instrument::phasor::{self, Bank};
 use rand::Rng;
 
 /// Which Euler angle a motion term moves.
@@ -241,14 +244,89 @@ impl Base {
     /// The attitude matrix and body rate at time `t`.
     pub fn state(&self, t: f64) -> State {
         let (angle, dot) = self.euler(t);
-        let ry: Rotation<Body, Body> = rot_y(angle.roll);
-        let rx: Rotation<Body, Body> = rot_x(angle.pitch);
+        Self::state_by(
+            [
+                Turn::of(angle.yaw()),
+                Turn::of(angle.pitch),
+                Turn::of(angle.roll),
+            ],
+            dot,
+        )
+    }
+
+    /// The attitude matrix and body rate from the turns of yaw, pitch and roll and the Euler
+    /// angles' rates `dot`.
+    fn state_by([yaw, pitch, roll]: [Turn; 3], dot: Attitude) -> State {
+        let ry: Rotation<Body, Body> = rot_y_by(roll);
+        let rx: Rotation<Body, Body> = rot_x_by(pitch);
         let rate = Vector::rfu(0.0, dot.roll, 0.0)
             + ry.apply(Vector::rfu(dot.pitch, 0.0, 0.0))
             + ry.apply(rx.apply(Vector::rfu(0.0, 0.0, -dot.azimuth)));
         State {
-            nav_to_body: angle.nav_to_body(),
+            nav_to_body: Attitude::nav_to_body_by(yaw, pitch, roll),
             rate,
         }
+    }
+
+    /// The motion's phasors on the grid `t_m = m·spacing` from grid point `first`
+    /// ([`crate::instrument::phasor`]): one bank per axis (yaw, pitch, roll), each tone weighted
+    /// `A` in its angle (S) and `2πf·A` in its rate (C).
+    pub fn banks(&self, spacing: f64, first: i64) -> Banks {
+        let axis = |axis: Axis| {
+            self.terms
+                .iter()
+                .filter(|(s, _)| s.axis == axis)
+                .map(|(s, phase)| phasor::Tone {
+                    frequency: TAU * s.frequency,
+                    phase: *phase,
+                    sin_weight: s.amplitude,
+                    cos_weight: s.amplitude * TAU * s.frequency,
+                })
+                .collect()
+        };
+        let n = self.nominal;
+        let groups = vec![axis(Axis::Yaw), axis(Axis::Pitch), axis(Axis::Roll)];
+        Banks {
+            axes: Bank::new(groups, spacing, first),
+            nominal: [n.yaw(), n.pitch, n.roll],
+            turns: [Turn::of(n.yaw()), Turn::of(n.pitch), Turn::of(n.roll)],
+        }
+    }
+}
+
+/// A trial's base motion on a grid: [`Base::banks`].
+#[derive(Clone, Debug)]
+pub struct Banks {
+    /// Three groups: yaw, pitch, roll.
+    axes: Bank,
+    /// The nominal yaw ψ = −A, pitch and roll, rad.
+    nominal: [f64; 3],
+    /// Their turns.
+    turns: [Turn; 3],
+}
+
+impl Banks {
+    /// Steps every axis to the next grid point.
+    pub fn advance(&mut self) {
+        self.axes.advance();
+    }
+
+    /// [`Base::state`] at `t_m + delta`, the same to rounding, or `None` when the offset is too
+    /// large for the phasors' series (the caller then asks [`Base::state`]).
+    pub fn state(&self, delta: f64) -> Option<State> {
+        let mut sums = [(0.0, 0.0); 3];
+        if !self.axes.sums(delta, &mut sums) {
+            return None;
+        }
+        let [yaw, pitch, roll] = sums;
+        // ψ = −A: the yaw turns by −(the azimuth's sway).
+        let angles = [-yaw.0, pitch.0, roll.0];
+        let turns = [0, 1, 2].map(|i| phasor::turned(self.nominal[i], self.turns[i], angles[i]));
+        let dot = Attitude {
+            azimuth: yaw.1,
+            pitch: pitch.1,
+            roll: roll.1,
+        };
+        Some(Base::state_by(turns, dot))
     }
 }

@@ -66,9 +66,19 @@ impl Encoder {
     /// The reading of true angle `alpha` (rad, unwrapped) on a record whose counts are shifted
     /// by `grid` ([`Encoder::grid`]); draws one normal from `rng` only if the random error is on.
     pub fn read<R: Rng>(&self, alpha: f64, grid: f64, rng: &mut R) -> f64 {
+        let eccentric = if self.eccentricity != 0.0 {
+            (alpha + self.eccentricity_phase).sin()
+        } else {
+            0.0
+        };
+        self.read_by(alpha, eccentric, grid, rng)
+    }
+
+    /// [`Encoder::read`] given `eccentric = sin(α + p)` (unused when there is no eccentricity).
+    pub fn read_by<R: Rng>(&self, alpha: f64, eccentric: f64, grid: f64, rng: &mut R) -> f64 {
         let mut a = alpha;
         if self.eccentricity != 0.0 {
-            a += self.eccentricity * (alpha + self.eccentricity_phase).sin();
+            a += self.eccentricity * eccentric;
         }
         if self.noise > 0.0 {
             let n: f64 = rng.sample(StandardNormal);

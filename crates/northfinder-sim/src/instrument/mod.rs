@@ -7,6 +7,7 @@ pub mod base;
 pub mod drift;
 pub mod encoder;
 pub mod pendulous;
+pub mod phasor;
 pub mod platform;
 pub mod process;
 pub mod rlg;

@@ -16,7 +16,10 @@
 
 use std::f64::consts::TAU;
 
+use northfinder_core::angle::Turn;
 use rand::Rng;
+
+use crate::instrument::phasor::{self, Bank};
 
 /// The number of sinusoids that realise the random ripple.
 pub const RANDOM_TONES: usize = 16;
@@ -171,6 +174,41 @@ impl Spin {
         (angle, rate)
     }
 
+    /// The motion's phasors on the grid `t_m = m·spacing` from grid point `first`
+    /// ([`crate::instrument::phasor`]), for a platform at speed from the start (`None` for a
+    /// spin-up or an index-and-dwell profile, which the caller evaluates by [`Spin::state`]).
+    pub fn banks(&self, spacing: f64, first: i64) -> Option<SpinBanks> {
+        if self.index.is_some() || self.spin_up != 0.0 {
+            return None;
+        }
+        let nominal = phasor::Tone {
+            frequency: self.rate,
+            phase: self.start,
+            sin_weight: 1.0,
+            cos_weight: 1.0,
+        };
+        let ripple = self
+            .tones
+            .iter()
+            .map(|k| phasor::Tone {
+                frequency: k.tone.frequency,
+                phase: k.tone.phase,
+                sin_weight: k.tone.relative,
+                cos_weight: k.tone.relative / k.tone.frequency,
+            })
+            .collect();
+        Some(SpinBanks {
+            bank: Bank::new(vec![vec![nominal], ripple], spacing, first),
+            start: self.start,
+            rate: self.rate,
+            offset: self
+                .tones
+                .iter()
+                .map(|k| k.tone.relative * k.cos_phase / k.tone.frequency)
+                .sum(),
+        })
+    }
+
     /// Angle and rate of the index-and-dwell profile (at rest at the start before t = 0).
     fn indexed(&self, index: &Index, t: f64) -> (f64, f64) {
         if t <= 0.0 {
@@ -232,5 +270,40 @@ impl Spin {
         };
         let ripple: f64 = self.tones.iter().map(|k| k.rate(k.phase(t).sin())).sum();
         nominal + w * ripple
+    }
+}
+
+/// A trial's spin on a grid: [`Spin::banks`].
+#[derive(Clone, Debug)]
+pub struct SpinBanks {
+    /// Two groups: the nominal phase `ω·t + α_s`, as one tone of weights 1 (its S and C are
+    /// its sine and cosine); the ripple tones, weighted `a` in S (the relative rate) and `a/ν`
+    /// in C.
+    bank: Bank,
+    start: f64,
+    rate: f64,
+    /// `Σ a·cos p/ν`: the constant of the ripple's angle.
+    offset: f64,
+}
+
+impl SpinBanks {
+    /// Steps to the next grid point.
+    pub fn advance(&mut self) {
+        self.bank.advance();
+    }
+
+    /// [`Spin::state`] at `t = t_m + delta`, the same to rounding, with the turn of the angle;
+    /// `None` when the offset is too large for the series.
+    pub fn state(&self, t: f64, delta: f64) -> Option<(f64, f64, Turn)> {
+        let mut sums = [(0.0, 0.0); 2];
+        if !self.bank.sums(delta, &mut sums) {
+            return None;
+        }
+        let [(sin, cos), (dr, c)] = sums;
+        let ripple = self.rate * (self.offset - c);
+        let nominal = self.start + self.rate * t;
+        let turn = phasor::turned(nominal, Turn { sin, cos }, ripple);
+        let alpha = nominal + ripple;
+        Some((alpha, self.rate + self.rate * dr, turn))
     }
 }

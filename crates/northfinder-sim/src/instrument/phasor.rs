@@ -1,0 +1,442 @@
+//! Sums of sinusoids on a uniform grid, by phasor recurrence instead of a sine at every instant.
+//!
+//! A bank holds tones `θ_j(t) = ν_j·t + p_j` with two weights each, and gives at any instant
+//! near a grid point `t_m = m·Δ`
+//!
+//! `S(t_m + δ) = Σ_j s_j·sin θ_j(t_m + δ)`,   `C(t_m + δ) = Σ_j c_j·cos θ_j(t_m + δ)`.
+//!
+//! The phasors `z_j = e^{iθ_j(t_m)}` step from one grid point to the next by one complex product,
+//! `z_j ← z_j·e^{iν_jΔ}`, and are re-anchored exactly, `z_j = e^{i(ν_j·mΔ + p_j)}` from a sine and
+//! cosine, every [`ANCHOR`] steps, so that the recurrence's rounding (of order 10⁻¹⁶ a step) never
+//! grows past a few 10⁻¹⁴. The offset δ from the grid point (the sampling jitter, a delay) turns
+//! each phasor by `x_j = ν_j·δ`, with sin x and cos x from their Taylor series
+//!
+//! `sin x = x − x³/6 + x⁵/120`,   `cos x = 1 − x²/2 + x⁴/24 − x⁶/720`,
+//!
+//! whose remainders, `x⁷/5040` and `x⁸/40320`, are below 2·10⁻¹⁸ for |x| ≤ [`SMALL`] = 10⁻²: the
+//! sums are those of the direct sines to rounding. A bank refuses (returns `None` for) an offset
+//! with `max_j |ν_j·δ|` above [`SMALL`]; the caller then evaluates the sines directly.
+//!
+//! The same series turns an angle by a small one ([`small`]): the platform's phase by its
+//! ripple, the base's attitude by its sway.
+
+use northfinder_core::angle::Turn;
+
+/// Grid steps between exact re-anchorings of the phasors.
+pub const ANCHOR: i64 = 256;
+
+/// The largest turn |x| (rad) taken by the series.
+pub const SMALL: f64 = 1e-2;
+
+/// The turn of a small angle x, |x| ≤ [`SMALL`], from the series of the module's doc.
+#[inline]
+pub fn small(x: f64) -> Turn {
+    // Products by the reciprocals, not quotients: a division costs as much as the rest.
+    let x2 = x * x;
+    Turn {
+        sin: x * (1.0 - x2 * (1.0 / 6.0) * (1.0 - x2 * (1.0 / 20.0))),
+        cos: 1.0 - x2 * 0.5 * (1.0 - x2 * (1.0 / 12.0) * (1.0 - x2 * (1.0 / 30.0))),
+    }
+}
+
+/// The turn of `base + x`: by the series when |x| ≤ [`SMALL`] (`base_turn` the turn of `base`),
+/// else directly.
+#[inline]
+pub fn turned(base: f64, base_turn: Turn, x: f64) -> Turn {
+    if x.abs() <= SMALL {
+        base_turn.plus(small(x))
+    } else {
+        Turn::of(base + x)
+    }
+}
+
+/// One tone of a bank: `θ(t) = frequency·t + phase`, weighted `sin_weight` in S and
+/// `cos_weight` in C.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tone {
+    /// ν, rad/s (signed).
+    pub frequency: f64,
+    /// p, rad.
+    pub phase: f64,
+    /// Its weight in S.
+    pub sin_weight: f64,
+    /// Its weight in C.
+    pub cos_weight: f64,
+}
+
+/// A bank of groups of tones stepping along the grid `t_m = m·Δ`: each group its own `(S, C)`.
+/// The tones of every group are held four to a block ([`Block`], a group's last padded with tones
+/// of weight 0),
+/// so that the per-tone work is straight-line arithmetic on four lanes; where the processor has
+/// AVX the blocks are worked in its 256-bit registers (without FMA, so every product and sum is
+/// rounded as without AVX: a seed gives the same record on every machine).
+#[derive(Clone, Debug)]
+pub struct Bank {
+    blocks: Vec<Block>,
+    /// The group of each block (every block holds tones of one group only).
+    group: Vec<u8>,
+    /// The number of groups.
+    groups: usize,
+    /// max_j |ν_j|.
+    fastest: f64,
+    /// Δ, s.
+    spacing: f64,
+    /// m.
+    index: i64,
+    /// Whether to work the blocks with AVX.
+    avx: bool,
+}
+
+/// Four tones, lane by lane.
+#[derive(Clone, Copy, Debug, Default)]
+struct Block {
+    frequency: [f64; 4],
+    phase: [f64; 4],
+    sin_weight: [f64; 4],
+    cos_weight: [f64; 4],
+    /// e^{iνΔ}.
+    step_cos: [f64; 4],
+    step_sin: [f64; 4],
+    /// e^{iθ(t_m)}.
+    cos: [f64; 4],
+    sin: [f64; 4],
+}
+
+/// The most groups a bank holds.
+pub const GROUPS: usize = 3;
+
+impl Bank {
+    /// A bank of `groups` (at most [`GROUPS`]) of tones on the grid of spacing `spacing` (s),
+    /// standing at grid point `first`.
+    pub fn new(groups: Vec<Vec<Tone>>, spacing: f64, first: i64) -> Self {
+        assert!(groups.len() <= GROUPS, "at most {GROUPS} groups");
+        let count = groups.len();
+        let fastest = groups
+            .iter()
+            .flatten()
+            .map(|t| t.frequency.abs())
+            .fold(0.0, f64::max);
+        let (mut blocks, mut group) = (Vec::new(), Vec::new());
+        for (g, tones) in groups.iter().enumerate() {
+            for four in tones.chunks(4) {
+                // The padding: frequency 0 and weights 0, its phasor 1 (it adds exactly 0).
+                let mut b = Block {
+                    step_cos: [1.0; 4],
+                    ..Block::default()
+                };
+                for (l, t) in four.iter().enumerate() {
+                    let step = Turn::of(t.frequency * spacing);
+                    b.frequency[l] = t.frequency;
+                    b.phase[l] = t.phase;
+                    b.sin_weight[l] = t.sin_weight;
+                    b.cos_weight[l] = t.cos_weight;
+                    b.step_cos[l] = step.cos;
+                    b.step_sin[l] = step.sin;
+                }
+                blocks.push(b);
+                group.push(g as u8);
+            }
+        }
+        #[cfg(target_arch = "x86_64")]
+        let avx = std::is_x86_feature_detected!("avx");
+        #[cfg(not(target_arch = "x86_64"))]
+        let avx = false;
+        let mut bank = Self {
+            blocks,
+            group,
+            groups: count,
+            fastest,
+            spacing,
+            index: first,
+            avx,
+        };
+        bank.anchor();
+        bank
+    }
+
+    /// The number of groups.
+    pub fn groups(&self) -> usize {
+        self.groups
+    }
+
+    /// The phasors at the current grid point from sines and cosines: `e^{i(ν_j·mΔ + p_j)}`.
+    fn anchor(&mut self) {
+        let t = self.index as f64 * self.spacing;
+        for b in &mut self.blocks {
+            for l in 0..4 {
+                let z = Turn::of(b.frequency[l] * t + b.phase[l]);
+                b.sin[l] = z.sin;
+                b.cos[l] = z.cos;
+            }
+        }
+    }
+
+    /// Steps to the next grid point.
+    #[inline]
+    pub fn advance(&mut self) {
+        self.index += 1;
+        if self.index % ANCHOR == 0 {
+            self.anchor();
+            return;
+        }
+        #[cfg(target_arch = "x86_64")]
+        if self.avx {
+            // SAFETY: the processor has AVX, checked when the bank was made.
+            unsafe { advance_avx(&mut self.blocks) };
+            return;
+        }
+        advance_blocks(&mut self.blocks);
+    }
+
+    /// Each group's `(S, C)` at `t_m + delta`, into `out` (one per group), or `false` when
+    /// some tone would turn by more than [`SMALL`].
+    #[inline]
+    pub fn sums(&self, delta: f64, out: &mut [(f64, f64)]) -> bool {
+        if self.fastest * delta.abs() > SMALL {
+            return false;
+        }
+        let mut acc = [[[0.0; 4]; 2]; GROUPS];
+        #[cfg(target_arch = "x86_64")]
+        if self.avx {
+            // SAFETY: the processor has AVX, checked when the bank was made.
+            unsafe { sums_avx(&self.blocks, &self.group, delta, &mut acc) };
+        } else {
+            sums_blocks(&self.blocks, &self.group, delta, &mut acc);
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        sums_blocks(&self.blocks, &self.group, delta, &mut acc);
+        let total = |l: [f64; 4]| (l[0] + l[2]) + (l[1] + l[3]);
+        for (o, [s, c]) in out.iter_mut().zip(acc) {
+            *o = (total(s), total(c));
+        }
+        true
+    }
+}
+
+/// `z ← z·e^{iνΔ}`, block by block.
+#[inline(always)]
+fn advance_blocks(blocks: &mut [Block]) {
+    for b in blocks {
+        let (c0, s0) = (b.cos, b.sin);
+        b.cos = lanes(|l| c0[l] * b.step_cos[l] - s0[l] * b.step_sin[l]);
+        b.sin = lanes(|l| s0[l] * b.step_cos[l] + c0[l] * b.step_sin[l]);
+    }
+}
+
+/// [`advance_blocks`] in AVX's 256-bit registers: the same products and differences, each
+/// rounded as there.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn advance_avx(blocks: &mut [Block]) {
+    use core::arch::x86_64::*;
+    for b in blocks {
+        // SAFETY: every pointer is to a [f64; 4] of the block (unaligned loads and stores).
+        unsafe {
+            let c0 = _mm256_loadu_pd(b.cos.as_ptr());
+            let s0 = _mm256_loadu_pd(b.sin.as_ptr());
+            let wc = _mm256_loadu_pd(b.step_cos.as_ptr());
+            let ws = _mm256_loadu_pd(b.step_sin.as_ptr());
+            let c = _mm256_sub_pd(_mm256_mul_pd(c0, wc), _mm256_mul_pd(s0, ws));
+            let s = _mm256_add_pd(_mm256_mul_pd(s0, wc), _mm256_mul_pd(c0, ws));
+            _mm256_storeu_pd(b.cos.as_mut_ptr(), c);
+            _mm256_storeu_pd(b.sin.as_mut_ptr(), s);
+        }
+    }
+}
+
+/// Lane sums of S and C, group by group.
+type Lanes = [[[f64; 4]; 2]; GROUPS];
+
+/// Each tone's weighted `sin θ(t_m + δ)` and `cos θ(t_m + δ)` added to its group's lanes.
+#[inline(always)]
+fn sums_blocks(blocks: &[Block], group: &[u8], delta: f64, acc: &mut Lanes) {
+    for (b, &g) in blocks.iter().zip(group) {
+        // [`small`] lane by lane, each step its own loop over the four lanes (which the
+        // compiler turns into one vector operation each).
+        let x = lanes(|l| b.frequency[l] * delta);
+        let x2 = lanes(|l| x[l] * x[l]);
+        let ts = lanes(|l| x[l] * (1.0 - x2[l] * (1.0 / 6.0) * (1.0 - x2[l] * (1.0 / 20.0))));
+        let tc = lanes(|l| {
+            1.0 - x2[l] * 0.5 * (1.0 - x2[l] * (1.0 / 12.0) * (1.0 - x2[l] * (1.0 / 30.0)))
+        });
+        let s = lanes(|l| b.sin_weight[l] * (b.sin[l] * tc[l] + b.cos[l] * ts[l]));
+        let c = lanes(|l| b.cos_weight[l] * (b.cos[l] * tc[l] - b.sin[l] * ts[l]));
+        let [sums, cosums] = &mut acc[usize::from(g)];
+        for l in 0..4 {
+            sums[l] += s[l];
+            cosums[l] += c[l];
+        }
+    }
+}
+
+/// Four lanes of `f`.
+#[inline(always)]
+fn lanes(f: impl Fn(usize) -> f64) -> [f64; 4] {
+    [f(0), f(1), f(2), f(3)]
+}
+
+/// [`sums_blocks`] in AVX's 256-bit registers: the same operations in the same order, each
+/// rounded as there (no FMA), so the same sums to the bit.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn sums_avx(blocks: &[Block], group: &[u8], delta: f64, acc: &mut Lanes) {
+    use core::arch::x86_64::*;
+    let k = |v: f64| _mm256_set1_pd(v);
+    let one = k(1.0);
+    for (b, &g) in blocks.iter().zip(group) {
+        let [sums, cosums] = &mut acc[usize::from(g)];
+        // SAFETY: every pointer is to a [f64; 4] (unaligned loads and stores).
+        unsafe {
+            let x = _mm256_mul_pd(_mm256_loadu_pd(b.frequency.as_ptr()), k(delta));
+            let x2 = _mm256_mul_pd(x, x);
+            // x·(1 − x²/6·(1 − x²/20))
+            let inner = _mm256_sub_pd(one, _mm256_mul_pd(x2, k(1.0 / 20.0)));
+            let ts = _mm256_mul_pd(
+                x,
+                _mm256_sub_pd(one, _mm256_mul_pd(_mm256_mul_pd(x2, k(1.0 / 6.0)), inner)),
+            );
+            // 1 − x²/2·(1 − x²/12·(1 − x²/30))
+            let inner = _mm256_sub_pd(one, _mm256_mul_pd(x2, k(1.0 / 30.0)));
+            let middle = _mm256_sub_pd(one, _mm256_mul_pd(_mm256_mul_pd(x2, k(1.0 / 12.0)), inner));
+            let tc = _mm256_sub_pd(one, _mm256_mul_pd(_mm256_mul_pd(x2, k(0.5)), middle));
+            let s0 = _mm256_loadu_pd(b.sin.as_ptr());
+            let c0 = _mm256_loadu_pd(b.cos.as_ptr());
+            let s = _mm256_mul_pd(
+                _mm256_loadu_pd(b.sin_weight.as_ptr()),
+                _mm256_add_pd(_mm256_mul_pd(s0, tc), _mm256_mul_pd(c0, ts)),
+            );
+            let c = _mm256_mul_pd(
+                _mm256_loadu_pd(b.cos_weight.as_ptr()),
+                _mm256_sub_pd(_mm256_mul_pd(c0, tc), _mm256_mul_pd(s0, ts)),
+            );
+            _mm256_storeu_pd(
+                sums.as_mut_ptr(),
+                _mm256_add_pd(_mm256_loadu_pd(sums.as_ptr()), s),
+            );
+            _mm256_storeu_pd(
+                cosums.as_mut_ptr(),
+                _mm256_add_pd(_mm256_loadu_pd(cosums.as_ptr()), c),
+            );
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Direct sums at `t`, the reference.
+    fn direct(tones: &[Tone], t: f64) -> (f64, f64) {
+        tones.iter().fold((0.0, 0.0), |(s, c), k| {
+            let (sin, cos) = (k.frequency * t + k.phase).sin_cos();
+            (s + k.sin_weight * sin, c + k.cos_weight * cos)
+        })
+    }
+
+    fn tones() -> Vec<Tone> {
+        [
+            (0.087, 0.3),
+            (-2.1, 1.0),
+            (63.0, 4.0),
+            (199.2, 0.2),
+            (1.0e-3, 2.0),
+        ]
+        .iter()
+        .enumerate()
+        .map(|(i, &(frequency, phase))| Tone {
+            frequency,
+            phase,
+            sin_weight: 1.0 + i as f64,
+            cos_weight: 0.5 - i as f64,
+        })
+        .collect()
+    }
+
+    #[test]
+    fn the_series_is_the_sine_to_rounding() {
+        for x in [0.0, 1e-9, -3e-5, 1e-3, -7e-3, SMALL, -SMALL] {
+            let (s, c) = x.sin_cos();
+            let t = small(x);
+            assert!((t.sin - s).abs() <= 2e-18 + 1e-16 * s.abs(), "sin {x}");
+            assert!((t.cos - c).abs() <= 2.3e-16, "cos {x}");
+        }
+    }
+
+    /// Along 10⁵ grid points (past hundreds of re-anchorings) and at offsets within the limit,
+    /// the bank's sums equal the direct sines to the rounding of the phases themselves: at
+    /// t ≤ 25 s the phase `ν·t + p` of the fastest tone (ν = 199.2 rad/s) is rounded by up to
+    /// ε·|ν|·t ≈ 1.1·10⁻¹⁶ × 5000 = 5.5·10⁻¹³ rad, in the reference and in the bank alike, so
+    /// the sums may differ by 2 × 5.5·10⁻¹³ × Σ|w| (≈ 2.6·10⁻¹¹ here; 7.3·10⁻¹² seen).
+    #[test]
+    fn the_bank_follows_the_direct_sums() {
+        let tones = tones();
+        let spacing = 2.5e-4;
+        // Two groups, to check that each sums its own.
+        let groups = vec![tones[..2].to_vec(), tones[2..].to_vec()];
+        let mut bank = Bank::new(groups, spacing, -4);
+        let weights: f64 = tones
+            .iter()
+            .map(|t| t.sin_weight.abs() + t.cos_weight.abs())
+            .sum();
+        let mut worst: f64 = 0.0;
+        for m in -4..100_000i64 {
+            for delta in [0.0, 3e-6, -5e-5] {
+                let t = m as f64 * spacing + delta;
+                let mut out = [(0.0, 0.0); 2];
+                assert!(bank.sums(delta, &mut out));
+                for (group, (s, c)) in [&tones[..2], &tones[2..]].iter().zip(out) {
+                    let (rs, rc) = direct(group, t);
+                    worst = worst.max((s - rs).abs()).max((c - rc).abs());
+                }
+            }
+            bank.advance();
+        }
+        let bound = 2.0 * (f64::EPSILON / 2.0) * 199.2 * 25.0 * weights;
+        assert!(worst < bound, "worst {worst:e}, bound {bound:e}");
+    }
+
+    /// The AVX path and the portable one give the same bits, stepping and summing.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn avx_and_portable_paths_agree_to_the_bit() {
+        if !std::is_x86_feature_detected!("avx") {
+            return;
+        }
+        let groups = vec![tones()[..3].to_vec(), tones()[3..].to_vec()];
+        let mut bank = Bank::new(groups, 2.5e-4, 0);
+        let mut portable = bank.blocks.clone();
+        for m in 0..1000 {
+            let delta = 1e-6 * (m as f64 * 0.37).sin();
+            let (mut a, mut b) = ([[[0.0; 4]; 2]; GROUPS], [[[0.0; 4]; 2]; GROUPS]);
+            // SAFETY: the processor has AVX, just checked.
+            unsafe { sums_avx(&bank.blocks, &bank.group, delta, &mut a) };
+            sums_blocks(&bank.blocks, &bank.group, delta, &mut b);
+            assert_eq!(a, b, "sums at {m}");
+            // SAFETY: as above.
+            unsafe { advance_avx(&mut bank.blocks) };
+            advance_blocks(&mut portable);
+            for (x, y) in bank.blocks.iter().zip(&portable) {
+                assert_eq!((x.sin, x.cos), (y.sin, y.cos), "phasors at {m}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_large_offset_is_refused() {
+        let bank = Bank::new(vec![tones()], 1e-3, 0);
+        let mut out = [(0.0, 0.0)];
+        // 199.2 rad/s × 60 µs = 0.012 > SMALL.
+        assert!(!bank.sums(6e-5, &mut out));
+        assert!(!bank.sums(-6e-5, &mut out));
+        assert!(bank.sums(4e-5, &mut out));
+    }
+
+    #[test]
+    fn an_empty_bank_sums_to_zero() {
+        let bank = Bank::new(vec![vec![], vec![]], 1e-3, 7);
+        assert_eq!(bank.groups(), 2);
+        let mut out = [(1.0, 1.0); 2];
+        assert!(bank.sums(1.0, &mut out));
+        assert_eq!(out, [(0.0, 0.0); 2]);
+    }
+}
