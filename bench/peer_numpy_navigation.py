@@ -94,6 +94,8 @@ def main():
     p.add_argument("--trials", type=int, default=200)
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--batch", type=int, default=10)
+    p.add_argument("--still", action="store_true",
+                   help="no base motion (the Rust tool's --set 'base.motion=[]')")
     args = p.parse_args()
 
     lat, h = 45 * DEG, 100.0
@@ -107,6 +109,8 @@ def main():
     a_skew, a_off = installed(beta, 3 * ARCSEC, 2 * ARCSEC)
     sway = [("pitch", 2.0, 0.47), ("roll", 2.0, 0.73), ("yaw", 1.0, 0.29),
             ("pitch", 0.2, 24.3), ("roll", 0.2, 31.7)]
+    if args.still:
+        sway = []
     gyro_noise = 0.002 * DEG / 60 * math.sqrt(fs)
     accel_noise = 5 * UG * math.sqrt(fs)
     g_bi = bias_instability(0.003 * DEG_H)
@@ -236,7 +240,9 @@ def main():
     wall = time.perf_counter() - start
     e = np.concatenate(errors) / (DEG / 60)
     se = e.std(ddof=1) / math.sqrt(2 * (len(e) - 1))
-    print(f"numpy peer: {args.trials} trials of the navigation-grade scenario, sine lock-in")
+    base = "a still base" if args.still else "its swaying base"
+    print(f"numpy peer: {args.trials} trials of the navigation-grade scenario on {base}, "
+          "sine lock-in")
     print(f"  azimuth error (arcmin): mean {e.mean():.3f}  std {e.std(ddof=1):.3f} "
           f"(± {se:.3f})  rms {np.sqrt((e**2).mean()):.3f}  max {np.abs(e).max():.3f}")
     print(f"  wall time {wall:.3f} s (trials only; NumPy {np.__version__})")

@@ -148,6 +148,27 @@ fn simulate_navigation_grade(bencher: Bencher) {
         .bench(|| sim.record(black_box(3)));
 }
 
+/// Solving one navigation-grade record (14 400 pulse-counted increments, the moving base), per
+/// method: the other half of a navigation-grade trial beside [`simulate_navigation_grade`].
+#[divan::bench(args = Method::DYNAMIC, sample_count = 20)]
+fn solve_navigation_grade(bencher: Bencher, method: Method) {
+    let sim = Simulator::new(&navigation_grade());
+    let record = sim.record(3);
+    let setup = sim.setup().unwrap();
+    bencher
+        .counter(divan::counter::ItemsCount::new(record.len()))
+        .bench(|| {
+            northfinder_solve::solve_rows(
+                &setup,
+                method,
+                record.layout,
+                Pairing::All,
+                black_box(record.rows.iter().copied()),
+            )
+            .unwrap()
+        });
+}
+
 /// 20 Monte Carlo trials of the navigation-grade scenario on all cores (paper method).
 #[divan::bench(sample_count = 10)]
 fn montecarlo_navigation_grade_20_trials(bencher: Bencher) {

@@ -147,7 +147,7 @@ impl Scale {
             _ if !x.is_finite() => 0.0,
             None => x.abs(),
             Some(step) if x == 0.0 => step,
-            Some(step) => common_step(step, x),
+            Some(step) => on_lattice(step, x).unwrap_or_else(|| common_step(step, x)),
         }
     }
 
@@ -221,6 +221,22 @@ pub fn common_step(a: f64, b: f64) -> f64 {
         }
         (big, small) = (small, rest);
     }
+}
+
+/// [`common_step`]`(step, x)` without Euclid's remainders where the answer is `step` itself:
+/// when `|x| ≥ step ≥ 10⁻⁶·|x|` and `|x|` lies within half the round-off tolerance of a whole
+/// multiple of `step`, measured as `||x| − n·step|` with n the nearest integer (itself within
+/// a few ulps of |x| of the exact remainder, far below the other half), the remainder
+/// `|x| mod step` is within the tolerance of 0 or of `step`, so Euclid's first step returns
+/// `step`. `None` where that is not sure: then ask [`common_step`]. (A reading of
+/// 4·10⁵ LSB costs `%` some twenty steps of long division; this, one.)
+fn on_lattice(step: f64, x: f64) -> Option<f64> {
+    let x = x.abs();
+    if !(x.is_finite() && step > 0.0 && x >= step && step >= 1e-6 * x) {
+        return None;
+    }
+    let n = (x / step).round();
+    ((x - n * step).abs() <= 0.5e-9 * x).then_some(step)
 }
 
 /// A row in the screen's window.
@@ -669,6 +685,32 @@ mod tests {
         assert_eq!(common_step(1e300, 52.0 * q), 0.0);
         assert_eq!(common_step(0.000504, 0.000504 * (1.0 + 1e-5 * 0.37)), 0.0);
         assert_eq!(common_step(0.0, q), 0.0);
+    }
+
+    /// The shortcut gives Euclid's answer wherever it answers: readings on lattices of 1 µg,
+    /// 1.6″ and 0.31″ steps (n up to 4·10⁵, exactly and off by round-off), off them by 10⁻⁹ to
+    /// 10⁻³ of a step, and negative; and it does answer on the lattice.
+    #[test]
+    fn the_lattice_shortcut_is_euclids_answer() {
+        let mut answered = 0;
+        for step in [
+            9.80665e-6,
+            1.6 / 206_264.806,
+            2.0 * std::f64::consts::PI / 4_194_304.0,
+        ] {
+            for n in (1..400_000u64).step_by(997) {
+                for off in [0.0, 1e-15, -3e-13, 1e-9, 4e-7, 1e-3, 0.5] {
+                    for sign in [1.0, -1.0] {
+                        let x = sign * (n as f64 + off) * step;
+                        if let Some(s) = on_lattice(step, x) {
+                            answered += 1;
+                            assert_eq!(s, common_step(step, x), "step {step}, x {x}");
+                        }
+                    }
+                }
+            }
+        }
+        assert!(answered > 3 * 401 * 2 * 2, "answered {answered}");
     }
 
     /// Increments of a 2″ pulse counter, 52 pulses a sample to the bit for 76 rows, then one
