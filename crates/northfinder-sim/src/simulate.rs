@@ -18,6 +18,21 @@
 //! The solver is given the *nominal* geometry (the scenario's skew and azimuth offset); the
 //! installation errors are what it does not know.
 //!
+//! # Evaluation
+//!
+//! Every instant the generator evaluates lies near a point of one grid: the sample times in rate
+//! mode, their quarters in increment mode (the Simpson nodes of interval k sit at
+//! `t_{k−1} + f·dt` plus the jitter interpolated between its ends). For a platform at speed from
+//! the start, the spin's phase, the ripple's tones and the base's sway are phasors stepping along
+//! that grid ([`crate::instrument::phasor`]), turned by the instant's small offset from its grid
+//! point; the sensors' axes take the platform's angle as a turn (its sine and cosine), and the
+//! attitude matrix its angles' turns. The readings are those of evaluating every sine at every
+//! instant to rounding (10⁻¹⁴ of a reading; the counts of the quantizers the same), at about a
+//! tenth of the trigonometry. A spin-up, an index-and-dwell profile, or an instant whose offset
+//! is too large for the series (a long delay, a jitter of ~100 µs beside fast sway) is evaluated
+//! directly; [`Simulator::direct_readings`] evaluates a whole record so, the reference the
+//! phasors are tested against.
+//!
 //! # Random streams
 //!
 //! Random numbers come from Xoshiro256++ ([`rng`]), a named, portable generator: a seed gives the
