@@ -27,8 +27,9 @@
 //! that grid ([`crate::instrument::phasor`]), turned by the instant's small offset from its grid
 //! point; the sensors' axes take the platform's angle as a turn (its sine and cosine), and the
 //! attitude matrix its angles' turns. The readings are those of evaluating every sine at every
-//! instant to rounding (10⁻¹⁴ of a reading; the counts of the quantizers the same), at about a
-//! tenth of the trigonometry. A spin-up, an index-and-dwell profile, or an instant whose offset
+//! instant to rounding (a few 10⁻¹⁴ of a reading; the quantizers' counts the same), with a sine
+//! only where a phasor is re-anchored (every 256 grid steps) instead of ~120 a sample for the
+//! navigation-grade scenario. A spin-up, an index-and-dwell profile, or an instant whose offset
 //! is too large for the series (a long delay, a jitter of ~100 µs beside fast sway) is evaluated
 //! directly; [`Simulator::direct_readings`] evaluates a whole record so, the reference the
 //! phasors are tested against.
