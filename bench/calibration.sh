@@ -8,10 +8,13 @@
 # when the campaign is good enough. How good a real campaign must be is the coverage study's
 # (`cargo test --release -p northfinder-sim --test calibration_coverage -- --ignored`).
 #
-#     cargo build --release -p northfinder-cli && bash bench/calibration.sh [TRIALS]
+#     cargo build --release -p northfinder-cli && bash bench/calibration.sh [TRIALS] [after]
+#
+# With `after`, only the calibrated points are run (the "before" column shows —).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 trials=${1:-2000}
+only=${2:-both}
 nf=${NORTHFINDER:-${CARGO_TARGET_DIR:-target}/release/northfinder}
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
@@ -40,6 +43,10 @@ for method in optimal paper; do
   for d in 72 144 288; do
     row=()
     for cal in "" "--calibration $dir/calibration.toml"; do
+      if [ "$only" = after ] && [ -z "$cal" ]; then
+        row+=("—")
+        continue
+      fi
       # shellcheck disable=SC2086
       row+=("$("$nf" montecarlo --scenario scenarios/navigation-grade.toml --set 'base.motion=[]' \
           --set sampling.duration_s=$d --method $method --trials "$trials" $cal --json |
