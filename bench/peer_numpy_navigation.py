@@ -38,20 +38,10 @@ import numpy as np
 from scipy.optimize import nnls
 from scipy.signal import lfilter
 
-DEG = math.pi / 180.0
+# The peers share their constants and normal gravity (the script's folder is on sys.path).
+from peer_numpy import DEG, DEG_H, EARTH_RATE, UG, normal_gravity
+
 ARCSEC = DEG / 3600.0
-EARTH_RATE = 7.292115e-5
-DEG_H = DEG / 3600.0
-UG = 9.80665e-6
-
-
-def normal_gravity(lat, h):
-    """WGS84 Somigliana with the second-order free-air correction."""
-    a, f, m = 6378137.0, 1 / 298.257223563, 0.00344978650684
-    ge, k, e2 = 9.7803253359, 0.00193185265241, 0.00669437999014
-    s2 = math.sin(lat) ** 2
-    g0 = ge * (1 + k * s2) / math.sqrt(1 - e2 * s2)
-    return g0 * (1 - 2 / a * (1 + f + m - 2 * f * s2) * h + 3 / a**2 * h**2)
 
 
 def gm_avar(tc, tau):

@@ -29,9 +29,12 @@ fn paper() -> Scenario {
 /// Solving one 7200-sample record (paper scenario) in batch, per method.
 #[divan::bench(args = Method::DYNAMIC)]
 fn solve_record(bencher: Bencher, method: Method) {
-    let sc = paper();
-    let sim = Simulator::new(&sc);
-    let record = sim.record(1);
+    bench_solve(bencher, &Simulator::new(&paper()), 1, method);
+}
+
+/// Solves trial 0 of `seed`'s record of `sim` by `method`, per iteration.
+fn bench_solve(bencher: Bencher, sim: &Simulator, seed: u64, method: Method) {
+    let record = sim.record(seed);
     let setup = sim.setup().unwrap();
     bencher
         .counter(divan::counter::ItemsCount::new(record.len()))
@@ -152,21 +155,7 @@ fn simulate_navigation_grade(bencher: Bencher) {
 /// method: the other half of a navigation-grade trial beside [`simulate_navigation_grade`].
 #[divan::bench(args = Method::DYNAMIC, sample_count = 20)]
 fn solve_navigation_grade(bencher: Bencher, method: Method) {
-    let sim = Simulator::new(&navigation_grade());
-    let record = sim.record(3);
-    let setup = sim.setup().unwrap();
-    bencher
-        .counter(divan::counter::ItemsCount::new(record.len()))
-        .bench(|| {
-            northfinder_solve::solve_rows(
-                &setup,
-                method,
-                record.layout,
-                Pairing::All,
-                black_box(record.rows.iter().copied()),
-            )
-            .unwrap()
-        });
+    bench_solve(bencher, &Simulator::new(&navigation_grade()), 3, method);
 }
 
 /// 20 Monte Carlo trials of the navigation-grade scenario on all cores (paper method).

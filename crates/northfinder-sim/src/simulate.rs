@@ -880,12 +880,17 @@ mod tests {
         Simulator::new(&Scenario::read_path_with(path.as_ref(), &overrides).unwrap())
     }
 
-    /// The quantizers off, so that readings compare as numbers, not as counts.
-    const UNQUANTIZED: [&str; 3] = [
-        "encoder.bits=0",
-        "gyro.pulse_arcsec=0.0",
-        "accelerometer.lsb_ug=0.0",
-    ];
+    /// The navigation-grade scenario with `overrides` and the quantizers off, so that readings
+    /// compare as numbers, not as counts.
+    fn unquantized(overrides: &[&str]) -> Simulator {
+        let mut all = vec![
+            "encoder.bits=0",
+            "gyro.pulse_arcsec=0.0",
+            "accelerometer.lsb_ug=0.0",
+        ];
+        all.extend(overrides);
+        navigation(&all)
+    }
 
     /// A trial's rows by phasors and directly.
     fn both(sim: &Simulator, seed: u64) -> (Vec<Row>, Vec<Row>) {
@@ -934,46 +939,36 @@ mod tests {
 
     #[test]
     fn phasors_give_the_direct_record_in_increment_mode() {
-        assert_same(&navigation(&UNQUANTIZED), "navigation-grade");
+        assert_same(&unquantized(&[]), "navigation-grade");
     }
 
     #[test]
     fn phasors_give_the_direct_record_in_rate_mode() {
-        let mut o = UNQUANTIZED.to_vec();
-        o.push("gyro.output=\"rate\"");
-        assert_same(&navigation(&o), "rate output");
+        assert_same(&unquantized(&["gyro.output=\"rate\""]), "rate output");
     }
 
     /// A delay of 2 ms turns the 31.7-Hz sway by 0.4 rad from the grid, beyond the series: the
     /// gyro's instants are then evaluated directly, the encoder's and accelerometer's not.
     #[test]
     fn phasors_fall_back_where_the_offset_is_large() {
-        let mut o = UNQUANTIZED.to_vec();
-        o.push("gyro.delay_s=0.002");
-        assert_same(&navigation(&o), "delayed gyro");
-        let mut o = UNQUANTIZED.to_vec();
-        o.push("sampling.jitter_s=1e-4");
-        assert_same(&navigation(&o), "100 µs jitter");
+        assert_same(&unquantized(&["gyro.delay_s=0.002"]), "delayed gyro");
+        assert_same(&unquantized(&["sampling.jitter_s=1e-4"]), "100 µs jitter");
         // 3° of sway: the attitude's turn is beyond the series.
-        let mut o = UNQUANTIZED.to_vec();
-        o.push("base.motion.0.amplitude_arcsec=10800.0");
-        assert_same(&navigation(&o), "3° of sway");
+        let sway = unquantized(&["base.motion.0.amplitude_arcsec=10800.0"]);
+        assert_same(&sway, "3° of sway");
     }
 
     #[test]
     fn phasors_give_the_direct_record_of_a_triad_still_and_reversed() {
-        let mut o = UNQUANTIZED.to_vec();
-        o.push("triad.enabled=true");
-        let sim = navigation(&o);
+        let sim = unquantized(&["triad.enabled=true"]);
         assert_eq!(sim.channels.len(), 3);
         assert_same(&sim, "triad");
-        let mut o = UNQUANTIZED.to_vec();
-        o.extend([
+        let still = [
             "base.motion=[]",
             "platform.rate_deg_s=-7.0",
             "vehicle.azimuth_deg=300.0",
-        ]);
-        assert_same(&navigation(&o), "still base, reversed spin");
+        ];
+        assert_same(&unquantized(&still), "still base, reversed spin");
     }
 
     /// A spin-up is evaluated directly throughout: the records are the same to the bit.

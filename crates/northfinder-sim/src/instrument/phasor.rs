@@ -75,8 +75,6 @@ pub struct Bank {
     blocks: Vec<Block>,
     /// The group of each block (every block holds tones of one group only).
     group: Vec<u8>,
-    /// The number of groups.
-    groups: usize,
     /// max_j |ν_j|.
     fastest: f64,
     /// Δ, s.
@@ -110,7 +108,6 @@ impl Bank {
     /// standing at grid point `first`.
     pub fn new(groups: Vec<Vec<Tone>>, spacing: f64, first: i64) -> Self {
         assert!(groups.len() <= GROUPS, "at most {GROUPS} groups");
-        let count = groups.len();
         let fastest = groups
             .iter()
             .flatten()
@@ -144,7 +141,6 @@ impl Bank {
         let mut bank = Self {
             blocks,
             group,
-            groups: count,
             fastest,
             spacing,
             index: first,
@@ -152,11 +148,6 @@ impl Bank {
         };
         bank.anchor();
         bank
-    }
-
-    /// The number of groups.
-    pub fn groups(&self) -> usize {
-        self.groups
     }
 
     /// The phasors at the current grid point from sines and cosines: `e^{i(ν_j·mΔ + p_j)}`.
@@ -434,7 +425,6 @@ mod tests {
     #[test]
     fn an_empty_bank_sums_to_zero() {
         let bank = Bank::new(vec![vec![], vec![]], 1e-3, 7);
-        assert_eq!(bank.groups(), 2);
         let mut out = [(1.0, 1.0); 2];
         assert!(bank.sums(1.0, &mut out));
         assert_eq!(out, [(0.0, 0.0); 2]);
