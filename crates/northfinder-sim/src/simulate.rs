@@ -396,11 +396,23 @@ impl Simulator {
         methods: &[Method],
         rng: R,
     ) -> Vec<Result<northfinder_core::Solution, SolveError>> {
+        self.solve_each_into(methods, rng, &mut Vec::new())
+    }
+
+    /// [`Simulator::solve_each`], the record held in `rows` (cleared first; a caller solving
+    /// many trials keeps one buffer and allocates once).
+    pub fn solve_each_into<R: Rng + Clone + Jump>(
+        &self,
+        methods: &[Method],
+        rng: R,
+        rows: &mut Vec<northfinder_solve::Row>,
+    ) -> Vec<Result<northfinder_core::Solution, SolveError>> {
         let setup = match self.setup() {
             Ok(setup) => setup,
             Err(e) => return methods.iter().map(|_| Err(e.into())).collect(),
         };
-        let rows: Vec<northfinder_solve::Row> = self.readings(rng).collect();
+        rows.clear();
+        rows.extend(self.readings(rng));
         methods
             .iter()
             .map(|&method| {

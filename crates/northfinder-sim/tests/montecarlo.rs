@@ -4,7 +4,7 @@
 use northfinder_core::bound::{azimuth_crlb, SQUARE_WAVE_PENALTY};
 use northfinder_core::units::{ARCSEC, DEG_PER_HOUR, MICRO_G};
 use northfinder_sim::simulate::Simulator;
-use northfinder_sim::study::montecarlo::{run, Outcome};
+use northfinder_sim::study::montecarlo::{run, run_each, Outcome};
 use northfinder_solve::Method;
 
 mod common;
@@ -39,6 +39,32 @@ fn identical_for_one_and_two_threads() {
     // A different seed gives different trials.
     let other = run(&sc, Method::Paper, 64, 10).unwrap();
     assert_ne!(one.trials[0].azimuth_error, other.trials[0].azimuth_error);
+}
+
+/// Methods run together share each trial's record (or run fused): every outcome is, but for its
+/// wall time, the one the method's own run gives, bit for bit; the navigation-grade records are
+/// shared (not fused), the paper scenario's fused.
+#[test]
+fn methods_run_together_give_each_method_own_run() {
+    let methods = [Method::Paper, Method::Sine, Method::Optimal];
+    for sc in [
+        common::scenario("navigation-grade", &["sampling.duration_s=72"]),
+        paper(&["sampling.duration_s=72"]),
+    ] {
+        let together = run_each(&sc, &methods, 6, 4, &|| {});
+        assert_eq!(together.len(), methods.len());
+        for (&method, together) in methods.iter().zip(together) {
+            let (together, alone) = (together.unwrap(), run(&sc, method, 6, 4).unwrap());
+            assert_eq!(together.method, method);
+            assert_eq!(together.trials, alone.trials, "{method:?}");
+            assert_eq!(together.azimuth, alone.azimuth);
+            assert_eq!(
+                together.azimuth_reported_sigma,
+                alone.azimuth_reported_sigma
+            );
+            assert_eq!(together.tapered, alone.tapered);
+        }
+    }
 }
 
 /// `simulate --seed S` writes the record of trial 0 of seed S. The Monte Carlo fuses the paper

@@ -85,19 +85,22 @@ pub fn run(args: Args) -> Result<()> {
     let bar = text::Progress::new(total, false);
     let result = (|| -> Result<_> {
         let start = Instant::now();
-        let mut outcomes = Vec::new();
-        for &m in &methods {
-            let o =
-                study::montecarlo::run_with(&scenario, m, args.trials, args.seed, &|| bar.inc())
-                    .with_context(|| {
-                        format!(
-                            "scenario `{}`, {} method",
-                            args.input.scenario.display(),
-                            m.name()
-                        )
-                    })?;
-            outcomes.push(o);
-        }
+        // One record a trial for all the methods (common random numbers make them the same).
+        let runs =
+            study::montecarlo::run_each(&scenario, &methods, args.trials, args.seed, &|| bar.inc());
+        let outcomes = methods
+            .iter()
+            .zip(runs)
+            .map(|(m, o)| {
+                o.with_context(|| {
+                    format!(
+                        "scenario `{}`, {} method",
+                        args.input.scenario.display(),
+                        m.name()
+                    )
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
         let mc_s = start.elapsed().as_secs_f64();
         let start = Instant::now();
         let mut swept = Vec::new();
@@ -110,7 +113,8 @@ pub fn run(args: Args) -> Result<()> {
     let (outcomes, mc_s, swept, sweep_s) = result?;
     let budgets: Vec<(Method, Result<Budget, BudgetError>)> = methods
         .iter()
-        .map(|&m| (m, study::budget::budget(&scenario, m)))
+        .copied()
+        .zip(study::budget::budgets(&scenario, &methods))
         .collect();
     let page = Page {
         args: &args,

@@ -11,6 +11,7 @@ use std::time::Instant;
 use northfinder_core::angle::wrap_pi;
 use northfinder_core::bound::azimuth_crlb;
 use northfinder_core::Solution;
+
 use rayon::prelude::*;
 
 use crate::scenario::{Scenario, Truth};
@@ -147,31 +148,103 @@ pub fn run_with(
     seed: u64,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Outcome, Error> {
-    check_trials(trials)?;
-    let start = Instant::now();
+    run_each(scenario, &[method], trials, seed, progress)
+        .pop()
+        .expect("one outcome a method")
+}
+
+/// A run of each of `methods` (in their order), as [`run_with`] gives it for each: the same
+/// trials, bit for bit, since trial i of every method draws the same stream `(seed, i)`. Methods
+/// the fused path takes ([`crate::study::fused`]) run fused, one after the other; the others
+/// share their records: each trial's record is made once and solved by every one of them
+/// ([`Simulator::solve_each_into`]), so a study of two methods pays for one simulation a trial.
+/// `progress` is called once a (trial, method).
+///
+/// The wall-clock time of methods sharing their records is that of them all together: each
+/// [`Outcome::wall_s`] carries the whole of it.
+pub fn run_each(
+    scenario: &Scenario,
+    methods: &[Method],
+    trials: u64,
+    seed: u64,
+    progress: &(dyn Fn() + Sync),
+) -> Vec<Result<Outcome, Error>> {
+    if let Err(e) = check_trials(trials) {
+        return methods.iter().map(|_| Err(e)).collect();
+    }
     let sim = Simulator::new(scenario);
     let truth = *sim.truth();
-    let plan = Plan::new(&sim, method);
-    let results: Vec<Trial> = (0..trials)
-        .into_par_iter()
-        .map_init(Scratch::default, |scratch, index| {
-            let solution = if let Some(plan) = &plan {
-                plan.trial(&mut rng(seed, index), scratch)
-                    .map_err(SolveError::Core)
-            } else {
-                sim.solve(method, rng(seed, index))
-            };
-            progress();
-            solution
-                .map(|solution| Trial::new(index, solution, &truth))
-                .map_err(|error| TrialError { index, error })
-        })
-        // Every trial, then the first failure in trial order: the same error for any number of
-        // threads (a parallel collect into a Result would return whichever failed first).
-        .collect::<Vec<_>>()
+    let to_trial = |index: u64, solution: Result<Solution, SolveError>| {
+        solution
+            .map(|solution| Trial::new(index, solution, &truth))
+            .map_err(|error| TrialError { index, error })
+    };
+    let mut outcomes: Vec<Option<Result<Outcome, Error>>> = methods.iter().map(|_| None).collect();
+    let mut shared = Vec::new();
+    for (k, &method) in methods.iter().enumerate() {
+        let Some(plan) = Plan::new(&sim, method) else {
+            shared.push(k);
+            continue;
+        };
+        let start = Instant::now();
+        let results: Vec<_> = (0..trials)
+            .into_par_iter()
+            .map_init(Scratch::default, |scratch, index| {
+                let solution = plan
+                    .trial(&mut rng(seed, index), scratch)
+                    .map_err(SolveError::Core);
+                progress();
+                to_trial(index, solution)
+            })
+            .collect();
+        let wall_s = start.elapsed().as_secs_f64();
+        outcomes[k] = Some(outcome(scenario, &sim, method, seed, results, wall_s));
+    }
+    if !shared.is_empty() {
+        let start = Instant::now();
+        let which: Vec<Method> = shared.iter().map(|&k| methods[k]).collect();
+        // results[trial][method]: one record a trial, solved by each shared method (a single
+        // method streams its samples into the solver, no record being stored).
+        let results: Vec<Vec<Result<Trial, TrialError>>> = (0..trials)
+            .into_par_iter()
+            .map_init(Vec::new, |rows, index| {
+                let solutions = match which[..] {
+                    [method] => vec![sim.solve(method, rng(seed, index))],
+                    _ => sim.solve_each_into(&which, rng(seed, index), rows),
+                };
+                solutions
+                    .into_iter()
+                    .map(|solution| {
+                        progress();
+                        to_trial(index, solution)
+                    })
+                    .collect()
+            })
+            .collect();
+        let wall_s = start.elapsed().as_secs_f64();
+        for (m, &k) in shared.iter().enumerate() {
+            let column = results.iter().map(|per| per[m]).collect();
+            outcomes[k] = Some(outcome(scenario, &sim, methods[k], seed, column, wall_s));
+        }
+    }
+    outcomes
         .into_iter()
-        .collect::<Result<_, _>>()?;
-    let wall_s = start.elapsed().as_secs_f64();
+        .map(|o| o.expect("every method run"))
+        .collect()
+}
+
+/// A method's outcome from its trials in index order: the first failed trial in that order
+/// (the same error for any number of threads), or the statistics of them all.
+fn outcome(
+    scenario: &Scenario,
+    sim: &Simulator,
+    method: Method,
+    seed: u64,
+    results: Vec<Result<Trial, TrialError>>,
+    wall_s: f64,
+) -> Result<Outcome, Error> {
+    let results: Vec<Trial> = results.into_iter().collect::<Result<_, _>>()?;
+    let truth = sim.truth();
     let stats = |f: fn(&Trial) -> f64| Stats::of(results.iter().map(f)).unwrap_or_default();
     // A total over the trials as a mean per trial (0 without trials).
     let per_trial = |total: f64| total / results.len().max(1) as f64;

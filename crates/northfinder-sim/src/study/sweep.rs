@@ -45,7 +45,7 @@ use std::time::Instant;
 
 use crate::scenario::keys::{self, Key, Kind, Value};
 use crate::scenario::{OverrideError, Scenario, ScenarioError};
-use crate::study::budget::budget;
+use crate::study::budget::budgets as budgets_of;
 use crate::study::montecarlo;
 use crate::study::stats::Stats;
 use northfinder_solve::Method;
@@ -468,14 +468,13 @@ impl Sweep {
         let mut points = Vec::with_capacity(scenarios.len() * self.methods.len());
         let (mut refused, mut first_refusal) = (Vec::new(), None);
         for (&value, scenario) in self.values.iter().zip(&scenarios) {
-            for &method in &self.methods {
-                let o = match montecarlo::run_with(
-                    scenario,
-                    method,
-                    self.trials,
-                    self.seed,
-                    progress,
-                ) {
+            // Each value's records are made once for all the methods, and its noise-free
+            // records once for all their budgets.
+            let runs =
+                montecarlo::run_each(scenario, &self.methods, self.trials, self.seed, progress);
+            let mut budgets = None;
+            for (&method, run) in self.methods.iter().zip(runs) {
+                let o = match run {
                     Ok(o) => o,
                     Err(source) => {
                         let error = SweepError::Trial {
@@ -493,7 +492,13 @@ impl Sweep {
                         continue;
                     }
                 };
-                let predicted = match budget(scenario, method) {
+                let budget = &budgets.get_or_insert_with(|| budgets_of(scenario, &self.methods))
+                    [self
+                        .methods
+                        .iter()
+                        .position(|&m| m == method)
+                        .expect("a sweep's method")];
+                let predicted = match budget {
                     Ok(b) => Prediction {
                         sigma: b.sigma(),
                         source: PredictionSource::Budget,
