@@ -386,44 +386,19 @@ impl Screen {
             .unwrap_or(self.window.len())
     }
 
-    /// Channel k's reading of a row: gyros first, then accelerometers.
-    fn reading(&self, row: &Row, k: usize) -> f64 {
-        if k < self.channels {
-            row.gyro[k]
-        } else {
-            row.accel[k - self.channels]
+    /// Channel k's readings in the window (made contiguous: a slice, no wrap to index round).
+    fn column(&mut self, k: usize) -> Column<'_> {
+        Column {
+            window: self.window.make_contiguous(),
+            channels: self.channels,
+            k,
         }
-    }
-
-    /// e of channel k at window position p: its reading less the mean of its neighbours,
-    /// `e_k = x_k − (x_{k−1} + x_{k+1})/2`, and that mean; e = 0 for the record's first and last
-    /// rows. The readings' scale is learnt from these (every reading's curvature and noise).
-    fn deviation(&self, p: usize, k: usize) -> (f64, f64) {
-        let here = self.reading(&self.window[p].row, k);
-        if p == 0 || p + 1 >= self.window.len() {
-            return (0.0, here);
-        }
-        let mean = 0.5
-            * (self.reading(&self.window[p - 1].row, k) + self.reading(&self.window[p + 1].row, k));
-        (here - mean, mean)
-    }
-
-    /// The reading of channel k at window position p less the median of the five around it
-    /// (0 for the record's first and last two rows): what a reading is judged by. A spike moves
-    /// it by its whole size, its neighbours not at all; a smooth signal, a slow drift, even a
-    /// corner (a spin-up's end) next to nothing.
-    fn median_deviation(&self, p: usize, k: usize) -> f64 {
-        if p < 2 || p + 3 > self.window.len() {
-            return 0.0;
-        }
-        let x: [f64; 5] = core::array::from_fn(|i| self.reading(&self.window[p - 2 + i].row, k));
-        x[2] - median5(x)
     }
 
     /// Adds the |e| of the row at position p to the scales.
     fn learn(&mut self, p: usize) {
         for k in 0..2 * self.channels {
-            let (e, _) = self.deviation(p, k);
+            let (e, _) = self.column(k).deviation(p);
             self.scales[k].add(e.abs());
         }
     }
@@ -436,14 +411,26 @@ impl Screen {
         release: &mut impl FnMut(usize, Row) -> Result<(), E>,
     ) -> Result<(), E> {
         let mut worst: Option<(usize, f64)> = None;
+        self.window.make_contiguous();
+        let window = self.window.as_slices().0;
         for k in 0..2 * self.channels {
-            let (_, mean) = self.deviation(p, k);
+            let column = Column {
+                window,
+                channels: self.channels,
+                k,
+            };
+            let (_, mean) = column.deviation(p);
             // A noise-free record's deviations are round-off and curvature: the scale is kept
             // above 10⁻⁷ of the readings themselves.
             let sigma = self.scales[k].sigma().max(FLOOR * mean.abs());
-            let e = self.median_deviation(p, k).abs();
-            let here = self.reading(&self.window[p].row, k);
-            let step = self.scales[k].step_with(here);
+            // Within SPIKE·σ̂ of each of its four neighbours, a reading is within it of their
+            // median (one of them): no outlier, whatever its lattice. The same verdict as
+            // below, for four differences instead of a median and a lattice's step.
+            if column.near_all(p, SPIKE * sigma) {
+                continue;
+            }
+            let e = column.median_deviation(p).abs();
+            let step = self.scales[k].step_with(column.at(p));
             let steps = if step > 0.0 && FINE * step <= mean.abs() {
                 STEPS * step
             } else {
@@ -475,7 +462,7 @@ impl Screen {
             // its readings become their neighbours' mean, which carries no information of its
             // own.
             for k in 0..2 * self.channels {
-                let (_, mean) = self.deviation(p, k);
+                let (_, mean) = self.column(k).deviation(p);
                 let row = &mut self.window[p].row;
                 if k < self.channels {
                     row.gyro[k] = mean;
@@ -485,7 +472,7 @@ impl Screen {
             }
         } else {
             for k in 0..2 * self.channels {
-                let here = self.reading(&self.window[p].row, k);
+                let here = reading(&self.window[p].row, self.channels, k);
                 self.scales[k].accept(here);
             }
         }
@@ -544,6 +531,69 @@ impl Screen {
         if self.screened.interval == 0.0 && !self.first_intervals.is_empty() {
             self.settle_interval();
         }
+    }
+}
+
+/// Channel k's reading of a row of `channels` channels: gyros first, then accelerometers.
+fn reading(row: &Row, channels: usize, k: usize) -> f64 {
+    if k < channels {
+        row.gyro[k]
+    } else {
+        row.accel[k - channels]
+    }
+}
+
+/// One sensor channel's readings in the screen's window, by window position.
+#[derive(Clone, Copy)]
+struct Column<'a> {
+    window: &'a [Entry],
+    channels: usize,
+    /// The channel: gyros first, then accelerometers.
+    k: usize,
+}
+
+impl Column<'_> {
+    /// The reading at window position p.
+    fn at(&self, p: usize) -> f64 {
+        reading(&self.window[p].row, self.channels, self.k)
+    }
+
+    /// e at window position p: the reading less the mean of its neighbours,
+    /// `e_k = x_k − (x_{k−1} + x_{k+1})/2`, and that mean; e = 0 for the record's first and last
+    /// rows. The readings' scale is learnt from these (every reading's curvature and noise).
+    fn deviation(&self, p: usize) -> (f64, f64) {
+        let here = self.at(p);
+        if p == 0 || p + 1 >= self.window.len() {
+            return (0.0, here);
+        }
+        let mean = 0.5 * (self.at(p - 1) + self.at(p + 1));
+        (here - mean, mean)
+    }
+
+    /// The reading at window position p less the median of the five around it (0 for the
+    /// record's first and last two rows): what a reading is judged by. A spike moves it by its
+    /// whole size, its neighbours not at all; a smooth signal, a slow drift, even a corner (a
+    /// spin-up's end) next to nothing.
+    fn median_deviation(&self, p: usize) -> f64 {
+        if p < 2 || p + 3 > self.window.len() {
+            return 0.0;
+        }
+        let x: [f64; 5] = core::array::from_fn(|i| self.at(p - 2 + i));
+        x[2] - median5(x)
+    }
+
+    /// Whether the reading at p is within `bound` of each of the four around it (true for the
+    /// record's first and last two rows, whose median deviation is 0). Then
+    /// |[`Column::median_deviation`]| ≤ `bound`, exactly: the median is one of the five, and
+    /// its difference from the reading one of these (a NaN compares false: not near).
+    fn near_all(&self, p: usize, bound: f64) -> bool {
+        if p < 2 || p + 3 > self.window.len() {
+            return true;
+        }
+        let here = self.at(p);
+        [p - 2, p - 1, p + 1, p + 2]
+            .iter()
+            .all(|&q| (here - self.at(q)).abs() <= bound)
     }
 }
 
@@ -655,6 +705,44 @@ mod tests {
         }
     }
     use super::*;
+
+    /// The judge's shortcut is exact: wherever a reading is within a bound of its four
+    /// neighbours, its deviation from their median is within that bound too. Checked on every
+    /// assignment of five values from a set with ties, a NaN, infinities and a 1e300 spike, at
+    /// bounds below, at and above the differences; at the window's ends the shortcut holds and
+    /// the median deviation is 0.
+    #[test]
+    fn near_all_neighbours_bounds_the_median_deviation() {
+        let values = [0.0, 1.0, 1.0 + 1e-15, -2.5, 1e300, f64::INFINITY, f64::NAN];
+        let n = values.len();
+        let entry = |x: f64| Entry {
+            index: 0,
+            line: 2,
+            row: Row::pair(0.0, 0.0, x, -x),
+            released: false,
+        };
+        for code in 0..n.pow(5) {
+            let window: [Entry; 5] =
+                core::array::from_fn(|i| entry(values[(code / n.pow(i as u32)) % n]));
+            for k in 0..2 {
+                let column = Column {
+                    window: &window,
+                    channels: 1,
+                    k,
+                };
+                for bound in [0.0, 1e-15, 1.0, 3.5, 1e301, f64::INFINITY] {
+                    if column.near_all(2, bound) {
+                        let e = column.median_deviation(2).abs();
+                        assert!(e <= bound, "{:?} channel {k}, bound {bound}: e {e}", code);
+                    }
+                }
+                for p in [0, 1, 3, 4] {
+                    assert!(column.near_all(p, 0.0));
+                    assert_eq!(column.median_deviation(p), 0.0);
+                }
+            }
+        }
+    }
 
     /// 300 rows at rest, then a coarse count: 100 counts of exactly 28 rows each. The rest is
     /// not counted (a run of 300 ≥ [`REST_ROWS`]); each count's run repeats 27 times.
