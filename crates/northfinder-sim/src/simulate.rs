@@ -413,19 +413,16 @@ impl Simulator {
         };
         rows.clear();
         rows.extend(self.readings(rng));
-        methods
-            .iter()
-            .map(|&method| {
-                northfinder_solve::solve_rows(
-                    &setup,
-                    method,
-                    self.layout(),
-                    Pairing::All,
-                    rows.iter().copied(),
-                )
-                .map(|assessed| assessed.solution)
-            })
-            .collect()
+        northfinder_solve::solve_rows_each(
+            &setup,
+            methods,
+            self.layout(),
+            Pairing::All,
+            rows.iter().copied(),
+        )
+        .into_iter()
+        .map(|assessed| assessed.map(|a| a.solution))
+        .collect()
     }
 
     /// Whether a trial's readings are a fixed record plus white noise and nothing else random:

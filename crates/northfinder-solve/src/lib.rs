@@ -47,4 +47,6 @@ pub use method::Method;
 pub use record::{Channels, GyroOutput, Layout, Record, Row};
 pub use session::{Assessed, Pairing, Session};
 pub use setup::Setup;
-pub use solve::{solve, solve_located, solve_path, solve_rows, solve_stream, Solved};
+pub use solve::{
+    solve, solve_located, solve_path, solve_rows, solve_rows_each, solve_stream, Solved,
+};

@@ -62,15 +62,6 @@ impl Pairing {
     }
 }
 
-/// One solved channel: its finder and, for increments, its converter.
-#[derive(Clone, Debug)]
-struct Channel {
-    gyro: usize,
-    accel: usize,
-    finder: NorthFinder,
-    midpoints: Midpoints,
-}
-
 /// An answer with what it was checked for.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Assessed {
@@ -113,12 +104,20 @@ impl Fed {
 /// A record being solved, one row at a time (see the module docs).
 #[derive(Clone, Debug)]
 pub struct Session {
-    method: Method,
+    front: Front,
+    solver: Solver,
+}
+
+/// What every method's solve of a record shares: the rows' screen, the accelerometer's phase,
+/// the increments' midpoints, and the map of the rows fed.
+#[derive(Clone, Debug)]
+struct Front {
     layout: Layout,
     setup: Setup,
-    channels: Vec<Channel>,
-    /// Channel 1's problem: what combined channels are solved with.
-    problem: Problem,
+    /// The solved channels, (gyro, accelerometer).
+    pairs: Vec<(usize, usize)>,
+    /// Each solved channel's increments-to-midpoints converter.
+    midpoints: Vec<Midpoints>,
     screen: Screen,
     /// The accelerometer's phase against the encoder ([`crate::checks::phase`]).
     phase: Phase,
@@ -126,46 +125,31 @@ pub struct Session {
     interval: f64,
     fed: Fed,
     rows: usize,
-    revolutions: u32,
 }
 
-impl Session {
-    /// A session solving rows laid out as `layout` with `setup` by `method`; the channels of
-    /// `pairing`. A method that cannot run one row at a time ([`Method::streams`]) is refused by
-    /// name.
-    pub fn new(
-        setup: &Setup,
-        method: Method,
-        layout: Layout,
-        pairing: Pairing,
-    ) -> Result<Self, SolveError> {
-        if !method.streams() {
-            return Err(SolveError::CannotStream { method });
-        }
-        setup.check_calibration(method, layout.channels)?;
-        let geometries = setup.channels(layout.channels);
-        let channels = pairing
-            .pairs(layout.channels)?
-            .into_iter()
-            .map(|(gyro, accel)| {
-                let geometry = northfinder_core::Geometry {
-                    gyro: geometries[gyro].gyro,
-                    accel: geometries[accel].accel,
-                };
-                Ok(Channel {
-                    gyro,
-                    accel,
-                    finder: NorthFinder::new(setup.config_for(method, geometry)?),
-                    midpoints: Midpoints::new(),
-                })
-            })
-            .collect::<Result<Vec<_>, Error>>()?;
+/// One method's part of a solve: a finder for each solved channel.
+#[derive(Clone, Debug)]
+struct Solver {
+    method: Method,
+    /// One finder a solved channel, in [`Front::pairs`]' order.
+    finders: Vec<NorthFinder>,
+    /// Channel 1's problem: what combined channels are solved with.
+    problem: Problem,
+    revolutions: u32,
+    /// The revolutions the row being fed completed (its last channel's count).
+    done: Option<u32>,
+    /// The error that stopped it, where it runs beside others ([`solve_each`]).
+    failed: Option<SolveError>,
+}
+
+impl Front {
+    fn new(setup: &Setup, layout: Layout, pairing: Pairing) -> Result<Self, SolveError> {
+        let pairs = pairing.pairs(layout.channels)?;
         Ok(Self {
-            method,
             layout,
             setup: *setup,
-            problem: setup.config(method)?.problem,
-            channels,
+            midpoints: pairs.iter().map(|_| Midpoints::new()).collect(),
+            pairs,
             screen: Screen::new(
                 layout.channels.count(),
                 layout.gyro == GyroOutput::Increment,
@@ -174,52 +158,47 @@ impl Session {
             phase: Phase::default(),
             fed: Fed::default(),
             rows: 0,
-            revolutions: 0,
         })
     }
 
-    /// The method being run.
-    pub fn method(&self) -> Method {
-        self.method
-    }
-
-    /// What the rows hold.
-    pub fn layout(&self) -> Layout {
-        self.layout
-    }
-
-    /// Rows pushed so far.
-    pub fn rows(&self) -> usize {
-        self.rows
-    }
-
-    /// Whole revolutions completed so far in the steady part.
-    pub fn revolutions(&self) -> u32 {
-        self.channels[0].finder.revolutions()
-    }
-
-    /// Feeds one row (as the file's line `rows + 2` would hold it). Returns `Some(n)` when a
-    /// revolution completed, n the revolutions so far. An error's index is the row's.
-    pub fn push(&mut self, row: Row) -> Result<Option<u32>, SolveError> {
-        let line = self.rows as u64 + 2;
-        self.push_line(row, line)
-    }
-
-    /// [`Session::push`] for a row read from `line` of its file (which warnings name).
-    pub fn push_line(&mut self, row: Row, line: u64) -> Result<Option<u32>, SolveError> {
+    /// Takes row `line` of its file through the screen, feeding `solvers` the rows it lets
+    /// through; an error of the rows themselves is returned, a solver's own is returned when
+    /// `alone`, else kept in it.
+    fn push_line(
+        &mut self,
+        row: Row,
+        line: u64,
+        solvers: &mut [Solver],
+        alone: bool,
+    ) -> Result<(), SolveError> {
         let index = self.rows;
         self.rows += 1;
-        let before = self.revolutions;
         let mut screen = std::mem::replace(&mut self.screen, Screen::new(0, false));
         self.interval = screen.screened().interval;
-        let result = screen.push(index, line, row, &mut |i, r| self.feed(i, r));
+        let result = screen.push(index, line, row, &mut |i, r| {
+            self.feed(i, r, solvers, alone)
+        });
         self.screen = screen;
-        result?;
-        Ok((self.revolutions > before).then_some(self.revolutions))
+        result
     }
 
-    /// Feeds a row the screen let through to every channel.
-    fn feed(&mut self, index: usize, row: Row) -> Result<(), SolveError> {
+    /// The record has ended: the rows the screen still holds judged and fed.
+    fn finish(&mut self, solvers: &mut [Solver], alone: bool) -> Result<(), SolveError> {
+        let mut screen = std::mem::replace(&mut self.screen, Screen::new(0, false));
+        screen.settle();
+        let result = screen.finish(&mut |i, r| self.feed(i, r, solvers, alone));
+        self.screen = screen;
+        result
+    }
+
+    /// Feeds a row the screen let through to every channel of every solver still running.
+    fn feed(
+        &mut self,
+        index: usize,
+        row: Row,
+        solvers: &mut [Solver],
+        alone: bool,
+    ) -> Result<(), SolveError> {
         let (previous, interval) = (self.fed.time, self.interval);
         self.fed.push(index, row.time);
         self.phase.add(row.time, row.encoder, row.accel[0]);
@@ -240,36 +219,115 @@ impl Session {
                 (e, _) => SolveError::Core(e),
             }
         };
-        let mut done = None;
-        for c in &mut self.channels {
-            let sample = row.sample(c.gyro, c.accel);
-            done = match self.layout.gyro {
-                GyroOutput::Rate => c.finder.push(sample).map_err(gap)?,
+        for s in solvers.iter_mut() {
+            s.done = None;
+        }
+        for (c, &(g, a)) in self.pairs.iter().enumerate() {
+            let sample = row.sample(g, a);
+            let points = match self.layout.gyro {
+                GyroOutput::Rate => Points::One(sample),
                 GyroOutput::Increment => {
-                    let mut done = None;
-                    for midpoint in c.midpoints.push(sample).map_err(gap)? {
-                        done = c.finder.push(midpoint).map_err(gap)?.or(done);
-                    }
-                    done
+                    Points::Midpoints(self.midpoints[c].push(sample).map_err(gap)?)
                 }
             };
+            for s in solvers.iter_mut() {
+                if s.failed.is_some() {
+                    continue;
+                }
+                let mut last = None;
+                for point in points {
+                    match s.finders[c].push(point).map_err(gap) {
+                        Ok(n) => last = n.or(last),
+                        Err(e) if alone => return Err(e),
+                        Err(e) => {
+                            s.failed = Some(e);
+                            break;
+                        }
+                    }
+                }
+                // The last channel's count of revolutions is the solver's.
+                s.done = last;
+            }
         }
-        if let Some(n) = done {
-            self.revolutions = n;
+        for s in solvers.iter_mut() {
+            if let Some(n) = s.done {
+                s.revolutions = n;
+            }
         }
         Ok(())
     }
+}
 
-    /// The estimate over the whole steady revolutions completed so far, checked.
-    pub fn estimate(&self) -> Result<Assessed, SolveError> {
-        let solutions = self
-            .channels
+/// What one row gives a channel's finder: the row itself (rates) or its midpoints
+/// (increments).
+#[derive(Clone, Copy)]
+enum Points {
+    One(northfinder_core::Sample),
+    Midpoints(northfinder_core::increments::Emitted),
+}
+
+impl IntoIterator for Points {
+    type Item = northfinder_core::Sample;
+    type IntoIter = core::iter::Chain<
+        core::option::IntoIter<northfinder_core::Sample>,
+        core::iter::Flatten<core::option::IntoIter<northfinder_core::increments::Emitted>>,
+    >;
+
+    fn into_iter(self) -> Self::IntoIter {
+        let (one, many) = match self {
+            Points::One(s) => (Some(s), None),
+            Points::Midpoints(m) => (None, Some(m)),
+        };
+        one.into_iter().chain(many.into_iter().flatten())
+    }
+}
+
+impl Solver {
+    fn new(
+        setup: &Setup,
+        method: Method,
+        layout: Layout,
+        pairs: &[(usize, usize)],
+    ) -> Result<Self, SolveError> {
+        let geometries = setup.channels(layout.channels);
+        let finders = pairs
             .iter()
-            .map(|c| c.finder.estimate())
+            .map(|&(gyro, accel)| {
+                let geometry = northfinder_core::Geometry {
+                    gyro: geometries[gyro].gyro,
+                    accel: geometries[accel].accel,
+                };
+                Ok(NorthFinder::new(setup.config_for(method, geometry)?))
+            })
+            .collect::<Result<Vec<_>, Error>>()?;
+        Ok(Self {
+            method,
+            finders,
+            problem: setup.config(method)?.problem,
+            revolutions: 0,
+            done: None,
+            failed: None,
+        })
+    }
+
+    /// The answer over every whole steady revolution, checked against what `front` saw.
+    fn finish(self, front: &Front) -> Result<Assessed, SolveError> {
+        if let Some(e) = self.failed {
+            return Err(e);
+        }
+        let solutions = self
+            .finders
+            .into_iter()
+            .map(NorthFinder::finish)
             .collect::<Result<Vec<_>, _>>()?;
-        let solution = self
-            .setup
-            .calibrated(self.method, combined(solutions, &self.problem)?)?;
+        front.assess(self.method, combined(solutions, &self.problem)?)
+    }
+}
+
+impl Front {
+    /// A method's combined solution calibrated, and checked against the rows.
+    fn assess(&self, method: Method, solution: Solution) -> Result<Assessed, SolveError> {
+        let solution = self.setup.calibrated(method, solution)?;
         let slip = self.phase.slip(solution.demodulation.mean_rate);
         assess(
             &self.setup,
@@ -279,25 +337,139 @@ impl Session {
             slip,
         )
     }
+}
+
+impl Session {
+    /// A session solving rows laid out as `layout` with `setup` by `method`; the channels of
+    /// `pairing`. A method that cannot run one row at a time ([`Method::streams`]) is refused by
+    /// name.
+    pub fn new(
+        setup: &Setup,
+        method: Method,
+        layout: Layout,
+        pairing: Pairing,
+    ) -> Result<Self, SolveError> {
+        if !method.streams() {
+            return Err(SolveError::CannotStream { method });
+        }
+        setup.check_calibration(method, layout.channels)?;
+        let front = Front::new(setup, layout, pairing)?;
+        let solver = Solver::new(setup, method, layout, &front.pairs)?;
+        Ok(Self { front, solver })
+    }
+
+    /// The method being run.
+    pub fn method(&self) -> Method {
+        self.solver.method
+    }
+
+    /// What the rows hold.
+    pub fn layout(&self) -> Layout {
+        self.front.layout
+    }
+
+    /// Rows pushed so far.
+    pub fn rows(&self) -> usize {
+        self.front.rows
+    }
+
+    /// Whole revolutions completed so far in the steady part.
+    pub fn revolutions(&self) -> u32 {
+        self.solver.finders[0].revolutions()
+    }
+
+    /// Feeds one row (as the file's line `rows + 2` would hold it). Returns `Some(n)` when a
+    /// revolution completed, n the revolutions so far. An error's index is the row's.
+    pub fn push(&mut self, row: Row) -> Result<Option<u32>, SolveError> {
+        let line = self.front.rows as u64 + 2;
+        self.push_line(row, line)
+    }
+
+    /// [`Session::push`] for a row read from `line` of its file (which warnings name).
+    pub fn push_line(&mut self, row: Row, line: u64) -> Result<Option<u32>, SolveError> {
+        let before = self.solver.revolutions;
+        self.front
+            .push_line(row, line, core::slice::from_mut(&mut self.solver), true)?;
+        let now = self.solver.revolutions;
+        Ok((now > before).then_some(now))
+    }
+
+    /// The estimate over the whole steady revolutions completed so far, checked.
+    pub fn estimate(&self) -> Result<Assessed, SolveError> {
+        let solutions = self
+            .solver
+            .finders
+            .iter()
+            .map(NorthFinder::estimate)
+            .collect::<Result<Vec<_>, _>>()?;
+        self.front.assess(
+            self.solver.method,
+            combined(solutions, &self.solver.problem)?,
+        )
+    }
 
     /// The answer over every whole steady revolution, the rows still held judged and fed,
     /// checked.
     pub fn finish(mut self) -> Result<Assessed, SolveError> {
-        let mut screen = std::mem::replace(&mut self.screen, Screen::new(0, false));
-        screen.settle();
-        screen.finish(&mut |i, r| self.feed(i, r))?;
-        let problem = self.problem;
-        let (setup, gyro, phase) = (self.setup, self.layout.gyro, self.phase);
-        let method = self.method;
-        let solutions = self
-            .channels
-            .into_iter()
-            .map(|c| c.finder.finish())
-            .collect::<Result<Vec<_>, _>>()?;
-        let solution = setup.calibrated(method, combined(solutions, &problem)?)?;
-        let slip = phase.slip(solution.demodulation.mean_rate);
-        assess(&setup, gyro, solution, screen.screened(), slip)
+        self.front
+            .finish(core::slice::from_mut(&mut self.solver), true)?;
+        self.solver.finish(&self.front)
     }
+}
+
+/// The rows solved by each streaming method of `methods` at once (in their order), each answer
+/// the one its own [`Session`] gives: one screen, one phase check and one set of midpoints for
+/// all, each method's finders fed from them. A method's own failure stops it alone; the rows'
+/// (a gap too long, a bad increment) stop them all, each with the error its session would give.
+pub fn solve_each<I: IntoIterator<Item = Row>>(
+    setup: &Setup,
+    methods: &[Method],
+    layout: Layout,
+    pairing: Pairing,
+    rows: I,
+) -> Vec<Result<Assessed, SolveError>> {
+    // Each method's session as it would start alone (its refusal, if any, is its own); the
+    // first front serves them all (every front starts the same).
+    let mut front = None;
+    let (mut solvers, mut refused) = (Vec::new(), Vec::new());
+    for &m in methods {
+        match Session::new(setup, m, layout, pairing) {
+            Ok(session) => {
+                front.get_or_insert(session.front);
+                solvers.push(session.solver);
+                refused.push(None);
+            }
+            Err(e) => refused.push(Some(e)),
+        }
+    }
+    let Some(mut front) = front else {
+        return refused
+            .into_iter()
+            .map(|e| Err(e.expect("refused")))
+            .collect();
+    };
+    let mut result = Ok(());
+    for (k, row) in rows.into_iter().enumerate() {
+        result = front.push_line(row, k as u64 + 2, &mut solvers, false);
+        if result.is_err() {
+            break;
+        }
+    }
+    let result = result.and_then(|()| front.finish(&mut solvers, false));
+    let mut solved = solvers.into_iter();
+    refused
+        .into_iter()
+        .map(|refusal| match refusal {
+            Some(e) => Err(e),
+            None => {
+                let solver = solved.next().expect("a solver a method not refused");
+                match result {
+                    Err(e) => Err(solver.failed.unwrap_or(e)),
+                    Ok(()) => solver.finish(&front),
+                }
+            }
+        })
+        .collect()
 }
 
 /// A solution checked against the physics.

@@ -75,6 +75,33 @@ where
     })
 }
 
+/// [`solve_rows`] of each of `methods` (in their order), the rows read once for all the
+/// streaming ones, which share one screen and the midpoints ([`crate::session::solve_each`]):
+/// the same answers, for less than the cost of solving the rows again for each.
+pub fn solve_rows_each<I>(
+    setup: &Setup,
+    methods: &[Method],
+    layout: Layout,
+    pairing: Pairing,
+    rows: I,
+) -> Vec<Result<Assessed, SolveError>>
+where
+    I: IntoIterator<Item = Row>,
+    I::IntoIter: Clone,
+{
+    let rows = rows.into_iter();
+    let streaming: Vec<Method> = methods.iter().copied().filter(|m| m.streams()).collect();
+    let mut streamed =
+        crate::session::solve_each(setup, &streaming, layout, pairing, rows.clone()).into_iter();
+    methods
+        .iter()
+        .map(|&method| match method.streams() {
+            true => streamed.next().expect("an answer a streaming method"),
+            false => solve_rows(setup, method, layout, pairing, rows.clone()),
+        })
+        .collect()
+}
+
 /// The band-pass and the static baseline, which take a record whole: `pass()` gives its rows
 /// (with their file lines) from the start each time it is called, for a method that reads the
 /// record twice; every pass goes through the screen.
