@@ -2,7 +2,7 @@
 
 use anyhow::Result;
 use northfinder_core::units::ARCMIN;
-use northfinder_sim::study::budget::{budget, Budget};
+use northfinder_sim::study::budget::{budgets as budgets_of, Budget};
 use northfinder_solve::Method;
 use serde_json::json;
 
@@ -38,13 +38,10 @@ pub fn run(args: Args) -> Result<()> {
 /// with the first method's reason, when none can.
 pub fn budgets(scenario: &northfinder_sim::Scenario, name: &str) -> Result<Vec<Budget>> {
     let mut refusal = None;
-    let budgets: Vec<Budget> = methods_for(scenario)
+    // Every noise-free record made once, solved by all the methods.
+    let budgets: Vec<Budget> = budgets_of(scenario, &methods_for(scenario))
         .into_iter()
-        .filter_map(|m| {
-            budget(scenario, m)
-                .map_err(|e| refusal.get_or_insert(e))
-                .ok()
-        })
+        .filter_map(|b| b.map_err(|e| refusal.get_or_insert(e)).ok())
         .collect();
     if budgets.is_empty() {
         // The first method's refusal is the cause.
