@@ -224,29 +224,18 @@ impl Front {
         }
         for (c, &(g, a)) in self.pairs.iter().enumerate() {
             let sample = row.sample(g, a);
-            let points = match self.layout.gyro {
-                GyroOutput::Rate => Points::One(sample),
-                GyroOutput::Increment => {
-                    Points::Midpoints(self.midpoints[c].push(sample).map_err(gap)?)
-                }
-            };
-            for s in solvers.iter_mut() {
-                if s.failed.is_some() {
-                    continue;
-                }
-                let mut last = None;
-                for point in points {
-                    match s.finders[c].push(point).map_err(gap) {
-                        Ok(n) => last = n.or(last),
-                        Err(e) if alone => return Err(e),
-                        Err(e) => {
-                            s.failed = Some(e);
-                            break;
-                        }
+            match self.layout.gyro {
+                GyroOutput::Rate => {
+                    for s in solvers.iter_mut() {
+                        s.push(c, core::iter::once(sample), &gap, alone)?;
                     }
                 }
-                // The last channel's count of revolutions is the solver's.
-                s.done = last;
+                GyroOutput::Increment => {
+                    let points = self.midpoints[c].push(sample).map_err(gap)?;
+                    for s in solvers.iter_mut() {
+                        s.push(c, points, &gap, alone)?;
+                    }
+                }
             }
         }
         for s in solvers.iter_mut() {
@@ -258,31 +247,36 @@ impl Front {
     }
 }
 
-/// What one row gives a channel's finder: the row itself (rates) or its midpoints
-/// (increments).
-#[derive(Clone, Copy)]
-enum Points {
-    One(northfinder_core::Sample),
-    Midpoints(northfinder_core::increments::Emitted),
-}
-
-impl IntoIterator for Points {
-    type Item = northfinder_core::Sample;
-    type IntoIter = core::iter::Chain<
-        core::option::IntoIter<northfinder_core::Sample>,
-        core::iter::Flatten<core::option::IntoIter<northfinder_core::increments::Emitted>>,
-    >;
-
-    fn into_iter(self) -> Self::IntoIter {
-        let (one, many) = match self {
-            Points::One(s) => (Some(s), None),
-            Points::Midpoints(m) => (None, Some(m)),
-        };
-        one.into_iter().chain(many.into_iter().flatten())
-    }
-}
-
 impl Solver {
+    /// Pushes one row's `points` into the finder of channel `c` (unless the solver has
+    /// stopped), the revolutions they complete its [`Solver::done`]: a finder's error is
+    /// returned when the solver runs `alone`, else it stops the solver.
+    fn push(
+        &mut self,
+        c: usize,
+        points: impl IntoIterator<Item = northfinder_core::Sample>,
+        gap: &impl Fn(Error) -> SolveError,
+        alone: bool,
+    ) -> Result<(), SolveError> {
+        if self.failed.is_some() {
+            return Ok(());
+        }
+        let mut last = None;
+        for point in points {
+            match self.finders[c].push(point) {
+                Ok(n) => last = n.or(last),
+                Err(e) if alone => return Err(gap(e)),
+                Err(e) => {
+                    self.failed = Some(gap(e));
+                    return Ok(());
+                }
+            }
+        }
+        // The last channel's count of revolutions is the solver's.
+        self.done = last;
+        Ok(())
+    }
+
     fn new(
         setup: &Setup,
         method: Method,

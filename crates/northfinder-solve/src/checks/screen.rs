@@ -397,8 +397,14 @@ impl Screen {
 
     /// Adds the |e| of the row at position p to the scales.
     fn learn(&mut self, p: usize) {
-        for k in 0..2 * self.channels {
-            let (e, _) = self.column(k).deviation(p);
+        let (window, channels) = (&*self.window.make_contiguous(), self.channels);
+        for k in 0..2 * channels {
+            let (e, _) = Column {
+                window,
+                channels,
+                k,
+            }
+            .deviation(p);
             self.scales[k].add(e.abs());
         }
     }
@@ -411,8 +417,7 @@ impl Screen {
         release: &mut impl FnMut(usize, Row) -> Result<(), E>,
     ) -> Result<(), E> {
         let mut worst: Option<(usize, f64)> = None;
-        self.window.make_contiguous();
-        let window = self.window.as_slices().0;
+        let window = &*self.window.make_contiguous();
         for k in 0..2 * self.channels {
             let column = Column {
                 window,
