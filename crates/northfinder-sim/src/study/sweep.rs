@@ -31,7 +31,9 @@
 //! has far less variance than it would from independent runs (the comparison a sweep is for). The
 //! price: the points of one sweep are correlated, so a level shared by the whole curve is one
 //! draw's luck — its uncertainty is that of a single point (a sample σ of n trials is known to
-//! about 1/√(2(n − 1)) relative), however smooth the curve looks.
+//! about 1/√(2(n − 1)) relative), however smooth the curve looks. The methods of one value see
+//! the same records, so each record is made once and solved by all of them
+//! ([`montecarlo::run_each`]), and the value's budget is made once for all of them.
 //!
 //! The key is any numeric key of the scenario file (a row of [`keys::KEYS`], listed in
 //! `scenarios/README.md`), dotted as `table.key` (`sampling.duration_s`, `platform.rate_deg_s`,
