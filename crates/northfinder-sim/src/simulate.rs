@@ -66,6 +66,10 @@ use northfinder_solve::{
     Channels, GyroOutput, Layout, Method, Pairing, Record, Row, Setup, SolveError,
 };
 
+/// The longest record [`Simulator::solve_each_into`] holds in memory for methods that take it
+/// whole: 2²¹ rows, 128 MiB of a thread's (a navigation-grade record of 5.8 h at 100 Hz).
+pub const HELD_ROWS: usize = 1 << 21;
+
 /// The random stream of trial `trial` of a run seeded with `seed`.
 ///
 /// `seed` is expanded by SplitMix64 into a base word; the trial index, multiplied by an odd
@@ -399,30 +403,52 @@ impl Simulator {
         self.solve_each_into(methods, rng, &mut Vec::new())
     }
 
-    /// [`Simulator::solve_each`], the record held in `rows` (cleared first; a caller solving
-    /// many trials keeps one buffer and allocates once).
+    /// [`Simulator::solve_each`], with `rows` to hold the record where one must be held (cleared
+    /// first; a caller solving many trials keeps one buffer and allocates once).
+    ///
+    /// Streaming methods alone take the samples as they are made, all at once
+    /// ([`northfinder_solve::session::solve_each`]): no record is held. With a method that
+    /// takes the record whole (the band-pass, the static baseline), a record of up to
+    /// [`HELD_ROWS`] rows is made once and held; a longer one is made again for each method, as
+    /// each alone would, rather than held in memory.
     pub fn solve_each_into<R: Rng + Clone + Jump>(
         &self,
         methods: &[Method],
         rng: R,
         rows: &mut Vec<northfinder_solve::Row>,
     ) -> Vec<Result<northfinder_core::Solution, SolveError>> {
+        self.solve_each_held(methods, rng, rows, HELD_ROWS)
+    }
+
+    /// [`Simulator::solve_each_into`], holding records of up to `held` rows.
+    fn solve_each_held<R: Rng + Clone + Jump>(
+        &self,
+        methods: &[Method],
+        rng: R,
+        rows: &mut Vec<northfinder_solve::Row>,
+        held: usize,
+    ) -> Vec<Result<northfinder_core::Solution, SolveError>> {
         let setup = match self.setup() {
             Ok(setup) => setup,
             Err(e) => return methods.iter().map(|_| Err(e.into())).collect(),
         };
-        rows.clear();
-        rows.extend(self.readings(rng));
-        northfinder_solve::solve_rows_each(
-            &setup,
-            methods,
-            self.layout(),
-            Pairing::All,
-            rows.iter().copied(),
-        )
-        .into_iter()
-        .map(|assessed| assessed.map(|a| a.solution))
-        .collect()
+        let (layout, all) = (self.layout(), Pairing::All);
+        let answers = if methods.iter().all(|m| m.streams()) {
+            northfinder_solve::session::solve_each(&setup, methods, layout, all, self.readings(rng))
+        } else if self.len() > held {
+            return methods
+                .iter()
+                .map(|&m| self.solve(m, rng.clone()))
+                .collect();
+        } else {
+            rows.clear();
+            rows.extend(self.readings(rng));
+            northfinder_solve::solve_rows_each(&setup, methods, layout, all, rows.iter().copied())
+        };
+        answers
+            .into_iter()
+            .map(|assessed| assessed.map(|a| a.solution))
+            .collect()
     }
 
     /// Whether a trial's readings are a fixed record plus white noise and nothing else random:
@@ -992,6 +1018,24 @@ mod tests {
     /// move a value across a count's edge, which happens with probability ~10⁻¹²/10⁻⁶ a row
     /// (a difference of 10⁻¹² of a reading against a count of ~10⁻⁶ of it). Over 14 400 rows
     /// and three columns the expected number of such rows is ~0.04: every row is the same.
+    /// Methods solved together give each method's own answer however the record is had: held
+    /// once, made again for each (too long to hold), or streamed (lock-ins alone).
+    #[test]
+    fn methods_together_held_or_not() {
+        let sim = navigation(&["sampling.duration_s=72"]);
+        let all = Method::ALL;
+        let alone: Vec<_> = all.iter().map(|&m| sim.solve(m, rng(5, 1))).collect();
+        for held in [0, usize::MAX] {
+            assert_eq!(
+                sim.solve_each_held(&all, rng(5, 1), &mut Vec::new(), held),
+                alone
+            );
+        }
+        let lockins = Method::DYNAMIC;
+        let streamed: Vec<_> = lockins.iter().map(|&m| sim.solve(m, rng(5, 1))).collect();
+        assert_eq!(sim.solve_each(&lockins, rng(5, 1)), streamed);
+    }
+
     #[test]
     fn quantized_records_are_the_same_counts() {
         let sim = navigation(&[]);
