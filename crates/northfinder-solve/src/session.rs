@@ -17,6 +17,11 @@
 //!   ([`crate::checks::physics`]): refused when the record cannot be what its header says,
 //!   warned of when the answer is degraded.
 //!
+//! - Several methods can solve one record together ([`solve_each`]): what the rows alone decide
+//!   (the screen, the phase check, the midpoints) is done once, in the session's front, and
+//!   each method's finders are fed from it; each answer is the one the method's own session
+//!   gives.
+//!
 //! Row indices in errors are 0-based indices of the rows pushed, in both gyro modes (in
 //! increment mode midpoint k comes from rows k − 1 and k and is reported as row k).
 
