@@ -26,7 +26,7 @@ use crate::beside::{self, Side, FREE};
 use crate::earth::Site;
 use crate::error::Error;
 use crate::lockin::{
-    Basis, Demodulated, Fitted, LeastSquares, Lockin, Normal, Reference, Solved, Values,
+    Basis, Demodulated, Fitted, LeastSquares, Lockin, Normal, Reference, Solved, Values, TERMS,
 };
 use crate::sample::{Checks, Sample, DIRECTION_ROWS};
 use crate::solve::{
@@ -156,6 +156,31 @@ impl Sums {
         self.d2_count += other.d2_count;
         self.side.merge(&other.side);
         self.samples += other.samples;
+    }
+
+    /// The sine lock-in's sums from the side fit's, whose basis (1, cos, sin, τ, …) leads with
+    /// the lock-in's own x = r ([`crate::lockin`]): `A = B = Σ x·xᵀ` over the leading 3×3 (4×4
+    /// with the `trend`) of the side fit's unweighted `Σ x·xᵀ`, the count its (0, 0), and each
+    /// channel's `Σ x·y` the leading four of its side values (the accelerometer's where its
+    /// lock-in is the gyro's, `shared`). Every product and every sum is the one the lock-in's
+    /// own accumulation makes (`x_i·x_j`, `x_i·y`, in the samples' order, from zero), so the
+    /// sums are the same to the bit.
+    fn lockin_from_side(&mut self, trend: bool, shared: bool) {
+        let n = if trend { TERMS } else { TERMS - 1 };
+        let gram = &self.side.gram;
+        let normal = &mut self.gyro_normal;
+        for i in 0..n {
+            for j in 0..n {
+                let v = gram.at(i.min(j), i.max(j));
+                normal.a[i][j] = v;
+                normal.b[i][j] = v;
+            }
+        }
+        normal.count = gram.at(0, 0);
+        self.gyro.ry.copy_from_slice(&self.side.gyro[..TERMS]);
+        if shared {
+            self.accel.ry.copy_from_slice(&self.side.accel[..TERMS]);
+        }
     }
 
     /// The revolution's value sums, for a trace.
@@ -402,6 +427,10 @@ struct Run {
     accel: Lockin,
     /// Whether both lock-ins are the same (same reference, same phase): they share a basis.
     shared: bool,
+    /// Whether the gyro's lock-in is the sine's: its sums are then the side fit's leading ones,
+    /// taken from them when a revolution closes ([`Sums::lockin_from_side`]) rather than summed
+    /// again sample by sample.
+    sine: bool,
     /// Whether the trend's terms are summed ([`Config::linear_drift`]).
     trend: bool,
     /// The three latest samples, k − 2, k − 1, k, of the `count` so far in the run (the first
@@ -594,6 +623,7 @@ impl Run {
             gyro,
             accel,
             shared: gyro == accel,
+            sine: gyro.reference == Reference::Sine,
             trend: config.linear_drift,
             window: [Point::default(); 3],
             count: 0,
@@ -974,6 +1004,9 @@ impl Run {
 
     /// Closes the current revolution: its outputs to the scatter, its sums to the done ones.
     fn close_revolution(&mut self, trace: &mut impl Trace) {
+        if self.sine {
+            self.partial.lockin_from_side(self.trend, self.shared);
+        }
         let revolution = self.partial.revolution(self.shared);
         self.scatter_revolution(&revolution);
         trace.revolution(self.revolutions, &revolution);
@@ -1034,12 +1067,16 @@ impl Run {
             accel.basis(cur.angle, half, tau)
         };
         let p = &mut self.partial;
-        p.gyro_normal.add_basis(&bg, self.trend);
+        if !self.sine {
+            p.gyro_normal.add_basis(&bg, self.trend);
+            p.gyro.add_reading(&bg, cur.gyro - self.offset.0);
+        }
         if !self.shared {
             p.accel_normal.add_basis(&ba, self.trend);
         }
-        p.gyro.add_reading(&bg, cur.gyro - self.offset.0);
-        p.accel.add_reading(&ba, cur.accel - self.offset.1);
+        if !(self.sine && self.shared) {
+            p.accel.add_reading(&ba, cur.accel - self.offset.1);
+        }
         // The gyro's basis holds cos and sin of α + δ already.
         let side = beside::basis(bg.x[1], bg.x[2], tau);
         p.encoder.add(&side, u - self.offset.2 * tau);

@@ -592,3 +592,95 @@ fn record_end_within_a_quarter_step_keeps_its_revolution() {
         assert!(matches!(err, Error::TooFewRevolutions { .. }), "{err}");
     }
 }
+
+/// Sums the lock-in's own way, `Normal::add_basis` and `Values::add_reading` sample by sample,
+/// from what the finder tells a trace of each sample (its instruments, its regressors' seeds)
+/// and the record's readings.
+struct Resum<'a> {
+    samples: &'a [Sample],
+    trend: bool,
+    /// The run's first readings, subtracted as the finder does.
+    first: Option<(f64, f64)>,
+    normal: northfinder_core::lockin::Normal,
+    gyro: northfinder_core::lockin::Values,
+    accel: northfinder_core::lockin::Values,
+    revolutions: usize,
+}
+
+impl northfinder_core::trace::Trace for Resum<'_> {
+    fn restart(&mut self, _index: usize) {
+        self.first = None;
+        (self.normal, self.gyro, self.accel) = Default::default();
+    }
+
+    fn sample(&mut self, t: &northfinder_core::trace::Traced) {
+        let s = self.samples[t.sample];
+        let (g0, a0) = *self.first.get_or_insert((s.gyro, s.accel));
+        let [c, sn, tau] = t.side;
+        let basis = |r| northfinder_core::lockin::Basis {
+            x: [1.0, c, sn, tau],
+            r,
+        };
+        self.normal.add_basis(&basis(t.gyro), self.trend);
+        self.gyro.add_reading(&basis(t.gyro), s.gyro - g0);
+        self.accel.add_reading(&basis(t.accel), s.accel - a0);
+    }
+
+    fn revolution(&mut self, index: u32, sums: &northfinder_core::trace::Revolution) {
+        let what = format!("revolution {index}, trend {}", self.trend);
+        assert_eq!(sums.gyro_normal, self.normal, "{what}: normal matrices");
+        assert_eq!(sums.gyro, self.gyro, "{what}: gyro's values");
+        assert_eq!(sums.accel, self.accel, "{what}: accelerometer's values");
+        (self.normal, self.gyro, self.accel) = Default::default();
+        self.revolutions += 1;
+    }
+}
+
+/// The sine lock-in's sums are taken from the side fit's when a revolution closes, rather than
+/// summed a second time: on a noisy, jittered record with a gap, with and without the trend,
+/// they are the lock-in's own accumulation to the bit (and the square wave's, summed as before).
+#[test]
+fn lockin_sums_are_the_lockins_own_to_the_bit() {
+    let run = Run {
+        samples: 7200 * 3,
+        jitter: Some((0.1, 5)),
+        ..Run::paper()
+    };
+    let mut rng = Rng::new(11);
+    let samples: Vec<Sample> = run
+        .generate()
+        .into_iter()
+        .enumerate()
+        .filter(|(k, _)| !(9000..9040).contains(k))
+        .map(|(_, mut s)| {
+            s.gyro += 1e-6 * rng.normal();
+            s.accel += 1e-4 * rng.normal();
+            s
+        })
+        .collect();
+    for reference in REFERENCES {
+        for trend in [false, true] {
+            let mut config = config(&run, reference);
+            config.linear_drift = trend;
+            let mut resum = Resum {
+                samples: &samples,
+                trend,
+                first: None,
+                normal: Default::default(),
+                gyro: Default::default(),
+                accel: Default::default(),
+                revolutions: 0,
+            };
+            let mut finder = NorthFinder::new(config);
+            for s in &samples {
+                finder.push_traced(*s, &mut resum).expect("a good record");
+            }
+            let closed = finder.close(&mut resum);
+            assert_eq!(resum.revolutions, 3, "{reference:?}");
+            match (reference, trend, closed.solve()) {
+                (Reference::Square, true, Err(Error::DriftModelNeedsSine)) | (_, _, Ok(_)) => {}
+                (_, _, other) => panic!("{reference:?}, trend {trend}: {other:?}"),
+            }
+        }
+    }
+}

@@ -113,30 +113,38 @@ pub struct Session {
     solver: Solver,
 }
 
-/// What every method's solve of a record shares: the rows' screen, the accelerometer's phase,
-/// the increments' midpoints, and the map of the rows fed.
+/// What every method's solve of a record shares: the rows' screen, and what is fed from it.
 #[derive(Clone, Debug)]
 struct Front {
     layout: Layout,
     setup: Setup,
+    screen: Screen,
+    feed: Feed,
+    rows: usize,
+}
+
+/// What takes the rows the screen lets through to the solvers: the accelerometer's phase, the
+/// increments' midpoints, and the map of the rows fed (apart from the screen, so that the
+/// screen can call it while it holds its own rows).
+#[derive(Clone, Debug)]
+struct Feed {
+    gyro: GyroOutput,
     /// The solved channels, (gyro, accelerometer).
     pairs: Vec<(usize, usize)>,
     /// Each solved channel's increments-to-midpoints converter.
     midpoints: Vec<Midpoints>,
-    screen: Screen,
     /// The accelerometer's phase against the encoder ([`crate::checks::phase`]).
     phase: Phase,
-    /// The record's sampling interval as the screen last knew it, s.
+    /// The record's sampling interval as the screen knew it before the row it is releasing, s.
     interval: f64,
     fed: Fed,
-    rows: usize,
 }
 
 /// One method's part of a solve: a finder for each solved channel.
 #[derive(Clone, Debug)]
 struct Solver {
     method: Method,
-    /// One finder a solved channel, in [`Front::pairs`]' order.
+    /// One finder a solved channel, in [`Feed::pairs`]' order.
     finders: Vec<NorthFinder>,
     /// Channel 1's problem: what combined channels are solved with.
     problem: Problem,
@@ -153,15 +161,18 @@ impl Front {
         Ok(Self {
             layout,
             setup: *setup,
-            midpoints: pairs.iter().map(|_| Midpoints::new()).collect(),
-            pairs,
             screen: Screen::new(
                 layout.channels.count(),
                 layout.gyro == GyroOutput::Increment,
             ),
-            interval: 0.0,
-            phase: Phase::default(),
-            fed: Fed::default(),
+            feed: Feed {
+                gyro: layout.gyro,
+                midpoints: pairs.iter().map(|_| Midpoints::new()).collect(),
+                pairs,
+                phase: Phase::default(),
+                interval: 0.0,
+                fed: Fed::default(),
+            },
             rows: 0,
         })
     }
@@ -178,26 +189,25 @@ impl Front {
     ) -> Result<(), SolveError> {
         let index = self.rows;
         self.rows += 1;
-        let mut screen = std::mem::replace(&mut self.screen, Screen::new(0, false));
-        self.interval = screen.screened().interval;
-        let result = screen.push(index, line, row, &mut |i, r| {
-            self.feed(i, r, solvers, alone)
-        });
-        self.screen = screen;
-        result
+        let feed = &mut self.feed;
+        feed.interval = self.screen.sampling_interval();
+        self.screen.push(index, line, row, &mut |i, r| {
+            feed.push(i, r, solvers, alone)
+        })
     }
 
     /// The record has ended: the rows the screen still holds judged and fed.
     fn finish(&mut self, solvers: &mut [Solver], alone: bool) -> Result<(), SolveError> {
-        let mut screen = std::mem::replace(&mut self.screen, Screen::new(0, false));
-        screen.settle();
-        let result = screen.finish(&mut |i, r| self.feed(i, r, solvers, alone));
-        self.screen = screen;
-        result
+        let feed = &mut self.feed;
+        self.screen.settle();
+        self.screen
+            .finish(&mut |i, r| feed.push(i, r, solvers, alone))
     }
+}
 
+impl Feed {
     /// Feeds a row the screen let through to every channel of every solver still running.
-    fn feed(
+    fn push(
         &mut self,
         index: usize,
         row: Row,
@@ -229,7 +239,7 @@ impl Front {
         }
         for (c, &(g, a)) in self.pairs.iter().enumerate() {
             let sample = row.sample(g, a);
-            match self.layout.gyro {
+            match self.gyro {
                 GyroOutput::Rate => {
                     for s in solvers.iter_mut() {
                         s.push(c, core::iter::once(sample), &gap, alone)?;
@@ -327,7 +337,7 @@ impl Front {
     /// A method's combined solution calibrated, and checked against the rows.
     fn assess(&self, method: Method, solution: Solution) -> Result<Assessed, SolveError> {
         let solution = self.setup.calibrated(method, solution)?;
-        let slip = self.phase.slip(solution.demodulation.mean_rate);
+        let slip = self.feed.phase.slip(solution.demodulation.mean_rate);
         assess(
             &self.setup,
             self.layout.gyro,
@@ -353,7 +363,7 @@ impl Session {
         }
         setup.check_calibration(method, layout.channels)?;
         let front = Front::new(setup, layout, pairing)?;
-        let solver = Solver::new(setup, method, layout, &front.pairs)?;
+        let solver = Solver::new(setup, method, layout, &front.feed.pairs)?;
         Ok(Self { front, solver })
     }
 

@@ -291,6 +291,11 @@ impl Screen {
         }
     }
 
+    /// The record's sampling interval as settled so far (s; 0 before [`WARM_UP`] rows).
+    pub fn sampling_interval(&self) -> f64 {
+        self.screened.interval
+    }
+
     /// What the screen has seen so far.
     pub fn screened(&self) -> Screened {
         let gyro_step = self.scales[..self.channels]
