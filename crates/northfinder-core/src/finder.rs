@@ -54,6 +54,9 @@ const CLOSURE: f64 = 1e-9;
 /// the revolution's samples are what they are.
 const END_SLACK: f64 = 0.25;
 
+#[cfg(target_arch = "x86_64")]
+cpufeatures::new!(avx, "avx");
+
 /// What a north finder is set up with.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Config {
@@ -211,7 +214,7 @@ struct Taper {
 
 impl Taper {
     /// Adds a sample of regressors `x`, readings `y` (less the run's first) and weight `w`.
-    #[inline]
+    #[inline(always)]
     fn add(&mut self, x: &beside::Terms, y: (f64, f64), w: f64) {
         self.side.add(x, w - 1.0, y.0, y.1);
         self.squared.add(x, w * w - 1.0);
@@ -291,7 +294,34 @@ impl NorthFinder {
     }
 
     /// [`NorthFinder::push`], telling `trace` what the sample's arc added ([`crate::trace`]).
+    ///
+    /// Where the processor has AVX, the sample's sums are worked in its 256-bit registers (the
+    /// same code compiled for them, without FMA: every product and every sum is rounded as
+    /// without AVX, so a record gives the same bits on every x86-64).
     pub fn push_traced(
+        &mut self,
+        sample: Sample,
+        trace: &mut impl Trace,
+    ) -> Result<Option<u32>, Error> {
+        #[cfg(target_arch = "x86_64")]
+        if avx::get() {
+            // SAFETY: the processor has AVX (checked just now).
+            return unsafe { self.push_avx(sample, trace) };
+        }
+        self.push_portable(sample, trace)
+    }
+
+    /// [`NorthFinder::push_traced`] compiled for AVX.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    fn push_avx(&mut self, sample: Sample, trace: &mut impl Trace) -> Result<Option<u32>, Error> {
+        self.push_portable(sample, trace)
+    }
+
+    /// [`NorthFinder::push_traced`] for any processor: all of a sample's work is inlined here,
+    /// so that [`NorthFinder::push_avx`] compiles it for AVX.
+    #[inline(always)]
+    fn push_portable(
         &mut self,
         sample: Sample,
         trace: &mut impl Trace,
@@ -319,7 +349,7 @@ impl NorthFinder {
     }
 
     /// A checked sample, to the steadiness gate and the run.
-    #[inline]
+    #[inline(always)]
     fn feed(&mut self, point: Point, trace: &mut impl Trace) {
         if self.gate.judge(point.time, point.angle) == Verdict::Restart {
             self.run = Run::new(&self.config);
@@ -649,6 +679,7 @@ impl Run {
     }
 
     /// Adds a sample (already checked and unwrapped); `direction` is the spin's sign.
+    #[inline(always)]
     fn push(&mut self, new: Point, direction: f64, trace: &mut impl Trace) {
         if self.count == 0 {
             self.first_index = new.index;
@@ -1123,5 +1154,79 @@ impl Run {
             end_ramp,
         });
         half
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    extern crate std;
+    use std::format;
+
+    use super::*;
+    use crate::earth::Site;
+    use crate::solve::Geometry;
+
+    /// A noisy, jittered record with a gap: two and a half revolutions at 5 °/s and 100 Hz,
+    /// readings of the paper's size (a 16-bit LCG's noise, so that nothing is round).
+    fn record() -> impl Iterator<Item = Sample> {
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut noise = move || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            ((state >> 33) as f64 / (1u64 << 31) as f64) - 0.5
+        };
+        (0..18_000)
+            .filter(|k| !(9_000..9_030).contains(k))
+            .map(move |k| {
+                let time = (k as f64 + 0.1 * noise()) / 100.0;
+                let alpha = 5.0 * DEG * time;
+                Sample {
+                    time,
+                    encoder: alpha.rem_euclid(TAU),
+                    gyro: 5.0 * DEG * 0.577 + 4e-5 * libm::sin(alpha + 1.0) + 1e-6 * noise(),
+                    accel: 0.2 + 0.05 * libm::cos(alpha - 0.3) + 1e-4 * noise(),
+                }
+            })
+    }
+
+    /// The AVX build of a sample's work gives the portable build's bits: the finder's whole
+    /// state after every sample, and its answer, for both references, with and without the
+    /// trend (where the processor has no AVX there is nothing to compare).
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn avx_and_portable_pushes_agree_to_the_bit() {
+        if !avx::get() {
+            return;
+        }
+        let site = Site {
+            latitude: 30.0 * DEG,
+            height: 0.0,
+        };
+        for reference in [Reference::Sine, Reference::Square] {
+            for trend in [false, true] {
+                let mut config = Config::new(site, Geometry::PAPER, reference).unwrap();
+                config.linear_drift = trend && reference == Reference::Sine;
+                config.spin_removal = true;
+                let (mut portable, mut fast) = (NorthFinder::new(config), NorthFinder::new(config));
+                for (k, s) in record().enumerate() {
+                    let a = portable.push_portable(s, &mut NoTrace).unwrap();
+                    // SAFETY: the processor has AVX (checked above).
+                    let b = unsafe { fast.push_avx(s, &mut NoTrace) }.unwrap();
+                    assert_eq!(a, b, "sample {k}");
+                    if k % 997 == 0 {
+                        assert_eq!(format!("{portable:?}"), format!("{fast:?}"), "sample {k}");
+                    }
+                }
+                assert_eq!(format!("{portable:?}"), format!("{fast:?}"));
+                let (a, b) = (portable.finish().unwrap(), fast.finish().unwrap());
+                assert_eq!(
+                    format!("{a:?}"),
+                    format!("{b:?}"),
+                    "{reference:?}, trend {trend}"
+                );
+                assert_eq!(a.demodulation.revolutions, 2);
+            }
+        }
     }
 }
