@@ -24,6 +24,7 @@ use std::time::Instant;
 use anyhow::{anyhow, Context, Result};
 use northfinder_sim::study;
 use northfinder_sim::study::budget::{Budget, BudgetError};
+use northfinder_sim::study::sweep::Known;
 use northfinder_sim::Scenario;
 use northfinder_solve::Method;
 
@@ -103,19 +104,30 @@ pub fn run(args: Args) -> Result<()> {
             .collect::<Result<Vec<_>>>()?;
         let mc_s = start.elapsed().as_secs_f64();
         let start = Instant::now();
+        let budgets = study::budget::budgets(&scenario, &methods);
+        // A point of a sweep that is the scenario itself (the duration sweep's two revolutions,
+        // the rate sweep's own rate) is the Monte Carlo's first trials: taken, not run again.
+        let known = Known {
+            scenario: &scenario,
+            outcomes: &outcomes,
+            budgets: &budgets,
+        };
         let mut swept = Vec::new();
         for s in &sweeps {
-            swept.push(s.sweep.run_with(&source, &|| bar.inc())?);
+            swept.push(s.sweep.run_known(&source, &|| bar.inc(), Some(&known))?);
         }
-        Ok((outcomes, mc_s, swept, start.elapsed().as_secs_f64()))
+        Ok((
+            outcomes,
+            mc_s,
+            budgets,
+            swept,
+            start.elapsed().as_secs_f64(),
+        ))
     })();
     bar.finish();
-    let (outcomes, mc_s, swept, sweep_s) = result?;
-    let budgets: Vec<(Method, Result<Budget, BudgetError>)> = methods
-        .iter()
-        .copied()
-        .zip(study::budget::budgets(&scenario, &methods))
-        .collect();
+    let (outcomes, mc_s, budgets, swept, sweep_s) = result?;
+    let budgets: Vec<(Method, Result<Budget, BudgetError>)> =
+        methods.iter().copied().zip(budgets).collect();
     let page = Page {
         args: &args,
         scenario: &scenario,
@@ -132,7 +144,7 @@ pub fn run(args: Args) -> Result<()> {
     })
     .with_context(|| format!("cannot write report `{}`", args.out.display()))?;
     emit(&format!(
-        "northfinder report: {} → {} (Monte Carlo {:.2} s, sweeps {:.2} s on {} threads)\n",
+        "northfinder report: {} → {} (Monte Carlo {:.2} s, budgets and sweeps {:.2} s on {} threads)\n",
         args.input.scenario.display(),
         args.out.display(),
         mc_s,

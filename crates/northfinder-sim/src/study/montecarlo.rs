@@ -233,6 +233,19 @@ pub fn run_each(
         .collect()
 }
 
+impl Outcome {
+    /// The outcome a run of the first `trials` of these trials would give (`scenario` the one
+    /// they ran on): trial i draws its stream `(seed, i)` whatever the count, so a shorter run's
+    /// trials are the first of a longer one's, bit for bit, and so are its statistics. None if
+    /// this run has fewer. Its wall time is 0: nothing is run.
+    pub fn first(&self, scenario: &Scenario, trials: u64) -> Option<Outcome> {
+        let n = usize::try_from(trials).ok()?;
+        let results = self.trials.get(..n)?.iter().copied().map(Ok).collect();
+        let sim = Simulator::new(scenario);
+        outcome(scenario, &sim, self.method, self.seed, results, 0.0).ok()
+    }
+}
+
 /// A method's outcome from its trials in index order: the first failed trial in that order
 /// (the same error for any number of threads), or the statistics of them all.
 fn outcome(

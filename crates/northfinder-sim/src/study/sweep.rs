@@ -47,8 +47,8 @@ use std::time::Instant;
 
 use crate::scenario::keys::{self, Key, Kind, Value};
 use crate::scenario::{OverrideError, Scenario, ScenarioError};
-use crate::study::budget::budgets as budgets_of;
-use crate::study::montecarlo;
+use crate::study::budget::{budgets as budgets_of, Budget, BudgetError};
+use crate::study::montecarlo::{self, Outcome};
 use crate::study::stats::Stats;
 use northfinder_solve::Method;
 
@@ -424,6 +424,62 @@ impl SweepOutcome {
     }
 }
 
+/// Runs already made that a sweep's point may be ([`Sweep::run_known`]): the Monte Carlo of
+/// some methods on one scenario and seed, and their budgets, in the same methods' order.
+#[derive(Clone, Copy, Debug)]
+pub struct Known<'a> {
+    /// The scenario they ran on.
+    pub scenario: &'a Scenario,
+    /// Each method's Monte Carlo.
+    pub outcomes: &'a [Outcome],
+    /// Each method's budget, in the outcomes' order.
+    pub budgets: &'a [Result<Budget, BudgetError>],
+}
+
+impl Known<'_> {
+    /// Each of `methods`' run of `trials` trials of `scenario` with `seed`, where these runs
+    /// are of that scenario and seed and hold that many trials of every one of the methods.
+    fn runs(
+        &self,
+        scenario: &Scenario,
+        methods: &[Method],
+        trials: u64,
+        seed: u64,
+    ) -> Option<Vec<Result<Outcome, montecarlo::Error>>> {
+        if self.scenario != scenario {
+            return None;
+        }
+        methods
+            .iter()
+            .map(|&m| {
+                let run = self
+                    .outcomes
+                    .iter()
+                    .find(|o| o.method == m && o.seed == seed)?;
+                run.first(scenario, trials).map(Ok)
+            })
+            .collect()
+    }
+
+    /// Each of `methods`' budget of `scenario`, where these are of it and every one was made.
+    fn budgets(
+        &self,
+        scenario: &Scenario,
+        methods: &[Method],
+    ) -> Option<Vec<Result<Budget, BudgetError>>> {
+        if self.scenario != scenario {
+            return None;
+        }
+        methods
+            .iter()
+            .map(|&m| {
+                let k = self.outcomes.iter().position(|o| o.method == m)?;
+                self.budgets.get(k)?.as_ref().ok().cloned().map(Ok)
+            })
+            .collect()
+    }
+}
+
 impl Sweep {
     /// The number of trials the whole sweep runs: values × methods × trials (a progress bar's
     /// length), saturating at `u64::MAX`.
@@ -458,6 +514,19 @@ impl Sweep {
         source: &Source,
         progress: &(dyn Fn() + Sync),
     ) -> Result<SweepOutcome, SweepError> {
+        self.run_known(source, progress, None)
+    }
+
+    /// [`Sweep::run_with`], a point whose scenario is `known`'s taken from it rather than run
+    /// again (the same trials, bit for bit: [`Outcome::first`]; the same budgets), its trials
+    /// counted to `progress` at once. A report's sweeps pass in its own Monte Carlo: the
+    /// duration and rate sweeps each hold the scenario itself as a point.
+    pub fn run_known(
+        &self,
+        source: &Source,
+        progress: &(dyn Fn() + Sync),
+        known: Option<&Known>,
+    ) -> Result<SweepOutcome, SweepError> {
         if self.methods.is_empty() {
             return Err(SweepError::Empty("no methods to run"));
         }
@@ -472,9 +541,17 @@ impl Sweep {
         for (&value, scenario) in self.values.iter().zip(&scenarios) {
             // Each value's records are made once for all the methods, and its noise-free
             // records once for all their budgets.
-            let runs =
-                montecarlo::run_each(scenario, &self.methods, self.trials, self.seed, progress);
-            let mut budgets = None;
+            let taken = known.and_then(|k| k.runs(scenario, &self.methods, self.trials, self.seed));
+            let runs = match taken {
+                Some(runs) => {
+                    (0..self.trials * self.methods.len() as u64).for_each(|_| progress());
+                    runs
+                }
+                None => {
+                    montecarlo::run_each(scenario, &self.methods, self.trials, self.seed, progress)
+                }
+            };
+            let mut budgets = known.and_then(|k| k.budgets(scenario, &self.methods));
             for (&method, run) in self.methods.iter().zip(runs) {
                 let o = match run {
                     Ok(o) => o,
@@ -858,6 +935,52 @@ mod tests {
         }
         assert!(o.curve(Method::Optimal).is_none());
         assert_eq!(o.point(2, Method::Paper), o.points.last());
+    }
+
+    /// A point that is a known run's scenario is taken from it, and is what running it gives,
+    /// bit for bit (the wall times aside): from a longer run, on the fused path (the paper
+    /// scenario) and on shared records (with a 16-bit encoder, which the fused path does not
+    /// take); every trial still counted once.
+    #[test]
+    fn a_known_run_gives_the_point_its_own_run_gives() {
+        for overrides in [vec![], vec!["encoder.bits=16".to_string()]] {
+            let source = Source::new(PAPER, "paper.toml", overrides.clone());
+            let base = source.base().unwrap();
+            let methods = vec![Method::Paper, Method::Optimal];
+            let sweep = Sweep {
+                key: "sampling.duration_s".into(),
+                values: vec![144.0, 72.0],
+                methods: methods.clone(),
+                trials: 8,
+                seed: 5,
+            };
+            let outcomes: Vec<Outcome> = montecarlo::run_each(&base, &methods, 12, 5, &|| {})
+                .into_iter()
+                .map(Result::unwrap)
+                .collect();
+            let budgets = budgets_of(&base, &methods);
+            let known = Known {
+                scenario: &base,
+                outcomes: &outcomes,
+                budgets: &budgets,
+            };
+            let calls = AtomicU64::new(0);
+            let count = || {
+                calls.fetch_add(1, Ordering::Relaxed);
+            };
+            let mut taken = sweep.run_known(&source, &count, Some(&known)).unwrap();
+            assert_eq!(calls.into_inner(), sweep.total_trials(), "{overrides:?}");
+            let mut run = sweep.run(&source).unwrap();
+            // The base's point was taken (nothing run: no wall time), the other run.
+            assert!(taken
+                .points
+                .iter()
+                .all(|p| (p.wall_s == 0.0) == (p.value == 72.0)));
+            for p in taken.points.iter_mut().chain(run.points.iter_mut()) {
+                p.wall_s = 0.0;
+            }
+            assert_eq!(taken.points, run.points, "{overrides:?}");
+        }
     }
 
     /// Every value runs on the same random streams: the first of two equal values and a
