@@ -379,7 +379,7 @@ impl NorthFinder {
     /// the reading plus whole turns, chosen so that the unwrapped step is the short way round.
     /// Adding 2π·turns to each reading, rather than summing steps, keeps the unwrapped angle as
     /// precise as the reading itself.
-    #[inline]
+    #[inline(always)]
     fn check(&mut self, s: Sample, index: usize) -> Result<Point, Error> {
         let step = self.checks.check(&s, index)?;
         if let Some(d) = step {

@@ -104,7 +104,7 @@ pub struct Demodulated {
 impl Lockin {
     /// The basis of a sample at encoder angle `angle` whose arc reaches `half` to either side
     /// (rad, the square wave's averaging), at time `tau` from the run's first sample.
-    #[inline]
+    #[inline(always)]
     pub fn basis(&self, angle: f64, half: f64, tau: f64) -> Basis {
         let (s, c) = libm::sincos(angle + self.phase);
         let x = [1.0, c, s, tau];
