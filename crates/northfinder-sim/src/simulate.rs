@@ -403,6 +403,51 @@ impl Simulator {
         self.solve_each_into(methods, rng, &mut Vec::new())
     }
 
+    /// A trial's readings, drawn once from `rng`, solved by each of the streaming `methods`
+    /// (in their order) over its first `ends[j]` samples, for each j (`ends` ascending):
+    /// `answers[j][m]`, what [`Simulator::solve_each`] of a simulator this one
+    /// [extends](Simulator::extends) by its length gives, for the cost of this one's record
+    /// ([`northfinder_solve::session::solve_each_prefixes`]). A method that cannot stream is
+    /// refused by name.
+    pub fn solve_each_prefixes<R: Rng + Clone + Jump>(
+        &self,
+        methods: &[Method],
+        rng: R,
+        ends: &[usize],
+    ) -> Vec<Vec<Result<northfinder_core::Solution, SolveError>>> {
+        let setup = match self.setup() {
+            Ok(setup) => setup,
+            Err(e) => {
+                let refused: Vec<_> = methods.iter().map(|_| Err(e.into())).collect();
+                return ends.iter().map(|_| refused.clone()).collect();
+            }
+        };
+        let (layout, all) = (self.layout(), Pairing::All);
+        let rows = self.readings(rng);
+        northfinder_solve::session::solve_each_prefixes(&setup, methods, layout, all, rows, ends)
+            .into_iter()
+            .map(|each| {
+                each.into_iter()
+                    .map(|assessed| assessed.map(|a| a.solution))
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// Whether `shorter` is this simulator but for a record no longer: every trial's record of
+    /// it is the first [`Simulator::len`] samples of this one's, bit for bit (a trial draws its
+    /// stream sample by sample, and nothing of a simulator but its length depends on the
+    /// record's duration: `tests/prefixes.rs`).
+    pub fn extends(&self, shorter: &Simulator) -> bool {
+        if shorter.samples > self.samples {
+            return false;
+        }
+        let mut same = shorter.clone();
+        same.samples = self.samples;
+        // Every field, floats to the bit (Debug prints each float's shortest round trip).
+        format!("{same:?}") == format!("{self:?}")
+    }
+
     /// [`Simulator::solve_each`], with `rows` to hold the record where one must be held (cleared
     /// first; a caller solving many trials keeps one buffer and allocates once).
     ///

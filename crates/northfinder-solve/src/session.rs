@@ -437,6 +437,27 @@ pub fn solve_each<I: IntoIterator<Item = Row>>(
     pairing: Pairing,
     rows: I,
 ) -> Vec<Result<Assessed, SolveError>> {
+    solve_each_prefixes(setup, methods, layout, pairing, rows, &[usize::MAX])
+        .pop()
+        .expect("one prefix")
+}
+
+/// [`solve_each`] of the first `ends[j]` rows, for each j (`ends` ascending), from one pass
+/// over the rows: `answers[j][m]`. A session's state after n rows does not depend on the rows
+/// after them (the screen waits for a row's two successors, and a record's end is what
+/// [`Session::finish`] is told), so each prefix's answers are a copy of the sessions at its end,
+/// finished: what solving that prefix alone gives, bit for bit. An end beyond the rows is the
+/// whole record. A duration sweep's records are each other's prefixes (one trial's stream at
+/// every length): one pass then solves them all.
+pub fn solve_each_prefixes<I: IntoIterator<Item = Row>>(
+    setup: &Setup,
+    methods: &[Method],
+    layout: Layout,
+    pairing: Pairing,
+    rows: I,
+    ends: &[usize],
+) -> Vec<Vec<Result<Assessed, SolveError>>> {
+    debug_assert!(ends.windows(2).all(|w| w[0] <= w[1]), "ends ascending");
     // Each method's session as it would start alone (its refusal, if any, is its own); the
     // first front serves them all (every front starts the same).
     let mut front = None;
@@ -452,29 +473,46 @@ pub fn solve_each<I: IntoIterator<Item = Row>>(
         }
     }
     let Some(mut front) = front else {
-        return refused
-            .into_iter()
-            .map(|e| Err(e.expect("refused")))
-            .collect();
+        let all_refused: Vec<_> = refused.iter().map(|e| Err(e.expect("refused"))).collect();
+        return ends.iter().map(|_| all_refused.clone()).collect();
     };
-    let mut result = Ok(());
-    for (k, row) in rows.into_iter().enumerate() {
-        result = front.push_line(row, k as u64 + 2, &mut solvers, false);
-        if result.is_err() {
-            break;
+    let (mut result, mut fed) = (Ok(()), 0usize);
+    let mut rows = rows.into_iter();
+    let mut answers = Vec::with_capacity(ends.len());
+    for (j, &end) in ends.iter().enumerate() {
+        while result.is_ok() && fed < end {
+            let Some(row) = rows.next() else { break };
+            result = front.push_line(row, fed as u64 + 2, &mut solvers, false);
+            fed += 1;
         }
+        answers.push(if j + 1 == ends.len() {
+            finish_each(&mut front, std::mem::take(&mut solvers), &refused, result)
+        } else {
+            finish_each(&mut front.clone(), solvers.clone(), &refused, result)
+        });
     }
+    answers
+}
+
+/// Each method's answer (`refused` its refusal, if any, the solvers those not refused) once the
+/// rows fed so far ended with `result`.
+fn finish_each(
+    front: &mut Front,
+    mut solvers: Vec<Solver>,
+    refused: &[Option<SolveError>],
+    result: Result<(), SolveError>,
+) -> Vec<Result<Assessed, SolveError>> {
     let result = result.and_then(|()| front.finish(&mut solvers, false));
     let mut solved = solvers.into_iter();
     refused
-        .into_iter()
+        .iter()
         .map(|refusal| match refusal {
-            Some(e) => Err(e),
+            Some(e) => Err(*e),
             None => {
                 let solver = solved.next().expect("a solver a method not refused");
                 match result {
                     Err(e) => Err(solver.failed.unwrap_or(e)),
-                    Ok(()) => solver.finish(&front),
+                    Ok(()) => solver.finish(front),
                 }
             }
         })

@@ -233,6 +233,95 @@ pub fn run_each(
         .collect()
 }
 
+/// [`run_each`] of each of `scenarios` (in their order: `runs[s][m]`), where they are one
+/// scenario at several record lengths: each trial's longest record is made once and solved by
+/// every method over each scenario's length ([`Simulator::solve_each_prefixes`]; a session's
+/// state after n rows does not depend on what follows them), so a duration sweep pays for its
+/// longest point alone. The same trials, bit for bit, as [`run_each`] of each scenario. Where
+/// the scenarios are not one record at several lengths ([`Simulator::extends`]), a method runs
+/// fused ([`crate::study::fused`]) or cannot stream, each scenario is run by [`run_each`].
+/// `progress` is called once a (trial, method, scenario); every outcome of the shared pass
+/// carries its whole wall time.
+pub fn run_lengths(
+    scenarios: &[Scenario],
+    methods: &[Method],
+    trials: u64,
+    seed: u64,
+    progress: &(dyn Fn() + Sync),
+) -> Vec<Vec<Result<Outcome, Error>>> {
+    let each = || {
+        scenarios
+            .iter()
+            .map(|s| run_each(s, methods, trials, seed, progress))
+            .collect()
+    };
+    if let Err(e) = check_trials(trials) {
+        return scenarios
+            .iter()
+            .map(|_| methods.iter().map(|_| Err(e)).collect())
+            .collect();
+    }
+    let sims: Vec<Simulator> = scenarios.iter().map(Simulator::new).collect();
+    let Some(longest) = (0..sims.len()).max_by_key(|&k| sims[k].len()) else {
+        return Vec::new();
+    };
+    let long = &sims[longest];
+    let shared = scenarios.len() > 1
+        && sims.iter().all(|s| long.extends(s))
+        && methods
+            .iter()
+            .all(|&m| m.streams() && Plan::new(long, m).is_none());
+    if !shared {
+        return each();
+    }
+    // The lengths in ascending order, and where each scenario's answers are among them.
+    let mut ends: Vec<usize> = sims.iter().map(Simulator::len).collect();
+    ends.sort_unstable();
+    ends.dedup();
+    let at: Vec<usize> = sims
+        .iter()
+        .map(|s| ends.binary_search(&s.len()).expect("a length"))
+        .collect();
+    let truth = *long.truth();
+    let start = Instant::now();
+    // results[trial][end][method].
+    let results: Vec<Vec<Vec<Result<Trial, TrialError>>>> = (0..trials)
+        .into_par_iter()
+        .map(|index| {
+            long.solve_each_prefixes(methods, rng(seed, index), &ends)
+                .into_iter()
+                .map(|per_method| {
+                    per_method
+                        .into_iter()
+                        .map(|solution| {
+                            solution
+                                .map(|solution| Trial::new(index, solution, &truth))
+                                .map_err(|error| TrialError { index, error })
+                        })
+                        .collect()
+                })
+                .collect()
+        })
+        .inspect(|_| (0..methods.len() * scenarios.len()).for_each(|_| progress()))
+        .collect();
+    let wall_s = start.elapsed().as_secs_f64();
+    scenarios
+        .iter()
+        .zip(&sims)
+        .zip(at)
+        .map(|((scenario, sim), j)| {
+            methods
+                .iter()
+                .enumerate()
+                .map(|(m, &method)| {
+                    let column = results.iter().map(|per| per[j][m]).collect();
+                    outcome(scenario, sim, method, seed, column, wall_s)
+                })
+                .collect()
+        })
+        .collect()
+}
+
 impl Outcome {
     /// The outcome a run of the first `trials` of these trials would give (`scenario` the one
     /// they ran on): trial i draws its stream `(seed, i)` whatever the count, so a shorter run's

@@ -538,19 +538,35 @@ impl Sweep {
         let scenarios = self.scenarios(source)?;
         let mut points = Vec::with_capacity(scenarios.len() * self.methods.len());
         let (mut refused, mut first_refusal) = (Vec::new(), None);
-        for (&value, scenario) in self.values.iter().zip(&scenarios) {
-            // Each value's records are made once for all the methods, and its noise-free
-            // records once for all their budgets.
-            let taken = known.and_then(|k| k.runs(scenario, &self.methods, self.trials, self.seed));
-            let runs = match taken {
-                Some(runs) => {
-                    (0..self.trials * self.methods.len() as u64).for_each(|_| progress());
-                    runs
-                }
-                None => {
-                    montecarlo::run_each(scenario, &self.methods, self.trials, self.seed, progress)
-                }
-            };
+        // Each value's records are made once for all the methods, and a record long enough for
+        // several values once for all of them (a duration sweep:
+        // [`montecarlo::run_lengths`]); a value that is a known run is taken from it.
+        let mut runs: Vec<Option<Vec<Result<Outcome, montecarlo::Error>>>> = scenarios
+            .iter()
+            .map(|scenario| {
+                known.and_then(|k| k.runs(scenario, &self.methods, self.trials, self.seed))
+            })
+            .collect();
+        let taken = runs.iter().filter(|r| r.is_some()).count() as u64;
+        (0..taken * self.trials * self.methods.len() as u64).for_each(|_| progress());
+        let left: Vec<usize> = (0..scenarios.len())
+            .filter(|&k| runs[k].is_none())
+            .collect();
+        let ran = montecarlo::run_lengths(
+            &left
+                .iter()
+                .map(|&k| scenarios[k].clone())
+                .collect::<Vec<_>>(),
+            &self.methods,
+            self.trials,
+            self.seed,
+            progress,
+        );
+        for (k, run) in left.into_iter().zip(ran) {
+            runs[k] = Some(run);
+        }
+        for ((&value, scenario), runs) in self.values.iter().zip(&scenarios).zip(runs) {
+            let runs = runs.expect("every value run or taken");
             let mut budgets = known.and_then(|k| k.budgets(scenario, &self.methods));
             for (&method, run) in self.methods.iter().zip(runs) {
                 let o = match run {
