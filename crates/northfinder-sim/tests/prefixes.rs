@@ -150,3 +150,34 @@ fn lengths_run_together_give_each_length_own_run() {
         }
     }
 }
+
+/// The budgets of a duration sweep made in one pass are each length's own budgets: the
+/// navigation-grade scenario (its quantizations and sway random terms, 32 records each) at
+/// three lengths, bit for bit; with a method that cannot stream, each length on its own, the
+/// same.
+#[test]
+fn budgets_at_several_lengths_are_each_lengths_own() {
+    use northfinder_sim::study::budget::{budgets, budgets_each};
+    let at = |d: &str| common::scenario("navigation-grade", &[d]);
+    let scenarios = [
+        at("sampling.duration_s=144"),
+        at("sampling.duration_s=72"),
+        at("sampling.duration_s=108"),
+    ];
+    for methods in [
+        &[Method::Paper, Method::Optimal][..],
+        &[Method::Optimal, Method::PaperBandPass][..],
+    ] {
+        let together = budgets_each(&scenarios, methods);
+        for (scenario, together) in scenarios.iter().zip(together) {
+            let alone = budgets(scenario, methods);
+            assert_eq!(together.len(), alone.len());
+            for (a, b) in together.iter().zip(&alone) {
+                match (a, b) {
+                    (Ok(a), Ok(b)) => assert_eq!(a, b, "{} s", scenario.sampling.duration_s),
+                    (a, b) => assert_eq!(a.is_ok(), b.is_ok(), "{a:?} {b:?}"),
+                }
+            }
+        }
+    }
+}

@@ -119,31 +119,57 @@ pub fn budget(scenario: &Scenario, method: Method) -> Result<Budget, BudgetError
 /// calibration's own σ at the scenario's heading ("calibration's own σ",
 /// [`northfinder_solve::calibration::Correction::azimuth_variance`]).
 pub fn budgets(scenario: &Scenario, methods: &[Method]) -> Vec<Result<Budget, BudgetError>> {
-    let mut plain = scenario.clone();
-    plain.calibration = None;
-    let deterministic = deterministic_terms(&plain, methods);
-    let mut after: Vec<Option<Result<Vec<Term>, BudgetError>>> = match &scenario.calibration {
-        Some(c) => calibrated_terms(&plain, c, methods)
-            .into_iter()
-            .map(Some)
-            .collect(),
-        None => methods.iter().map(|_| None).collect(),
-    };
-    methods
+    budgets_each(std::slice::from_ref(scenario), methods)
+        .pop()
+        .expect("one scenario")
+}
+
+/// [`budgets`] of each of `scenarios` (`budgets[s][m]`): where they are one scenario at several
+/// record lengths (a duration sweep), each noise-free record is made at the longest alone and
+/// solved at every length in one pass (the same budgets, bit for bit: [`Simulator::extends`]).
+pub fn budgets_each(
+    scenarios: &[Scenario],
+    methods: &[Method],
+) -> Vec<Vec<Result<Budget, BudgetError>>> {
+    let plains: Vec<Scenario> = scenarios
         .iter()
+        .map(|s| {
+            let mut plain = s.clone();
+            plain.calibration = None;
+            plain
+        })
+        .collect();
+    let deterministic = deterministic_terms_each(&plains, methods);
+    scenarios
+        .iter()
+        .zip(&plains)
         .zip(deterministic)
-        .zip(after.iter_mut())
-        .map(|((&method, fixed), after)| {
-            let mut terms = random(&plain, method);
-            match after.take() {
-                None => terms.extend(fixed?),
-                Some(after) => {
-                    let covered = |t: &Term| CALIBRATED.iter().any(|g| g.name() == t.name);
-                    terms.extend(fixed?.into_iter().filter(|t| !(t.bias && covered(t))));
-                    terms.extend(after?);
-                }
-            }
-            Ok(Budget { method, terms })
+        .map(|((scenario, plain), deterministic)| {
+            let mut after: Vec<Option<Result<Vec<Term>, BudgetError>>> = match &scenario.calibration
+            {
+                Some(c) => calibrated_terms(plain, c, methods)
+                    .into_iter()
+                    .map(Some)
+                    .collect(),
+                None => methods.iter().map(|_| None).collect(),
+            };
+            methods
+                .iter()
+                .zip(deterministic)
+                .zip(after.iter_mut())
+                .map(|((&method, fixed), after)| {
+                    let mut terms = random(plain, method);
+                    match after.take() {
+                        None => terms.extend(fixed?),
+                        Some(after) => {
+                            let covered = |t: &Term| CALIBRATED.iter().any(|g| g.name() == t.name);
+                            terms.extend(fixed?.into_iter().filter(|t| !(t.bias && covered(t))));
+                            terms.extend(after?);
+                        }
+                    }
+                    Ok(Budget { method, terms })
+                })
+                .collect()
         })
         .collect()
 }
@@ -402,94 +428,176 @@ fn static_terms(sc: &Scenario) -> Vec<Term> {
 ///
 /// Each record is made once and solved by every method; the records are made in parallel.
 fn deterministic_terms(sc: &Scenario, methods: &[Method]) -> Vec<Result<Vec<Term>, BudgetError>> {
-    let clean = noise_free(sc);
-    // Each group's keys are copied from the scenario into the error-free one; a group whose copy
-    // changes nothing is off. Index 0 is the error-free instrument itself, the reference.
-    let mut scenarios = vec![("nothing (the error-free instrument)", clean.clone())];
-    for group in BudgetGroup::ALL {
-        let mut s = clean.clone();
-        group.copy(&mut s, sc);
-        if s != clean {
-            scenarios.push((group.name(), s));
-        }
-    }
-    // solutions[scenario][trial][method], trials 0 and 1 first.
-    let solve_trials = |which: &[usize], trials: std::ops::Range<u64>| {
-        let jobs: Vec<(usize, u64)> = which
-            .iter()
-            .flat_map(|&i| trials.clone().map(move |t| (i, t)))
-            .collect();
-        jobs.into_par_iter()
-            .map(|(i, t)| Simulator::new(&scenarios[i].1).solve_each(methods, rng(0, t)))
-            .collect::<Vec<_>>()
-    };
-    let all: Vec<usize> = (0..scenarios.len()).collect();
-    let mut solutions: Solutions = solve_trials(&all, 0..2)
-        .chunks(2)
-        .map(<[_]>::to_vec)
+    deterministic_terms_each(std::slice::from_ref(sc), methods)
+        .pop()
+        .expect("one scenario")
+}
+
+/// Solutions by scenario, trial and method.
+type Solutions = Vec<Vec<Vec<Result<Solution, SolveError>>>>;
+
+/// [`deterministic_terms`] of each of `scs` (`terms[s][m]`). Where they are one scenario at
+/// several record lengths ([`Simulator::extends`]) and every method streams, each noise-free
+/// record is made at the longest length alone and solved at every length in one pass
+/// ([`Simulator::solve_each_prefixes`]): the same solutions, bit for bit, as each length's own
+/// records (`tests/prefixes.rs`), for the cost of the longest.
+fn deterministic_terms_each(
+    scs: &[Scenario],
+    methods: &[Method],
+) -> Vec<Vec<Result<Vec<Term>, BudgetError>>> {
+    // Each value's groups: each group's keys are copied from its scenario into the error-free
+    // one; a group whose copy changes nothing is off. Index 0 is the error-free instrument
+    // itself, the reference.
+    let lists: Vec<Vec<(&'static str, Scenario)>> = scs
+        .iter()
+        .map(|sc| {
+            let clean = noise_free(sc);
+            let mut list = vec![("nothing (the error-free instrument)", clean.clone())];
+            for group in BudgetGroup::ALL {
+                let mut s = clean.clone();
+                group.copy(&mut s, sc);
+                if s != clean {
+                    list.push((group.name(), s));
+                }
+            }
+            list
+        })
         .collect();
-    type Solutions = Vec<Vec<Vec<Result<Solution, SolveError>>>>;
-    let error = |solutions: &Solutions, i: usize, t: usize, m: usize| {
+    let sims: Vec<Vec<Simulator>> = lists
+        .iter()
+        .map(|list| list.iter().map(|(_, s)| Simulator::new(s)).collect())
+        .collect();
+    let names = |v: usize| lists[v].iter().map(|(n, _)| *n).collect::<Vec<_>>();
+    // The value whose records are the longest, if every value's are their first samples.
+    let longest = (0..sims.len()).max_by_key(|&v| sims[v].first().map_or(0, Simulator::len));
+    let long = longest.filter(|&l| {
+        scs.len() > 1
+            && methods.iter().all(|m| m.streams())
+            && (0..sims.len()).all(|v| {
+                names(v) == names(l) && sims[l].iter().zip(&sims[v]).all(|(a, b)| a.extends(b))
+            })
+    });
+    // solutions[v][i][t][m] for the groups `which` of each value (the others left empty), the
+    // trials `trials`.
+    let solve_trials = |which: &[Vec<usize>], trials: std::ops::Range<u64>| -> Vec<Solutions> {
+        let mut out: Vec<Solutions> = lists.iter().map(|l| vec![Vec::new(); l.len()]).collect();
+        if let Some(l) = long {
+            let mut groups: Vec<usize> = which.iter().flatten().copied().collect();
+            groups.sort_unstable();
+            groups.dedup();
+            let mut ends: Vec<usize> = sims.iter().map(|s| s[0].len()).collect();
+            ends.sort_unstable();
+            ends.dedup();
+            let jobs: Vec<(usize, u64)> = groups
+                .iter()
+                .flat_map(|&i| trials.clone().map(move |t| (i, t)))
+                .collect();
+            let solved: Vec<_> = jobs
+                .par_iter()
+                .map(|&(i, t)| sims[l][i].solve_each_prefixes(methods, rng(0, t), &ends))
+                .collect();
+            for (&(i, _), at_ends) in jobs.iter().zip(solved) {
+                for (v, solutions) in out.iter_mut().enumerate() {
+                    if which[v].contains(&i) {
+                        let j = ends.binary_search(&sims[v][0].len()).expect("a length");
+                        solutions[i].push(at_ends[j].clone());
+                    }
+                }
+            }
+        } else {
+            let jobs: Vec<(usize, usize, u64)> = which
+                .iter()
+                .enumerate()
+                .flat_map(|(v, w)| {
+                    let trials = trials.clone();
+                    w.iter()
+                        .flat_map(move |&i| trials.clone().map(move |t| (v, i, t)))
+                })
+                .collect();
+            let solved: Vec<_> = jobs
+                .par_iter()
+                .map(|&(v, i, t)| sims[v][i].solve_each(methods, rng(0, t)))
+                .collect();
+            for (&(v, i, _), solutions) in jobs.iter().zip(solved) {
+                out[v][i].push(solutions);
+            }
+        }
+        out
+    };
+    let all: Vec<Vec<usize>> = lists.iter().map(|l| (0..l.len()).collect()).collect();
+    let mut solutions = solve_trials(&all, 0..2);
+    let error = |solutions: &Solutions, v: usize, i: usize, t: usize, m: usize| {
         let wrong = |term: &'static str| move |error| BudgetError { term, error };
-        let reference = solutions[0][t][m].map_err(wrong(scenarios[0].0))?;
-        let solution = solutions[i][t][m].map_err(wrong(scenarios[i].0))?;
+        let reference = solutions[0][t][m].map_err(wrong(lists[v][0].0))?;
+        let solution = solutions[i][t][m].map_err(wrong(lists[v][i].0))?;
         Ok::<_, BudgetError>(northfinder_core::angle::wrap_pi(
             solution.attitude.azimuth - reference.attitude.azimuth,
         ))
     };
     // A group is random where the first two records' errors differ for some method: then it
-    // (and the reference) is solved for all the trials.
-    let random: Vec<usize> = (1..scenarios.len())
-        .filter(|&i| {
-            (0..methods.len()).any(|m| {
-                match (error(&solutions, i, 0, m), error(&solutions, i, 1, m)) {
-                    (Ok(a), Ok(b)) => a != b,
-                    _ => false,
-                }
-            })
+    // (and the reference, unless its records are one record: nothing in it falls at a random
+    // phase) is solved for all the trials.
+    let which: Vec<Vec<usize>> = (0..lists.len())
+        .map(|v| {
+            let s = &solutions[v];
+            let random: Vec<usize> = (1..lists[v].len())
+                .filter(|&i| {
+                    (0..methods.len()).any(|m| {
+                        matches!((error(s, v, i, 0, m), error(s, v, i, 1, m)), (Ok(a), Ok(b)) if a != b)
+                    })
+                })
+                .collect();
+            if random.is_empty() {
+                return random;
+            }
+            let fixed_reference = s[0][0] == s[0][1];
+            std::iter::once(0)
+                .filter(|_| !fixed_reference)
+                .chain(random)
+                .collect()
         })
         .collect();
-    if !random.is_empty() {
-        // The error-free instrument's records are one record where its first two are (nothing
-        // in it falls at a random phase): then it is not made again.
-        let fixed_reference = solutions[0][0] == solutions[0][1];
-        let which: Vec<usize> = std::iter::once(0)
-            .filter(|_| !fixed_reference)
-            .chain(random.iter().copied())
-            .collect();
-        let more = solve_trials(&which, 2..PHASE_TRIALS);
-        let per = (PHASE_TRIALS - 2) as usize;
-        for (&i, chunk) in which.iter().zip(more.chunks(per)) {
-            solutions[i].extend_from_slice(chunk);
+    let more = solve_trials(&which, 2..PHASE_TRIALS);
+    for (v, (solutions, more)) in solutions.iter_mut().zip(more).enumerate() {
+        for (i, chunk) in more.into_iter().enumerate() {
+            if which[v].contains(&i) {
+                solutions[i].extend(chunk);
+            }
         }
-        if fixed_reference {
+        let random = which[v].iter().any(|&i| i > 0);
+        if random && !which[v].contains(&0) {
             let first = solutions[0][0].clone();
             solutions[0].resize(PHASE_TRIALS as usize, first);
         }
     }
-    (0..methods.len())
-        .map(|m| {
-            // The reference must solve for this method before any group is looked at.
-            error(&solutions, 0, 0, m)?;
-            error(&solutions, 0, 1, m)?;
-            let mut terms = Vec::new();
-            for i in 1..scenarios.len() {
-                let name = scenarios[i].0;
-                let first = [error(&solutions, i, 0, m)?, error(&solutions, i, 1, m)?];
-                if first[0] == first[1] {
-                    terms.push(Term {
-                        name,
-                        azimuth: first[0],
-                        bias: true,
-                    });
-                    continue;
-                }
-                let errors = (0..solutions[i].len())
-                    .map(|t| error(&solutions, i, t, m))
-                    .collect::<Result<Vec<f64>, _>>()?;
-                terms.extend(phase_terms(name, &errors));
-            }
-            Ok(terms)
+    (0..lists.len())
+        .map(|v| {
+            let s = &solutions[v];
+            (0..methods.len())
+                .map(|m| {
+                    // The reference must solve for this method before any group is looked at.
+                    error(s, v, 0, 0, m)?;
+                    error(s, v, 0, 1, m)?;
+                    let mut terms = Vec::new();
+                    for i in 1..lists[v].len() {
+                        let name = lists[v][i].0;
+                        let first = [error(s, v, i, 0, m)?, error(s, v, i, 1, m)?];
+                        if first[0] == first[1] {
+                            terms.push(Term {
+                                name,
+                                azimuth: first[0],
+                                bias: true,
+                            });
+                            continue;
+                        }
+                        let errors = (0..s[i].len())
+                            .map(|t| error(s, v, i, t, m))
+                            .collect::<Result<Vec<f64>, _>>()?;
+                        terms.extend(phase_terms(name, &errors));
+                    }
+                    Ok(terms)
+                })
+                .collect()
         })
         .collect()
 }

@@ -47,7 +47,7 @@ use std::time::Instant;
 
 use crate::scenario::keys::{self, Key, Kind, Value};
 use crate::scenario::{OverrideError, Scenario, ScenarioError};
-use crate::study::budget::{budgets as budgets_of, Budget, BudgetError};
+use crate::study::budget::{budgets_each, Budget, BudgetError};
 use crate::study::montecarlo::{self, Outcome};
 use crate::study::stats::Stats;
 use northfinder_solve::Method;
@@ -565,9 +565,32 @@ impl Sweep {
         for (k, run) in left.into_iter().zip(ran) {
             runs[k] = Some(run);
         }
-        for ((&value, scenario), runs) in self.values.iter().zip(&scenarios).zip(runs) {
+        // Each value's budgets: a known run's taken, the others made for the values some method
+        // solved, at several lengths in one pass ([`budgets_each`]).
+        let mut budgets: Vec<Option<Vec<Result<Budget, BudgetError>>>> = scenarios
+            .iter()
+            .map(|scenario| known.and_then(|k| k.budgets(scenario, &self.methods)))
+            .collect();
+        let need: Vec<usize> = (0..scenarios.len())
+            .filter(|&k| {
+                budgets[k].is_none()
+                    && runs[k]
+                        .as_ref()
+                        .is_some_and(|r| r.iter().any(Result::is_ok))
+            })
+            .collect();
+        let made = budgets_each(
+            &need
+                .iter()
+                .map(|&k| scenarios[k].clone())
+                .collect::<Vec<_>>(),
+            &self.methods,
+        );
+        for (k, made) in need.into_iter().zip(made) {
+            budgets[k] = Some(made);
+        }
+        for ((&value, runs), budgets) in self.values.iter().zip(runs).zip(budgets) {
             let runs = runs.expect("every value run or taken");
-            let mut budgets = known.and_then(|k| k.budgets(scenario, &self.methods));
             for (&method, run) in self.methods.iter().zip(runs) {
                 let o = match run {
                     Ok(o) => o,
@@ -587,12 +610,11 @@ impl Sweep {
                         continue;
                     }
                 };
-                let budget = &budgets.get_or_insert_with(|| budgets_of(scenario, &self.methods))
-                    [self
-                        .methods
-                        .iter()
-                        .position(|&m| m == method)
-                        .expect("a sweep's method")];
+                let budget = &budgets.as_ref().expect("a value some method solved")[self
+                    .methods
+                    .iter()
+                    .position(|&m| m == method)
+                    .expect("a sweep's method")];
                 let predicted = match budget {
                     Ok(b) => Prediction {
                         sigma: b.sigma(),
@@ -974,7 +996,7 @@ mod tests {
                 .into_iter()
                 .map(Result::unwrap)
                 .collect();
-            let budgets = budgets_of(&base, &methods);
+            let budgets = crate::study::budget::budgets(&base, &methods);
             let known = Known {
                 scenario: &base,
                 outcomes: &outcomes,
