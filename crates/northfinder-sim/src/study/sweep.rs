@@ -325,7 +325,10 @@ pub struct Point {
     pub reported_sigma: f64,
     /// The fraction of trials with |azimuth error| below twice their own reported σ.
     pub within_2sigma: f64,
-    /// Wall-clock time of its trials, s.
+    /// Wall-clock time of its trials, s: of all the methods of its value together (their
+    /// records are shared), of all the values of one pass where a duration sweep solves its
+    /// lengths together ([`montecarlo::run_lengths`]), and 0 for a point taken from a known run
+    /// ([`Sweep::run_known`]).
     pub wall_s: f64,
 }
 
