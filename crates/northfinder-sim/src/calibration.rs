@@ -382,7 +382,7 @@ fn correction(m: &MethodCalibration) -> Result<Correction, String> {
 }
 
 /// The true value (SI) of each parameter of the model that a scenario's instrument has, by the
-/// names of [`unit`]: from its installed axes ([`crate::simulate::installed`]), scale factors,
+/// names of [`unit()`]: from its installed axes ([`crate::simulate::installed`]), scale factors,
 /// lock-in and constant drift and bias. The once-per-revolution terms, which each method sees
 /// its own way, and the centripetal term have none here.
 ///

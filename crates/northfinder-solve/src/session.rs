@@ -1,5 +1,5 @@
 //! The streaming session: a record solved one row at a time, for any channel count and either
-//! gyro output, by the method asked for. The batch solve ([`crate::solve`]) and `solve --follow`
+//! gyro output, by the method asked for. The batch solve ([`crate::solve()`]) and `solve --follow`
 //! are both this machine.
 //!
 //! - Rates go to one [`NorthFinder`] per solved channel.

@@ -26,7 +26,7 @@ pub struct Setup {
     /// solution is refused.
     pub max_tilt: f64,
     /// Estimate a linear drift of each sensor jointly with its mean and the once-per-revolution
-    /// signal ([`northfinder_core::lockin::Lockin::demodulate_linear`]; the sine and optimal
+    /// signal ([`northfinder_core::lockin::Lockin::demodulate`] with its trend; the sine and optimal
     /// methods only).
     pub linear_drift: bool,
     /// The lock-ins' window ([`northfinder_core::window`]): None (the default) to keep, on

@@ -6,10 +6,10 @@
 //! external fonts, nothing fetched. It carries no date and (unless `--timings`) no wall time, so
 //! the same inputs give the same bytes.
 //!
-//! This file runs the command (its studies, then the page); [`page`] is the page's skeleton (head,
-//! stylesheet, header, navigation) and its HTML helpers, and each section has its own file:
-//! [`scenario`], [`budget`], [`montecarlo`], [`sweeps`] (which also chooses the sweeps' points),
-//! [`histogram`].
+//! This file runs the command (its studies, then the page); `page.rs` is the page's skeleton
+//! (head, stylesheet, header, navigation) and its HTML helpers, and each section has its own
+//! file: `scenario.rs`, `budget.rs`, `montecarlo.rs`, `sweeps.rs` (which also chooses the
+//! sweeps' points), `histogram.rs`.
 
 mod budget;
 mod histogram;

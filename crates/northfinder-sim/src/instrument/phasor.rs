@@ -65,7 +65,7 @@ pub struct Tone {
 }
 
 /// A bank of groups of tones stepping along the grid `t_m = m·Δ`: each group its own `(S, C)`.
-/// The tones of every group are held four to a block ([`Block`], a group's last padded with tones
+/// The tones of every group are held four to a block (`Block`, a group's last padded with tones
 /// of weight 0),
 /// so that the per-tone work is straight-line arithmetic on four lanes; where the processor has
 /// AVX the blocks are worked in its 256-bit registers (without FMA, so every product and sum is

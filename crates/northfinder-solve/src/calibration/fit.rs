@@ -25,9 +25,9 @@
 //!   `(1 + k)·cos β = cos β₀ + ℓ`) only when ℓ is free of v.
 //!
 //! Each covariance is the weighted fit's `(AᵀWA)⁻¹`, the weights the records' own σ pooled
-//! over records alike ([`pooled`]) (for the
+//! over records alike (`pooled`) (for the
 //! means, whose σ the records do not give, the white-noise σ `√(σ_I² + σ_Q²)/2`), scaled by
-//! the fit's χ²/dof as [`fitted`] says: a campaign of many positions knows its own scatter
+//! the fit's χ²/dof as `fitted` says: a campaign of many positions knows its own scatter
 //! better than any one record's σ (the paper's square wave, whose σ a pulse counter's rounding
 //! inflates, is the case in point).
 
@@ -550,7 +550,7 @@ fn mean_sigma(n: &northfinder_core::solve::Noise) -> f64 {
 type Fitted = (Vec<f64>, Vec<Vec<f64>>, f64, usize);
 
 /// The degrees of freedom from which the scatter about the fit, rather than the records' own
-/// σ, scales the covariance either way ([`fitted`]): χ²/dof is then known to √(2/dof), 32%.
+/// σ, scales the covariance either way (`fitted`): χ²/dof is then known to √(2/dof), 32%.
 pub const SCATTER_DOF: usize = 20;
 
 /// Fits `design`. The covariance is scaled by the Birge ratio χ²/dof, which says how far the
