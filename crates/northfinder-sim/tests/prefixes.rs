@@ -181,3 +181,97 @@ fn budgets_at_several_lengths_are_each_lengths_own() {
         }
     }
 }
+
+/// A Monte Carlo whose first trials are taken from another run is the run of all its trials,
+/// bit for bit (wall times aside): on shared records (navigation grade) and fused (the paper
+/// scenario), from fewer trials and from more, and with the progress counted for the trials
+/// run alone; a run of another seed or of other methods is not taken.
+#[test]
+fn a_run_continued_from_its_first_trials_is_the_whole_run() {
+    for (name, overrides) in [
+        ("navigation-grade", &["sampling.duration_s=72"][..]),
+        ("paper", &[][..]),
+    ] {
+        let scenario = common::scenario(name, overrides);
+        let methods = [Method::Paper, Method::Optimal];
+        let runs = |trials: u64, seed: u64, methods: &[Method]| -> Vec<montecarlo::Outcome> {
+            montecarlo::run_each(&scenario, methods, trials, seed, &|| {})
+                .into_iter()
+                .map(Result::unwrap)
+                .collect()
+        };
+        let whole = runs(7, 4, &methods);
+        for (first, run) in [
+            (runs(3, 4, &methods), 4),
+            (runs(9, 4, &methods), 0),
+            (runs(3, 5, &methods), 7),
+            (runs(3, 4, &methods[..1]), 7),
+        ] {
+            let calls = std::sync::atomic::AtomicU64::new(0);
+            let count = || {
+                calls.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            };
+            let after = montecarlo::run_each_after(&scenario, &methods, 7, 4, &count, &first);
+            assert_eq!(
+                calls.into_inner(),
+                run * methods.len() as u64,
+                "{name}: trials run"
+            );
+            for (a, b) in after.into_iter().map(Result::unwrap).zip(&whole) {
+                assert_eq!(a.trials.len(), 7);
+                let mut a = a;
+                a.wall_s = b.wall_s;
+                assert_eq!(&a, b, "{name}");
+            }
+        }
+    }
+}
+
+/// A sweep gives back what it ran at the point it is asked to keep: that point's own Monte
+/// Carlo and budgets, the scenario's own, bit for bit; at a scenario it does not hold, nothing.
+#[test]
+fn a_sweep_keeps_the_runs_of_the_point_asked_for() {
+    use northfinder_sim::study::budget::budgets;
+    use northfinder_sim::study::sweep::{Source, Sweep};
+    let text = std::fs::read_to_string(common::scenario_path("navigation-grade")).unwrap();
+    let source = Source::new(text, "navigation-grade.toml", vec![]);
+    let base = source.base().unwrap();
+    let methods = vec![Method::Paper, Method::Optimal];
+    let sweep = Sweep {
+        key: "sampling.duration_s".into(),
+        values: vec![72.0, 144.0, 216.0],
+        methods: methods.clone(),
+        trials: 3,
+        seed: 2,
+    };
+    let (outcome, kept) = sweep
+        .run_keeping(&source, &|| {}, None, Some(&base))
+        .unwrap();
+    let kept = kept.expect("the base's length is a point");
+    assert_eq!(outcome, {
+        let mut run = sweep.run(&source).unwrap();
+        run.wall_s = outcome.wall_s;
+        for (p, q) in run.points.iter_mut().zip(&outcome.points) {
+            p.wall_s = q.wall_s;
+        }
+        run
+    });
+    let alone = montecarlo::run_each(&base, &methods, 3, 2, &|| {});
+    for (mut a, b) in kept
+        .outcomes
+        .into_iter()
+        .zip(alone.into_iter().map(Result::unwrap))
+    {
+        a.wall_s = b.wall_s;
+        assert_eq!(a, b);
+    }
+    let own = budgets(&base, &methods);
+    for (a, b) in kept.budgets.iter().zip(&own) {
+        assert_eq!(a.as_ref().unwrap(), b.as_ref().unwrap());
+    }
+    let other = common::scenario("navigation-grade", &["site.latitude_deg=20.0"]);
+    let (_, none) = sweep
+        .run_keeping(&source, &|| {}, None, Some(&other))
+        .unwrap();
+    assert!(none.is_none());
+}

@@ -85,10 +85,40 @@ pub fn run(args: Args) -> Result<()> {
         .fold(args.trials * methods.len() as u64, u64::saturating_add);
     let bar = text::Progress::new(total, false);
     let result = (|| -> Result<_> {
+        let (mut mc_s, mut sweep_s) = (0.0, 0.0);
+        // The duration sweep first: it holds the scenario's own length, solved in the pass of
+        // its longest record for the cost of finishing the sessions there, so its trials there
+        // are the Monte Carlo's first ones and its budgets there the scenario's (bit for bit:
+        // trial i draws `(seed, i)` whatever the count or the length).
+        let mut swept = Vec::new();
+        let mut kept = None;
+        let start = Instant::now();
+        if let Some(first) = sweeps.first() {
+            let (outcome, k) =
+                first
+                    .sweep
+                    .run_keeping(&source, &|| bar.inc(), None, Some(&scenario))?;
+            swept.push(outcome);
+            kept = k;
+        }
+        sweep_s += start.elapsed().as_secs_f64();
         let start = Instant::now();
         // One record a trial for all the methods (common random numbers make them the same).
-        let runs =
-            study::montecarlo::run_each(&scenario, &methods, args.trials, args.seed, &|| bar.inc());
+        let taken = kept.as_ref().map_or(&[][..], |k| &k.outcomes[..]);
+        let taken_trials = taken
+            .iter()
+            .map(|o| (o.trials.len() as u64).min(args.trials))
+            .min()
+            .unwrap_or(0);
+        (0..taken_trials * methods.len() as u64).for_each(|_| bar.inc());
+        let runs = study::montecarlo::run_each_after(
+            &scenario,
+            &methods,
+            args.trials,
+            args.seed,
+            &|| bar.inc(),
+            taken,
+        );
         let outcomes = methods
             .iter()
             .zip(runs)
@@ -102,27 +132,24 @@ pub fn run(args: Args) -> Result<()> {
                 })
             })
             .collect::<Result<Vec<_>>>()?;
-        let mc_s = start.elapsed().as_secs_f64();
+        mc_s += start.elapsed().as_secs_f64();
         let start = Instant::now();
-        let budgets = study::budget::budgets(&scenario, &methods);
-        // A point of a sweep that is the scenario itself (the duration sweep's two revolutions,
-        // the rate sweep's own rate) is the Monte Carlo's first trials: taken, not run again.
+        let budgets = match kept {
+            Some(k) => k.budgets,
+            None => study::budget::budgets(&scenario, &methods),
+        };
+        // A point of a later sweep that is the scenario itself (the rate sweep's own rate) is
+        // the Monte Carlo's first trials: taken, not run again.
         let known = Known {
             scenario: &scenario,
             outcomes: &outcomes,
             budgets: &budgets,
         };
-        let mut swept = Vec::new();
-        for s in &sweeps {
+        for s in sweeps.iter().skip(1) {
             swept.push(s.sweep.run_known(&source, &|| bar.inc(), Some(&known))?);
         }
-        Ok((
-            outcomes,
-            mc_s,
-            budgets,
-            swept,
-            start.elapsed().as_secs_f64(),
-        ))
+        sweep_s += start.elapsed().as_secs_f64();
+        Ok((outcomes, mc_s, budgets, swept, sweep_s))
     })();
     bar.finish();
     let (outcomes, mc_s, budgets, swept, sweep_s) = result?;

@@ -90,7 +90,7 @@ pub fn bias(terms: &[Term]) -> f64 {
 }
 
 /// Why a budget could not be made.
-#[derive(Debug, thiserror::Error)]
+#[derive(Clone, Debug, thiserror::Error)]
 #[error("budget: the noise-free record with only `{term}` on cannot be solved: {error}")]
 pub struct BudgetError {
     /// The term.

@@ -169,15 +169,57 @@ pub fn run_each(
     seed: u64,
     progress: &(dyn Fn() + Sync),
 ) -> Vec<Result<Outcome, Error>> {
+    run_each_after(scenario, methods, trials, seed, progress, &[])
+}
+
+/// [`run_each`] where some of the first trials are run already: `first[m]` a run of method
+/// `methods[m]` on this scenario and seed (from a study that ran them: a report's duration
+/// sweep holds the scenario's own length), whose trials are taken; only the trials after them
+/// are run, and `progress` is called for those alone. Trial i draws `(seed, i)` whatever the
+/// count, so these are [`run_each`]'s outcomes bit for bit, wall times aside (each outcome's
+/// is that of the trials run). `first` is ignored (every trial run) unless it holds one run
+/// for each method, in order, of this seed.
+pub fn run_each_after(
+    scenario: &Scenario,
+    methods: &[Method],
+    trials: u64,
+    seed: u64,
+    progress: &(dyn Fn() + Sync),
+    first: &[Outcome],
+) -> Vec<Result<Outcome, Error>> {
     if let Err(e) = check_trials(trials) {
         return methods.iter().map(|_| Err(e)).collect();
     }
+    let taken = first.len() == methods.len()
+        && first
+            .iter()
+            .zip(methods)
+            .all(|(o, &m)| o.method == m && o.seed == seed);
+    let taken: Vec<&[Trial]> = methods
+        .iter()
+        .enumerate()
+        .map(|(m, _)| match taken {
+            true => &first[m].trials[..first[m].trials.len().min(trials as usize)],
+            false => &[][..],
+        })
+        .collect();
+    // Every method continues from the fewest trials taken of any (they share their records).
+    let from = taken.iter().map(|t| t.len()).min().unwrap_or(0) as u64;
     let sim = Simulator::new(scenario);
     let truth = *sim.truth();
     let to_trial = |index: u64, solution: Result<Solution, SolveError>| {
         solution
             .map(|solution| Trial::new(index, solution, &truth))
             .map_err(|error| TrialError { index, error })
+    };
+    // The taken trials up to `from`, then those run.
+    let joined = |m: usize, ran: Vec<Result<Trial, TrialError>>| {
+        taken[m][..from as usize]
+            .iter()
+            .copied()
+            .map(Ok)
+            .chain(ran)
+            .collect::<Vec<_>>()
     };
     let mut outcomes: Vec<Option<Result<Outcome, Error>>> = methods.iter().map(|_| None).collect();
     let mut shared = Vec::new();
@@ -187,7 +229,7 @@ pub fn run_each(
             continue;
         };
         let start = Instant::now();
-        let results: Vec<_> = (0..trials)
+        let results: Vec<_> = (from..trials)
             .into_par_iter()
             .map_init(Scratch::default, |scratch, index| {
                 let solution = plan
@@ -198,6 +240,7 @@ pub fn run_each(
             })
             .collect();
         let wall_s = start.elapsed().as_secs_f64();
+        let results = joined(k, results);
         outcomes[k] = Some(outcome(scenario, &sim, method, seed, results, wall_s));
     }
     if !shared.is_empty() {
@@ -205,7 +248,7 @@ pub fn run_each(
         let which: Vec<Method> = shared.iter().map(|&k| methods[k]).collect();
         // results[trial][method]: one record a trial, solved by each shared method (a single
         // method streams its samples into the solver, no record being stored).
-        let results: Vec<Vec<Result<Trial, TrialError>>> = (0..trials)
+        let results: Vec<Vec<Result<Trial, TrialError>>> = (from..trials)
             .into_par_iter()
             .map_init(Vec::new, |rows, index| {
                 let solutions = match which[..] {
@@ -223,7 +266,7 @@ pub fn run_each(
             .collect();
         let wall_s = start.elapsed().as_secs_f64();
         for (m, &k) in shared.iter().enumerate() {
-            let column = results.iter().map(|per| per[m]).collect();
+            let column = joined(k, results.iter().map(|per| per[m]).collect());
             outcomes[k] = Some(outcome(scenario, &sim, methods[k], seed, column, wall_s));
         }
     }

@@ -439,6 +439,16 @@ pub struct Known<'a> {
     pub budgets: &'a [Result<Budget, BudgetError>],
 }
 
+/// What a sweep ran at one of its points ([`Sweep::run_keeping`]): each method's Monte Carlo
+/// there and its budget, in the sweep's methods' order.
+#[derive(Clone, Debug)]
+pub struct Kept {
+    /// Each method's Monte Carlo.
+    pub outcomes: Vec<Outcome>,
+    /// Each method's budget.
+    pub budgets: Vec<Result<Budget, BudgetError>>,
+}
+
 impl Known<'_> {
     /// Each of `methods`' run of `trials` trials of `scenario` with `seed`, where these runs
     /// are of that scenario and seed and hold that many trials of every one of the methods.
@@ -530,6 +540,22 @@ impl Sweep {
         progress: &(dyn Fn() + Sync),
         known: Option<&Known>,
     ) -> Result<SweepOutcome, SweepError> {
+        self.run_keeping(source, progress, known, None)
+            .map(|(outcome, _)| outcome)
+    }
+
+    /// [`Sweep::run_known`], also giving back what it ran at the first point whose scenario is
+    /// `keep` (where every method solved all its trials there): its Monte Carlo and budgets,
+    /// for a caller that needs them at more trials ([`montecarlo::run_each_after`]). A report's
+    /// duration sweep holds the scenario's own length, solved in the same pass as the longest
+    /// one for the cost of finishing its sessions.
+    pub fn run_keeping(
+        &self,
+        source: &Source,
+        progress: &(dyn Fn() + Sync),
+        known: Option<&Known>,
+        keep: Option<&Scenario>,
+    ) -> Result<(SweepOutcome, Option<Kept>), SweepError> {
         if self.methods.is_empty() {
             return Err(SweepError::Empty("no methods to run"));
         }
@@ -592,6 +618,18 @@ impl Sweep {
         for (k, made) in need.into_iter().zip(made) {
             budgets[k] = Some(made);
         }
+        let kept = keep.and_then(|keep| {
+            let k = scenarios.iter().position(|s| s == keep)?;
+            let outcomes = runs[k]
+                .as_ref()?
+                .iter()
+                .map(|r| r.as_ref().ok().cloned())
+                .collect::<Option<Vec<_>>>()?;
+            Some(Kept {
+                outcomes,
+                budgets: budgets[k].clone()?,
+            })
+        });
         for ((&value, runs), budgets) in self.values.iter().zip(runs).zip(budgets) {
             let runs = runs.expect("every value run or taken");
             for (&method, run) in self.methods.iter().zip(runs) {
@@ -650,7 +688,7 @@ impl Sweep {
                 return Err(error);
             }
         }
-        Ok(SweepOutcome {
+        let outcome = SweepOutcome {
             file: source.file.clone(),
             overrides: source.overrides.clone(),
             key: self.key.clone(),
@@ -661,7 +699,8 @@ impl Sweep {
             points,
             refused,
             wall_s: start.elapsed().as_secs_f64(),
-        })
+        };
+        Ok((outcome, kept))
     }
 
     /// The base scenario with the key (`key` at `entry`) set to `value`, checked.
