@@ -73,8 +73,9 @@ pub struct Tone {
 #[derive(Clone, Debug)]
 pub struct Bank {
     blocks: Vec<Block>,
-    /// The group of each block (every block holds tones of one group only).
-    group: Vec<u8>,
+    /// Where each group's blocks end: group g holds blocks `ends[g − 1]..ends[g]` (every block
+    /// holds tones of one group only).
+    ends: Vec<usize>,
     /// max_j |ν_j|.
     fastest: f64,
     /// Δ, s.
@@ -113,8 +114,8 @@ impl Bank {
             .flatten()
             .map(|t| t.frequency.abs())
             .fold(0.0, f64::max);
-        let (mut blocks, mut group) = (Vec::new(), Vec::new());
-        for (g, tones) in groups.iter().enumerate() {
+        let (mut blocks, mut ends) = (Vec::new(), Vec::new());
+        for tones in &groups {
             for four in tones.chunks(4) {
                 // The padding: frequency 0 and weights 0, its phasor 1 (it adds exactly 0).
                 let mut b = Block {
@@ -131,8 +132,8 @@ impl Bank {
                     b.step_sin[l] = step.sin;
                 }
                 blocks.push(b);
-                group.push(g as u8);
             }
+            ends.push(blocks.len());
         }
         #[cfg(target_arch = "x86_64")]
         let avx = std::is_x86_feature_detected!("avx");
@@ -140,7 +141,7 @@ impl Bank {
         let avx = false;
         let mut bank = Self {
             blocks,
-            group,
+            ends,
             fastest,
             spacing,
             index: first,
@@ -186,20 +187,13 @@ impl Bank {
         if self.fastest * delta.abs() > SMALL {
             return false;
         }
-        let mut acc = [[[0.0; 4]; 2]; GROUPS];
         #[cfg(target_arch = "x86_64")]
         if self.avx {
             // SAFETY: the processor has AVX, checked when the bank was made.
-            unsafe { sums_avx(&self.blocks, &self.group, delta, &mut acc) };
-        } else {
-            sums_blocks(&self.blocks, &self.group, delta, &mut acc);
+            unsafe { sums_avx(&self.blocks, &self.ends, delta, out) };
+            return true;
         }
-        #[cfg(not(target_arch = "x86_64"))]
-        sums_blocks(&self.blocks, &self.group, delta, &mut acc);
-        let total = |l: [f64; 4]| (l[0] + l[2]) + (l[1] + l[3]);
-        for (o, [s, c]) in out.iter_mut().zip(acc) {
-            *o = (total(s), total(c));
-        }
+        sums_blocks(&self.blocks, &self.ends, delta, out);
         true
     }
 }
@@ -235,28 +229,37 @@ fn advance_avx(blocks: &mut [Block]) {
     }
 }
 
-/// Lane sums of S and C, group by group.
-type Lanes = [[[f64; 4]; 2]; GROUPS];
-
-/// Each tone's weighted `sin θ(t_m + δ)` and `cos θ(t_m + δ)` added to its group's lanes.
+/// A group's lanes summed: `(l₀ + l₂) + (l₁ + l₃)`, the order [`sums_avx`] adds them in.
 #[inline(always)]
-fn sums_blocks(blocks: &[Block], group: &[u8], delta: f64, acc: &mut Lanes) {
-    for (b, &g) in blocks.iter().zip(group) {
-        // [`small`] lane by lane, each step its own loop over the four lanes (which the
-        // compiler turns into one vector operation each).
-        let x = lanes(|l| b.frequency[l] * delta);
-        let x2 = lanes(|l| x[l] * x[l]);
-        let ts = lanes(|l| x[l] * (1.0 - x2[l] * (1.0 / 6.0) * (1.0 - x2[l] * (1.0 / 20.0))));
-        let tc = lanes(|l| {
-            1.0 - x2[l] * 0.5 * (1.0 - x2[l] * (1.0 / 12.0) * (1.0 - x2[l] * (1.0 / 30.0)))
-        });
-        let s = lanes(|l| b.sin_weight[l] * (b.sin[l] * tc[l] + b.cos[l] * ts[l]));
-        let c = lanes(|l| b.cos_weight[l] * (b.cos[l] * tc[l] - b.sin[l] * ts[l]));
-        let [sums, cosums] = &mut acc[usize::from(g)];
-        for l in 0..4 {
-            sums[l] += s[l];
-            cosums[l] += c[l];
+fn total(l: [f64; 4]) -> f64 {
+    (l[0] + l[2]) + (l[1] + l[3])
+}
+
+/// Each tone's weighted `sin θ(t_m + δ)` and `cos θ(t_m + δ)` added lane by lane over its
+/// group's blocks (which are consecutive), each group's lanes then summed into `out`.
+#[inline(always)]
+fn sums_blocks(blocks: &[Block], ends: &[usize], delta: f64, out: &mut [(f64, f64)]) {
+    let mut from = 0;
+    for (o, &end) in out.iter_mut().zip(ends) {
+        let (mut sums, mut cosums) = ([0.0; 4], [0.0; 4]);
+        for b in &blocks[from..end] {
+            // [`small`] lane by lane, each step its own loop over the four lanes (which the
+            // compiler turns into one vector operation each).
+            let x = lanes(|l| b.frequency[l] * delta);
+            let x2 = lanes(|l| x[l] * x[l]);
+            let ts = lanes(|l| x[l] * (1.0 - x2[l] * (1.0 / 6.0) * (1.0 - x2[l] * (1.0 / 20.0))));
+            let tc = lanes(|l| {
+                1.0 - x2[l] * 0.5 * (1.0 - x2[l] * (1.0 / 12.0) * (1.0 - x2[l] * (1.0 / 30.0)))
+            });
+            let s = lanes(|l| b.sin_weight[l] * (b.sin[l] * tc[l] + b.cos[l] * ts[l]));
+            let c = lanes(|l| b.cos_weight[l] * (b.cos[l] * tc[l] - b.sin[l] * ts[l]));
+            for l in 0..4 {
+                sums[l] += s[l];
+                cosums[l] += c[l];
+            }
         }
+        *o = (total(sums), total(cosums));
+        from = end;
     }
 }
 
@@ -267,48 +270,55 @@ fn lanes(f: impl Fn(usize) -> f64) -> [f64; 4] {
 }
 
 /// [`sums_blocks`] in AVX's 256-bit registers: the same operations in the same order, each
-/// rounded as there (no FMA), so the same sums to the bit.
+/// rounded as there (no FMA), so the same sums to the bit; a group's lanes are kept in
+/// registers over its blocks.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
-fn sums_avx(blocks: &[Block], group: &[u8], delta: f64, acc: &mut Lanes) {
+fn sums_avx(blocks: &[Block], ends: &[usize], delta: f64, out: &mut [(f64, f64)]) {
     use core::arch::x86_64::*;
     let k = |v: f64| _mm256_set1_pd(v);
     let one = k(1.0);
-    for (b, &g) in blocks.iter().zip(group) {
-        let [sums, cosums] = &mut acc[usize::from(g)];
-        // SAFETY: every pointer is to a [f64; 4] (unaligned loads and stores).
-        unsafe {
-            let x = _mm256_mul_pd(_mm256_loadu_pd(b.frequency.as_ptr()), k(delta));
-            let x2 = _mm256_mul_pd(x, x);
-            // x·(1 − x²/6·(1 − x²/20))
-            let inner = _mm256_sub_pd(one, _mm256_mul_pd(x2, k(1.0 / 20.0)));
-            let ts = _mm256_mul_pd(
-                x,
-                _mm256_sub_pd(one, _mm256_mul_pd(_mm256_mul_pd(x2, k(1.0 / 6.0)), inner)),
-            );
-            // 1 − x²/2·(1 − x²/12·(1 − x²/30))
-            let inner = _mm256_sub_pd(one, _mm256_mul_pd(x2, k(1.0 / 30.0)));
-            let middle = _mm256_sub_pd(one, _mm256_mul_pd(_mm256_mul_pd(x2, k(1.0 / 12.0)), inner));
-            let tc = _mm256_sub_pd(one, _mm256_mul_pd(_mm256_mul_pd(x2, k(0.5)), middle));
-            let s0 = _mm256_loadu_pd(b.sin.as_ptr());
-            let c0 = _mm256_loadu_pd(b.cos.as_ptr());
-            let s = _mm256_mul_pd(
-                _mm256_loadu_pd(b.sin_weight.as_ptr()),
-                _mm256_add_pd(_mm256_mul_pd(s0, tc), _mm256_mul_pd(c0, ts)),
-            );
-            let c = _mm256_mul_pd(
-                _mm256_loadu_pd(b.cos_weight.as_ptr()),
-                _mm256_sub_pd(_mm256_mul_pd(c0, tc), _mm256_mul_pd(s0, ts)),
-            );
-            _mm256_storeu_pd(
-                sums.as_mut_ptr(),
-                _mm256_add_pd(_mm256_loadu_pd(sums.as_ptr()), s),
-            );
-            _mm256_storeu_pd(
-                cosums.as_mut_ptr(),
-                _mm256_add_pd(_mm256_loadu_pd(cosums.as_ptr()), c),
-            );
+    let d = k(delta);
+    // (l₀ + l₂) + (l₁ + l₃) of a register.
+    let reduce = |v: __m256d| {
+        let pair = _mm_add_pd(_mm256_castpd256_pd128(v), _mm256_extractf128_pd::<1>(v));
+        _mm_cvtsd_f64(_mm_add_sd(pair, _mm_unpackhi_pd(pair, pair)))
+    };
+    let mut from = 0;
+    for (o, &end) in out.iter_mut().zip(ends) {
+        let (mut sums, mut cosums) = (_mm256_setzero_pd(), _mm256_setzero_pd());
+        for b in &blocks[from..end] {
+            // SAFETY: every pointer is to a [f64; 4] (unaligned loads).
+            unsafe {
+                let x = _mm256_mul_pd(_mm256_loadu_pd(b.frequency.as_ptr()), d);
+                let x2 = _mm256_mul_pd(x, x);
+                // x·(1 − x²/6·(1 − x²/20))
+                let inner = _mm256_sub_pd(one, _mm256_mul_pd(x2, k(1.0 / 20.0)));
+                let ts = _mm256_mul_pd(
+                    x,
+                    _mm256_sub_pd(one, _mm256_mul_pd(_mm256_mul_pd(x2, k(1.0 / 6.0)), inner)),
+                );
+                // 1 − x²/2·(1 − x²/12·(1 − x²/30))
+                let inner = _mm256_sub_pd(one, _mm256_mul_pd(x2, k(1.0 / 30.0)));
+                let middle =
+                    _mm256_sub_pd(one, _mm256_mul_pd(_mm256_mul_pd(x2, k(1.0 / 12.0)), inner));
+                let tc = _mm256_sub_pd(one, _mm256_mul_pd(_mm256_mul_pd(x2, k(0.5)), middle));
+                let s0 = _mm256_loadu_pd(b.sin.as_ptr());
+                let c0 = _mm256_loadu_pd(b.cos.as_ptr());
+                let s = _mm256_mul_pd(
+                    _mm256_loadu_pd(b.sin_weight.as_ptr()),
+                    _mm256_add_pd(_mm256_mul_pd(s0, tc), _mm256_mul_pd(c0, ts)),
+                );
+                let c = _mm256_mul_pd(
+                    _mm256_loadu_pd(b.cos_weight.as_ptr()),
+                    _mm256_sub_pd(_mm256_mul_pd(c0, tc), _mm256_mul_pd(s0, ts)),
+                );
+                sums = _mm256_add_pd(sums, s);
+                cosums = _mm256_add_pd(cosums, c);
+            }
         }
+        *o = (reduce(sums), reduce(cosums));
+        from = end;
     }
 }
 
@@ -398,10 +408,10 @@ mod tests {
         let mut portable = bank.blocks.clone();
         for m in 0..1000 {
             let delta = 1e-6 * (m as f64 * 0.37).sin();
-            let (mut a, mut b) = ([[[0.0; 4]; 2]; GROUPS], [[[0.0; 4]; 2]; GROUPS]);
+            let (mut a, mut b) = ([(0.0, 0.0); GROUPS], [(0.0, 0.0); GROUPS]);
             // SAFETY: the processor has AVX, just checked.
-            unsafe { sums_avx(&bank.blocks, &bank.group, delta, &mut a) };
-            sums_blocks(&bank.blocks, &bank.group, delta, &mut b);
+            unsafe { sums_avx(&bank.blocks, &bank.ends, delta, &mut a) };
+            sums_blocks(&bank.blocks, &bank.ends, delta, &mut b);
             assert_eq!(a, b, "sums at {m}");
             // SAFETY: as above.
             unsafe { advance_avx(&mut bank.blocks) };
