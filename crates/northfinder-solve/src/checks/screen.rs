@@ -248,6 +248,75 @@ struct Entry {
     released: bool,
 }
 
+/// The screen's rows in order: a vector read from `head` on (the rows before it have left), its
+/// first `released` rows the ones already let through. Rows leave from the front by moving
+/// `head`, and the vector is compacted only every [`COMPACT`] rows, so that a column of it is a
+/// slice without the ring buffer's rotation at every look.
+#[derive(Clone, Debug, Default)]
+struct Window {
+    rows: Vec<Entry>,
+    head: usize,
+    released: usize,
+}
+
+/// Rows left before a window's vector is compacted.
+const COMPACT: usize = 256;
+
+impl Window {
+    fn len(&self) -> usize {
+        self.rows.len() - self.head
+    }
+
+    fn as_slice(&self) -> &[Entry] {
+        &self.rows[self.head..]
+    }
+
+    fn push_back(&mut self, entry: Entry) {
+        self.rows.push(entry);
+    }
+
+    fn pop_front(&mut self) {
+        debug_assert!(
+            self.released > 0,
+            "only a released row leaves from the front"
+        );
+        self.head += 1;
+        self.released -= 1;
+        if self.head >= COMPACT {
+            self.rows.drain(..self.head);
+            self.head = 0;
+        }
+    }
+
+    /// Takes the row at position p out (a waiting row: an outlier left out).
+    fn remove(&mut self, p: usize) {
+        debug_assert!(p >= self.released);
+        self.rows.remove(self.head + p);
+    }
+
+    /// Lets the first waiting row, at position p, through.
+    fn release(&mut self, p: usize) {
+        debug_assert_eq!(p, self.released, "rows are released in order");
+        self.rows[self.head + p].released = true;
+        self.released += 1;
+    }
+}
+
+impl core::ops::Index<usize> for Window {
+    type Output = Entry;
+
+    fn index(&self, p: usize) -> &Entry {
+        &self.as_slice()[p]
+    }
+}
+
+impl core::ops::IndexMut<usize> for Window {
+    fn index_mut(&mut self, p: usize) -> &mut Entry {
+        let head = self.head;
+        &mut self.rows[head + p]
+    }
+}
+
 /// The screen (see the module docs): rows in, the rows to solve out, in order.
 #[derive(Clone, Debug)]
 pub struct Screen {
@@ -257,7 +326,7 @@ pub struct Screen {
     /// rather than left out (rates).
     repair: bool,
     /// The rows around the next to judge: up to two released ones, then those waiting.
-    window: VecDeque<Entry>,
+    window: Window,
     /// The |e| of each sensor channel so far.
     scales: Vec<Scale>,
     warmed: bool,
@@ -281,7 +350,7 @@ impl Screen {
         Self {
             channels,
             repair,
-            window: VecDeque::new(),
+            window: Window::default(),
             scales: (0..2 * channels).map(|_| Scale::new()).collect(),
             warmed: false,
             first_intervals: Vec::new(),
@@ -383,18 +452,15 @@ impl Screen {
         }
     }
 
-    /// The position of the first row waiting.
+    /// The position of the first row waiting (the rows before it are released).
     fn pending(&self) -> usize {
-        self.window
-            .iter()
-            .position(|e| !e.released)
-            .unwrap_or(self.window.len())
+        self.window.released
     }
 
-    /// Channel k's readings in the window (made contiguous: a slice, no wrap to index round).
-    fn column(&mut self, k: usize) -> Column<'_> {
+    /// Channel k's readings in the window.
+    fn column(&self, k: usize) -> Column<'_> {
         Column {
-            window: self.window.make_contiguous(),
+            window: self.window.as_slice(),
             channels: self.channels,
             k,
         }
@@ -402,7 +468,7 @@ impl Screen {
 
     /// Adds the |e| of the row at position p to the scales.
     fn learn(&mut self, p: usize) {
-        let (window, channels) = (&*self.window.make_contiguous(), self.channels);
+        let (window, channels) = (self.window.as_slice(), self.channels);
         for k in 0..2 * channels {
             let (e, _) = Column {
                 window,
@@ -422,7 +488,7 @@ impl Screen {
         release: &mut impl FnMut(usize, Row) -> Result<(), E>,
     ) -> Result<(), E> {
         let mut worst: Option<(usize, f64)> = None;
-        let window = &*self.window.make_contiguous();
+        let window = self.window.as_slice();
         for k in 0..2 * self.channels {
             let column = Column {
                 window,
@@ -487,7 +553,7 @@ impl Screen {
             }
         }
         let entry = self.window[p];
-        self.window[p].released = true;
+        self.window.release(p);
         while self.pending() > 2 {
             self.window.pop_front();
         }
