@@ -164,9 +164,45 @@ impl Scale {
             self.zeros += 1;
             return;
         }
-        let bin = ((e.log2() + OCTAVES) * PER_OCTAVE).floor();
-        let bin = bin.clamp(0.0, (self.bins.len() - 1) as f64) as usize;
+        let bin = self.bin(e);
         self.bins[bin] += 1;
+    }
+
+    /// The bin of |e| = `e`: `⌊(log₂ e + 100)·4⌋` within the bins. From the float's exponent and
+    /// mantissa m ∈ [1, 2) (the quarter octave: how many of 2^¼, 2^½, 2^¾ m exceeds) where m is
+    /// more than 10⁻⁹ from every quarter's edge: there the exact quarter is at least 2.9·10⁻⁹
+    /// (in 4·log₂ units) from a whole number, and the formula's rounding (log₂ to an ulp, the sum
+    /// to half of one: below 2·10⁻¹³) cannot move its floor, so both give the same bin. Near an
+    /// edge, and for a subnormal, infinite or NaN e, from the formula itself.
+    fn bin(&self, e: f64) -> usize {
+        let last = self.bins.len() - 1;
+        let formula = || {
+            ((e.log2() + OCTAVES) * PER_OCTAVE)
+                .floor()
+                .clamp(0.0, last as f64) as usize
+        };
+        // 2^¼, 2^½, 2^¾.
+        const EDGES: [f64; 3] = [
+            1.189_207_115_002_721,
+            core::f64::consts::SQRT_2,
+            1.681_792_830_507_429,
+        ];
+        const NEAR: f64 = 1e-9;
+        let bits = e.to_bits();
+        let exponent = ((bits >> 52) & 0x7ff) as i64;
+        if bits >> 63 != 0 || exponent == 0 || exponent == 0x7ff {
+            return formula();
+        }
+        let m = f64::from_bits((bits & ((1 << 52) - 1)) | (1023 << 52));
+        if m - 1.0 < NEAR || 2.0 - m < NEAR || EDGES.iter().any(|&c| (m - c).abs() < NEAR) {
+            return formula();
+        }
+        let quarter = EDGES.iter().filter(|&&c| m > c).count() as i64;
+        let bin = (exponent - 1023 + OCTAVES as i64) * PER_OCTAVE as i64 + quarter;
+        match usize::try_from(bin) {
+            Ok(bin) if bin <= last => bin,
+            _ => formula(),
+        }
     }
 
     /// The q-quantile of |e| (a bin's upper edge).
@@ -258,6 +294,9 @@ struct Window {
     head: usize,
     released: usize,
 }
+
+/// The most sensor columns a row has: three gyros and three accelerometers.
+const COLUMNS: usize = 6;
 
 /// Rows left before a window's vector is compacted.
 const COMPACT: usize = 256;
@@ -405,15 +444,15 @@ impl Screen {
                 self.learn(p);
             }
             while self.pending() + 2 < self.window.len() {
-                self.judge(self.pending(), release)?;
+                self.judge(self.pending(), None, release)?;
             }
             return Ok(());
         }
         // The row two back now has both neighbours each side.
         let p = self.window.len() - 3;
         if p >= self.pending() {
-            self.learn(p);
-            self.judge(p, release)?;
+            let means = self.learn(p);
+            self.judge(p, Some(means), release)?;
         }
         Ok(())
     }
@@ -433,7 +472,7 @@ impl Screen {
             self.learn(p);
         }
         while self.pending() < self.window.len() {
-            self.judge(self.pending(), release)?;
+            self.judge(self.pending(), None, release)?;
         }
         Ok(())
     }
@@ -466,25 +505,32 @@ impl Screen {
         }
     }
 
-    /// Adds the |e| of the row at position p to the scales.
-    fn learn(&mut self, p: usize) {
+    /// Adds the |e| of the row at position p to the scales; gives each channel's mean of the
+    /// row's neighbours, which [`Screen::judge`] takes too.
+    fn learn(&mut self, p: usize) -> [f64; COLUMNS] {
         let (window, channels) = (self.window.as_slice(), self.channels);
-        for k in 0..2 * channels {
-            let (e, _) = Column {
+        let mut means = [0.0; COLUMNS];
+        for (k, mean) in means.iter_mut().enumerate().take(2 * channels) {
+            let (e, m) = Column {
                 window,
                 channels,
                 k,
             }
             .deviation(p);
             self.scales[k].add(e.abs());
+            *mean = m;
         }
+        means
     }
 
     /// Judges the row at position p (the first waiting): an outlier leaves the window, a good
     /// row is released; then the window keeps at most two released rows.
+    /// `means` are the row's neighbours' means as [`Screen::learn`] gave them (None: taken
+    /// here).
     fn judge<E>(
         &mut self,
         p: usize,
+        means: Option<[f64; COLUMNS]>,
         release: &mut impl FnMut(usize, Row) -> Result<(), E>,
     ) -> Result<(), E> {
         let mut worst: Option<(usize, f64)> = None;
@@ -495,7 +541,10 @@ impl Screen {
                 channels: self.channels,
                 k,
             };
-            let (_, mean) = column.deviation(p);
+            let mean = match means {
+                Some(means) => means[k],
+                None => column.deviation(p).1,
+            };
             // A noise-free record's deviations are round-off and curvature: the scale is kept
             // above 10⁻⁷ of the readings themselves.
             let sigma = self.scales[k].sigma().max(FLOOR * mean.abs());
@@ -781,6 +830,52 @@ mod tests {
         }
     }
     use super::*;
+
+    /// The bin from the float's bits is the formula's, for values at and beside every quarter
+    /// octave's edge (±1 and ±4 ulps, ±10⁻⁹), at powers of two, across the bins' range and past
+    /// it, for subnormals, infinity and NaN, and for 10⁵ values spread over 400 octaves.
+    #[test]
+    fn a_bin_from_the_bits_is_the_formulas() {
+        let scale = Scale::new();
+        let last = scale.bins.len() - 1;
+        let formula = |e: f64| {
+            ((e.log2() + OCTAVES) * PER_OCTAVE)
+                .floor()
+                .clamp(0.0, last as f64) as usize
+        };
+        let mut values = vec![
+            f64::MIN_POSITIVE,
+            5e-324,
+            1e-310,
+            f64::MAX,
+            f64::INFINITY,
+            f64::NAN,
+        ];
+        for octave in -110..110 {
+            for quarter in 0..4 {
+                let edge = (f64::from(octave) + f64::from(quarter) / 4.0).exp2();
+                values.push(edge);
+                for ulps in [1u64, 4] {
+                    values.push(f64::from_bits(edge.to_bits() + ulps));
+                    values.push(f64::from_bits(edge.to_bits() - ulps));
+                }
+                values.push(edge * (1.0 + 1e-9));
+                values.push(edge * (1.0 - 1e-9));
+                values.push(edge * (1.0 + 1.1e-9));
+                values.push(edge * (1.0 - 1.1e-9));
+            }
+        }
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        for _ in 0..100_000 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            values.push(((state >> 11) as f64 / (1u64 << 53) as f64 * 400.0 - 200.0).exp2());
+        }
+        for e in values {
+            assert_eq!(scale.bin(e), formula(e), "{e:e}");
+        }
+    }
 
     /// The judge's shortcut is exact: wherever a reading is within a bound of its four
     /// neighbours, its deviation from their median is within that bound too. Checked on every
