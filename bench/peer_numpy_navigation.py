@@ -20,7 +20,7 @@ random start; a pendulous accelerometer with 5 µg/√Hz, 50 µg of bias and 7 �
 instability, 50 ppm of scale factor, 1 µg steps, its proof mass 30 mm off the axis.
 
 Vectorised the NumPy way: a batch of trials at once, each quantity an array of trials × samples;
-the gyro's angle increments by Simpson's rule on the quarter-sample grid, the bias instability
+the gyro's angle increments by the four-point Gauss-Lobatto rule (as the Rust tool), the bias instability
 as a sum of first-order Gauss-Markov processes (scipy.signal.lfilter along the samples) whose
 variances are fitted to a flat Allan deviation (the recipe of the Rust tool's documentation:
 two components a decade from 0.1 s to 3162 s, weights by non-negative least squares of the
@@ -118,11 +118,11 @@ def main():
     while done < args.trials:
         b = min(args.batch, args.trials - done)
         jitter = 1e-6 * rng.standard_normal((b, n))
-        # The gyro's intervals (τ_{k-1}, τ_k] and their Simpson nodes on the quarter grid.
+        # The gyro's intervals (τ_{k-1}, τ_k] and their inner Lobatto nodes, (1 ∓ 1/√5)/2.
         edges = np.concatenate([(t[0] - dt + jitter[:, :1]), t + jitter], axis=1)
-        frac = np.array([0.0, 0.25, 0.5, 0.75])
+        frac = np.array([0.0, (1 - 5**-0.5) / 2, (1 + 5**-0.5) / 2])
         nodes = (edges[:, :-1, None] + frac * np.diff(edges, axis=1)[:, :, None]).reshape(b, -1)
-        nodes = np.concatenate([nodes, edges[:, -1:]], axis=1)  # b × (4n + 1)
+        nodes = np.concatenate([nodes, edges[:, -1:]], axis=1)  # b × (3n + 1)
 
         # The platform: nominal spin and ripple tones (harmonic, then 16 random).
         ra = np.concatenate([np.full((b, 2), 1e-6),
@@ -169,7 +169,7 @@ def main():
         drift = 0.005 * DEG_H + gm_sum(*g_bi)
         bias = 50 * UG + gm_sum(*a_bi)
 
-        # The gyro: u_g(α)·(W + ω_nb + α̇ e_z), scale factor, lock-in, then Simpson increments.
+        # The gyro: u_g(α)·(W + ω_nb + α̇ e_z), scale factor, lock-in, then Lobatto increments.
         ga = alpha + g_off
         omega = (-np.sin(ga) * math.sin(g_skew) * rate_b[0]
                  + np.cos(ga) * math.sin(g_skew) * rate_b[1]
@@ -177,13 +177,13 @@ def main():
         omega = omega * (1 + 5e-6 + np.where(omega >= 0, 0.5e-6, -0.5e-6))
         # Interval k's start node holds the drift of sample k-1 (it is the end of interval
         # k-1), its inner nodes and its end that of sample k.
-        held = np.concatenate([drift[:, :1], np.repeat(drift, 4, axis=1)], axis=1)
+        held = np.concatenate([drift[:, :1], np.repeat(drift, 3, axis=1)], axis=1)
         beat = omega + held
         beat = np.sign(beat) * np.sqrt(np.maximum(beat * beat - lock_in**2, 0.0))
-        f5 = beat[:, :-1].reshape(b, n, 4)
-        ends = beat[:, 4::4]
+        f3 = beat[:, :-1].reshape(b, n, 3)
+        ends = beat[:, 3::3]
         hh = np.diff(edges, axis=1)
-        inc = hh / 12 * (f5[:, :, 0] + 4 * f5[:, :, 1] + 2 * f5[:, :, 2] + 4 * f5[:, :, 3] + ends)
+        inc = hh / 12 * (f3[:, :, 0] + ends + 5 * (f3[:, :, 1] + f3[:, :, 2]))
         inc = inc + gyro_noise * hh * rng.standard_normal((b, n))
         theta = np.cumsum(inc, axis=1)
         counter = rng.random((b, 1))
@@ -192,7 +192,7 @@ def main():
                        axis=1) * pulse / dt
 
         # The accelerometer and the encoder at the sample instants.
-        at = slice(4, None, 4)
+        at = slice(3, None, 3)
         aa = alpha[:, at] + a_off
         f = (-np.sin(aa) * math.sin(a_skew) * force_b[0][:, at]
              + np.cos(aa) * math.sin(a_skew) * force_b[1][:, at]

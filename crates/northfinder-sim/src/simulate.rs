@@ -21,8 +21,9 @@
 //! # Evaluation
 //!
 //! Every instant the generator evaluates lies near a point of one grid: the sample times in rate
-//! mode, their quarters in increment mode (the Simpson nodes of interval k sit at
-//! `t_{k−1} + f·dt` plus the jitter interpolated between its ends). For a platform at speed from
+//! mode; in increment mode the sample times and the two inner nodes of the four-point
+//! Gauss–Lobatto rule that integrates each interval's rate (interval k's at `t_{k−1} + f·dt`,
+//! f = (1 ∓ 1/√5)/2, plus the jitter interpolated between its ends: [`crate::instrument::rlg::lobatto`]). For a platform at speed from
 //! the start, the spin's phase, the ripple's tones and the base's sway are phasors stepping along
 //! that grid ([`crate::instrument::phasor`]), turned by the instant's small offset from its grid
 //! point; the sensors' axes take the platform's angle as a turn (its sine and cosine), and the
@@ -58,8 +59,9 @@ use crate::instrument::base::{self, Base, RandomSway, Sway, Vibration};
 use crate::instrument::drift::{Drift, DriftState};
 use crate::instrument::encoder::Encoder;
 use crate::instrument::pendulous::Pendulous;
+use crate::instrument::phasor::Lattice;
 use crate::instrument::platform::{Platform, Spin, SpinBanks, Tone};
-use crate::instrument::rlg::{simpson, Counter, Rlg};
+use crate::instrument::rlg::{lobatto, Counter, Rlg, INNER};
 use crate::scenario::{Scenario, Truth};
 use northfinder_solve::calibration::Calibration;
 use northfinder_solve::{
@@ -587,15 +589,15 @@ impl Turns {
     }
 }
 
-/// A trial's tones as phasors on the grid `t_m = m·spacing` ([`crate::instrument::phasor`]):
-/// the grid is the sample times in rate mode, and their quarters in increment mode (every
-/// Simpson node and every sample instant is then a grid point, offset by the jitter and the
-/// delay).
+/// A trial's tones as phasors on a grid ([`crate::instrument::phasor::Lattice`]): the sample
+/// times in rate mode; in increment mode each sample's time and the two inner Lobatto nodes of
+/// the interval after it ([`INNER`]), so that every node and every sample instant is a grid
+/// point offset by the jitter and the delay.
 #[derive(Clone, Debug)]
 struct Grid {
     spin: SpinBanks,
     base: base::Banks,
-    spacing: f64,
+    lattice: Lattice,
     /// m.
     index: i64,
 }
@@ -693,15 +695,19 @@ impl<'a, R: Rng + Clone + Jump> Stream<'a, R> {
         for ch in &mut channels {
             ch.counter = Counter::starting_at(Counter::phase(sim.rlg.pulse, &mut other));
         }
-        // Increment mode's first interval starts one sample before t = 0, at grid point −4.
-        let (spacing, first) = match sim.output {
-            GyroOutput::Increment => (0.25 / sim.sample_rate, -4),
-            GyroOutput::Rate => (1.0 / sim.sample_rate, 0),
+        // Increment mode's first interval starts one sample before t = 0, at grid point −3.
+        let dt = 1.0 / sim.sample_rate;
+        let (lattice, first) = match sim.output {
+            GyroOutput::Increment => (
+                Lattice::periodic(dt, &[0.0, INNER[0] * dt, INNER[1] * dt]),
+                -3,
+            ),
+            GyroOutput::Rate => (Lattice::uniform(dt), 0),
         };
-        let phasors = spin.banks(spacing, first).map(|spin| Grid {
+        let phasors = spin.banks(lattice, first).map(|spin| Grid {
             spin,
-            base: base.banks(spacing, first),
-            spacing,
+            base: base.banks(lattice, first),
+            lattice,
             index: first,
         });
         Self {
@@ -763,7 +769,7 @@ impl<'a, R: Rng + Clone + Jump> Stream<'a, R> {
         let Some(grid) = &self.phasors else {
             return self.at(t);
         };
-        let delta = t - grid.index as f64 * grid.spacing;
+        let delta = t - grid.lattice.time(grid.index);
         let Some((alpha, rate, turn)) = grid.spin.state(t, delta) else {
             return self.at(t);
         };
@@ -853,14 +859,14 @@ impl<'a, R: Rng + Clone + Jump> Stream<'a, R> {
             time
         };
         let end = instant - sim.gyro_delay;
-        // The increment's interval and its inner Simpson nodes, shared by the channels: on the
+        // The increment's interval and its inner Lobatto nodes, shared by the channels: on the
         // phasors' grid, its start (first sample only) and the nodes are the points before the
         // sample's.
         let interval = if sim.output == GyroOutput::Increment {
             let start = self.edge.unwrap_or(end - dt);
             let h = end - start;
             let first = self.edge.is_none().then(|| self.near(start));
-            let nodes = [0.25, 0.5, 0.75].map(|f| {
+            let nodes = INNER.map(|f| {
                 self.advance();
                 self.near(start + f * h)
             });
@@ -910,9 +916,8 @@ impl<'a, R: Rng + Clone + Jump> Stream<'a, R> {
                         Some(at) => self.gyro_rate(c, at, gyro_drift),
                     };
                     let inner = nodes.map(|n| self.gyro_rate(c, &n, gyro_drift));
-                    let angle =
-                        simpson([at_start, inner[0], inner[1], inner[2], at_end], start, end)
-                            + sim.gyro_noise * h * white_g;
+                    let angle = lobatto([at_start, inner[0], inner[1], at_end], start, end)
+                        + sim.gyro_noise * h * white_g;
                     let ch = &mut self.channels[c];
                     ch.edge_rate = at_end;
                     ch.counter.count(angle, sim.rlg.pulse)
@@ -1079,6 +1084,55 @@ mod tests {
         let lockins = Method::DYNAMIC;
         let streamed: Vec<_> = lockins.iter().map(|&m| sim.solve(m, rng(5, 1))).collect();
         assert_eq!(sim.solve_each(&lockins, rng(5, 1)), streamed);
+    }
+
+    /// Each increment is its interval's integral of the gyro's rate: on the navigation-grade
+    /// scenario without noise, drift processes, jitter or quantizers, the first 2000 increments
+    /// against a composite Simpson rule of 64 panels over the direct rate (its error for the
+    /// fastest tone, 31.7 Hz, a relative (ωΔt/64)⁴/180 ≈ 10⁻¹²). The four-point Lobatto rule's
+    /// error is set by the engine's sway: 0.2″ at 31.7 Hz and at 24.3 Hz, rates of 40″/s and
+    /// 31″/s, increments of ≈ 0.33″ and 0.25″ a sample (their sensitive-axis parts less), by
+    /// the rule's relative 4.7·10⁻⁵ and 9·10⁻⁶ ([`crate::instrument::rlg::lobatto`]): at most
+    /// 1.8·10⁻⁵″, 8.7·10⁻¹¹ rad. The bound, 1.5·10⁻¹⁰ rad, is below the four-panel Simpson
+    /// rule's error of the same tones (1.2·10⁻⁴″, 6·10⁻¹⁰ rad).
+    #[test]
+    fn an_increment_is_its_intervals_integral() {
+        let sim = unquantized(&[
+            "gyro.angle_random_walk_deg_rt_h=0.0",
+            "gyro.bias_instability_deg_h=0.0",
+            "accelerometer.velocity_random_walk_ug_rt_hz=0.0",
+            "accelerometer.bias_instability_ug=0.0",
+            "sampling.jitter_s=0.0",
+            "encoder.noise_arcsec=0.0",
+        ]);
+        let stream = Stream::new(&sim, rng(2, 0));
+        let dt = 1.0 / sim.sample_rate;
+        let drift = sim.truth.gyro_drift;
+        let rate = |t: f64| stream.gyro_rate(0, &stream.at(t), drift);
+        let mut worst: f64 = 0.0;
+        for (k, row) in Readings(Stream::new(&sim, rng(2, 0)))
+            .take(2000)
+            .enumerate()
+        {
+            let (a, b) = ((k as f64 - 1.0) * dt, k as f64 * dt);
+            let n = 64;
+            let h = (b - a) / n as f64;
+            let reference = h / 3.0
+                * (0..=n)
+                    .map(|i| {
+                        let w = if i == 0 || i == n {
+                            1.0
+                        } else if i % 2 == 1 {
+                            4.0
+                        } else {
+                            2.0
+                        };
+                        w * rate(a + i as f64 * h)
+                    })
+                    .sum::<f64>();
+            worst = worst.max((row.gyro[0] - reference).abs());
+        }
+        assert!(worst < 1.5e-10, "worst {worst:e} rad");
     }
 
     #[test]

@@ -37,7 +37,7 @@ use northfinder_core::angle::Turn;
 use northfinder_core::frame::{rot_x_by, rot_y_by, Body, Rotation, Vector};
 use northfinder_core::Attitude;
 
-use crate::instrument::phasor::{self, Bank};
+use crate::instrument::phasor::{self, Bank, Lattice};
 use rand::Rng;
 
 /// Which Euler angle a motion term moves.
@@ -268,10 +268,10 @@ impl Base {
         }
     }
 
-    /// The motion's phasors on the grid `t_m = m·spacing` from grid point `first`
+    /// The motion's phasors on `lattice` from its point `first`
     /// ([`crate::instrument::phasor`]): one bank per axis (yaw, pitch, roll), each tone weighted
     /// `A` in its angle (S) and `2πf·A` in its rate (C).
-    pub fn banks(&self, spacing: f64, first: i64) -> Banks {
+    pub fn banks(&self, lattice: Lattice, first: i64) -> Banks {
         let axis = |axis: Axis| {
             self.terms
                 .iter()
@@ -287,7 +287,7 @@ impl Base {
         let n = self.nominal;
         let groups = vec![axis(Axis::Yaw), axis(Axis::Pitch), axis(Axis::Roll)];
         Banks {
-            axes: Bank::new(groups, spacing, first),
+            axes: Bank::new(groups, lattice, first),
             nominal: [n.yaw(), n.pitch, n.roll],
             turns: [Turn::of(n.yaw()), Turn::of(n.pitch), Turn::of(n.roll)],
         }

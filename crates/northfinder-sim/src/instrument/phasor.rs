@@ -1,12 +1,13 @@
-//! Sums of sinusoids on a uniform grid, by phasor recurrence instead of a sine at every instant.
+//! Sums of sinusoids on a grid, by phasor recurrence instead of a sine at every instant.
 //!
 //! A bank holds tones `θ_j(t) = ν_j·t + p_j` with two weights each, and gives at any instant
-//! near a grid point `t_m = m·Δ`
+//! near a point `t_m` of its grid (a [`Lattice`]: uniform, `t_m = m·Δ`, or a few points a
+//! period)
 //!
 //! `S(t_m + δ) = Σ_j s_j·sin θ_j(t_m + δ)`,   `C(t_m + δ) = Σ_j c_j·cos θ_j(t_m + δ)`.
 //!
 //! The phasors `z_j = e^{iθ_j(t_m)}` step from one grid point to the next by one complex product,
-//! `z_j ← z_j·e^{iν_jΔ}`, and are re-anchored exactly, `z_j = e^{i(ν_j·mΔ + p_j)}` from a sine and
+//! `z_j ← z_j·e^{iν_jΔ}` (Δ = t_{m+1} − t_m), and are re-anchored exactly, `z_j = e^{i(ν_j·t_m + p_j)}` from a sine and
 //! cosine, every [`ANCHOR`] steps, so that the recurrence's rounding (of order 10⁻¹⁶ a step) never
 //! grows past a few 10⁻¹⁴. The offset δ from the grid point (the sampling jitter, a delay) turns
 //! each phasor by `x_j = ν_j·δ`, with sin x and cos x from their Taylor series
@@ -64,7 +65,70 @@ pub struct Tone {
     pub cos_weight: f64,
 }
 
-/// A bank of groups of tones stepping along the grid `t_m = m·Δ`: each group its own `(S, C)`.
+/// The most points a [`Lattice`] has in a period.
+pub const POINTS: usize = 3;
+
+/// The grid the phasors step along: the points `t_m = q·T + o_j` for `m = q·P + j`
+/// (`0 ≤ j < P`), with P ≤ [`POINTS`] offsets `0 = o_0 < o_1 < … < T` in a period T: a uniform
+/// grid (P = 1, the sample times of a rate record), or a sample interval's quadrature nodes
+/// and its end (an increment record).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Lattice {
+    period: f64,
+    offsets: [f64; POINTS],
+    points: usize,
+}
+
+impl Lattice {
+    /// The uniform grid `t_m = m·spacing`.
+    pub fn uniform(spacing: f64) -> Self {
+        Self {
+            period: spacing,
+            offsets: [0.0; POINTS],
+            points: 1,
+        }
+    }
+
+    /// The points at `offsets` (the first 0, increasing, below `period`) of every period.
+    ///
+    /// # Panics
+    /// If there are none or more than [`POINTS`], or they are not so.
+    pub fn periodic(period: f64, offsets: &[f64]) -> Self {
+        assert!(
+            !offsets.is_empty() && offsets.len() <= POINTS && offsets[0] == 0.0,
+            "1 to {POINTS} offsets, the first 0"
+        );
+        assert!(
+            offsets.windows(2).all(|w| w[0] < w[1]) && offsets[offsets.len() - 1] < period,
+            "offsets increasing within the period"
+        );
+        let mut o = [0.0; POINTS];
+        o[..offsets.len()].copy_from_slice(offsets);
+        Self {
+            period,
+            offsets: o,
+            points: offsets.len(),
+        }
+    }
+
+    /// `t_m`, s.
+    #[inline]
+    pub fn time(&self, m: i64) -> f64 {
+        let p = self.points as i64;
+        m.div_euclid(p) as f64 * self.period + self.offsets[m.rem_euclid(p) as usize]
+    }
+
+    /// The step from point j of a period to the next, s.
+    fn step(&self, j: usize) -> f64 {
+        if j + 1 < self.points {
+            self.offsets[j + 1] - self.offsets[j]
+        } else {
+            self.period - self.offsets[j]
+        }
+    }
+}
+
+/// A bank of groups of tones stepping along a [`Lattice`]: each group its own `(S, C)`.
 /// The tones of every group are held four to a block (`Block`, a group's last padded with tones
 /// of weight 0),
 /// so that the per-tone work is straight-line arithmetic on four lanes; where the processor has
@@ -78,8 +142,7 @@ pub struct Bank {
     ends: Vec<usize>,
     /// max_j |ν_j|.
     fastest: f64,
-    /// Δ, s.
-    spacing: f64,
+    lattice: Lattice,
     /// m.
     index: i64,
     /// Whether to work the blocks with AVX.
@@ -93,9 +156,9 @@ struct Block {
     phase: [f64; 4],
     sin_weight: [f64; 4],
     cos_weight: [f64; 4],
-    /// e^{iνΔ}.
-    step_cos: [f64; 4],
-    step_sin: [f64; 4],
+    /// e^{iνΔ_j} for the lattice's steps Δ_j.
+    step_cos: [[f64; 4]; POINTS],
+    step_sin: [[f64; 4]; POINTS],
     /// e^{iθ(t_m)}.
     cos: [f64; 4],
     sin: [f64; 4],
@@ -105,9 +168,9 @@ struct Block {
 pub const GROUPS: usize = 3;
 
 impl Bank {
-    /// A bank of `groups` (at most [`GROUPS`]) of tones on the grid of spacing `spacing` (s),
-    /// standing at grid point `first`.
-    pub fn new(groups: Vec<Vec<Tone>>, spacing: f64, first: i64) -> Self {
+    /// A bank of `groups` (at most [`GROUPS`]) of tones on `lattice`, standing at its point
+    /// `first`.
+    pub fn new(groups: Vec<Vec<Tone>>, lattice: Lattice, first: i64) -> Self {
         assert!(groups.len() <= GROUPS, "at most {GROUPS} groups");
         let fastest = groups
             .iter()
@@ -119,17 +182,19 @@ impl Bank {
             for four in tones.chunks(4) {
                 // The padding: frequency 0 and weights 0, its phasor 1 (it adds exactly 0).
                 let mut b = Block {
-                    step_cos: [1.0; 4],
+                    step_cos: [[1.0; 4]; POINTS],
                     ..Block::default()
                 };
                 for (l, t) in four.iter().enumerate() {
-                    let step = Turn::of(t.frequency * spacing);
                     b.frequency[l] = t.frequency;
                     b.phase[l] = t.phase;
                     b.sin_weight[l] = t.sin_weight;
                     b.cos_weight[l] = t.cos_weight;
-                    b.step_cos[l] = step.cos;
-                    b.step_sin[l] = step.sin;
+                    for j in 0..lattice.points {
+                        let step = Turn::of(t.frequency * lattice.step(j));
+                        b.step_cos[j][l] = step.cos;
+                        b.step_sin[j][l] = step.sin;
+                    }
                 }
                 blocks.push(b);
             }
@@ -143,7 +208,7 @@ impl Bank {
             blocks,
             ends,
             fastest,
-            spacing,
+            lattice,
             index: first,
             avx,
         };
@@ -151,9 +216,9 @@ impl Bank {
         bank
     }
 
-    /// The phasors at the current grid point from sines and cosines: `e^{i(ν_j·mΔ + p_j)}`.
+    /// The phasors at the current grid point from sines and cosines: `e^{i(ν_j·t_m + p_j)}`.
     fn anchor(&mut self) {
-        let t = self.index as f64 * self.spacing;
+        let t = self.lattice.time(self.index);
         for b in &mut self.blocks {
             for l in 0..4 {
                 let z = Turn::of(b.frequency[l] * t + b.phase[l]);
@@ -166,6 +231,8 @@ impl Bank {
     /// Steps to the next grid point.
     #[inline]
     pub fn advance(&mut self) {
+        // The step from the point left.
+        let j = self.index.rem_euclid(self.lattice.points as i64) as usize;
         self.index += 1;
         if self.index % ANCHOR == 0 {
             self.anchor();
@@ -174,10 +241,10 @@ impl Bank {
         #[cfg(target_arch = "x86_64")]
         if self.avx {
             // SAFETY: the processor has AVX, checked when the bank was made.
-            unsafe { advance_avx(&mut self.blocks) };
+            unsafe { advance_avx(&mut self.blocks, j) };
             return;
         }
-        advance_blocks(&mut self.blocks);
+        advance_blocks(&mut self.blocks, j);
     }
 
     /// Each group's `(S, C)` at `t_m + delta`, into `out` (one per group), or `false` when
@@ -200,11 +267,12 @@ impl Bank {
 
 /// `z ← z·e^{iνΔ}`, block by block.
 #[inline(always)]
-fn advance_blocks(blocks: &mut [Block]) {
+fn advance_blocks(blocks: &mut [Block], j: usize) {
     for b in blocks {
         let (c0, s0) = (b.cos, b.sin);
-        b.cos = lanes(|l| c0[l] * b.step_cos[l] - s0[l] * b.step_sin[l]);
-        b.sin = lanes(|l| s0[l] * b.step_cos[l] + c0[l] * b.step_sin[l]);
+        let (wc, ws) = (b.step_cos[j], b.step_sin[j]);
+        b.cos = lanes(|l| c0[l] * wc[l] - s0[l] * ws[l]);
+        b.sin = lanes(|l| s0[l] * wc[l] + c0[l] * ws[l]);
     }
 }
 
@@ -212,15 +280,15 @@ fn advance_blocks(blocks: &mut [Block]) {
 /// rounded as there.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
-fn advance_avx(blocks: &mut [Block]) {
+fn advance_avx(blocks: &mut [Block], j: usize) {
     use core::arch::x86_64::*;
     for b in blocks {
         // SAFETY: every pointer is to a [f64; 4] of the block (unaligned loads and stores).
         unsafe {
             let c0 = _mm256_loadu_pd(b.cos.as_ptr());
             let s0 = _mm256_loadu_pd(b.sin.as_ptr());
-            let wc = _mm256_loadu_pd(b.step_cos.as_ptr());
-            let ws = _mm256_loadu_pd(b.step_sin.as_ptr());
+            let wc = _mm256_loadu_pd(b.step_cos[j].as_ptr());
+            let ws = _mm256_loadu_pd(b.step_sin[j].as_ptr());
             let c = _mm256_sub_pd(_mm256_mul_pd(c0, wc), _mm256_mul_pd(s0, ws));
             let s = _mm256_add_pd(_mm256_mul_pd(s0, wc), _mm256_mul_pd(c0, ws));
             _mm256_storeu_pd(b.cos.as_mut_ptr(), c);
@@ -374,7 +442,7 @@ mod tests {
         let spacing = 2.5e-4;
         // Two groups, to check that each sums its own.
         let groups = vec![tones[..2].to_vec(), tones[2..].to_vec()];
-        let mut bank = Bank::new(groups, spacing, -4);
+        let mut bank = Bank::new(groups, Lattice::uniform(spacing), -4);
         let weights: f64 = tones
             .iter()
             .map(|t| t.sin_weight.abs() + t.cos_weight.abs())
@@ -404,7 +472,7 @@ mod tests {
             return;
         }
         let groups = vec![tones()[..3].to_vec(), tones()[3..].to_vec()];
-        let mut bank = Bank::new(groups, 2.5e-4, 0);
+        let mut bank = Bank::new(groups, Lattice::periodic(1e-3, &[0.0, 2.7e-4, 7.2e-4]), 0);
         let mut portable = bank.blocks.clone();
         for m in 0..1000 {
             let delta = 1e-6 * (m as f64 * 0.37).sin();
@@ -414,8 +482,9 @@ mod tests {
             sums_blocks(&bank.blocks, &bank.ends, delta, &mut b);
             assert_eq!(a, b, "sums at {m}");
             // SAFETY: as above.
-            unsafe { advance_avx(&mut bank.blocks) };
-            advance_blocks(&mut portable);
+            let j = (m % 3) as usize;
+            unsafe { advance_avx(&mut bank.blocks, j) };
+            advance_blocks(&mut portable, j);
             for (x, y) in bank.blocks.iter().zip(&portable) {
                 assert_eq!((x.sin, x.cos), (y.sin, y.cos), "phasors at {m}");
             }
@@ -424,7 +493,7 @@ mod tests {
 
     #[test]
     fn a_large_offset_is_refused() {
-        let bank = Bank::new(vec![tones()], 1e-3, 0);
+        let bank = Bank::new(vec![tones()], Lattice::uniform(1e-3), 0);
         let mut out = [(0.0, 0.0)];
         // 199.2 rad/s × 60 µs = 0.012 > SMALL.
         assert!(!bank.sums(6e-5, &mut out));
@@ -434,7 +503,7 @@ mod tests {
 
     #[test]
     fn an_empty_bank_sums_to_zero() {
-        let bank = Bank::new(vec![vec![], vec![]], 1e-3, 7);
+        let bank = Bank::new(vec![vec![], vec![]], Lattice::uniform(1e-3), 7);
         let mut out = [(1.0, 1.0); 2];
         assert!(bank.sums(1.0, &mut out));
         assert_eq!(out, [(0.0, 0.0); 2]);

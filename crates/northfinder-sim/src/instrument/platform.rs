@@ -19,7 +19,7 @@ use std::f64::consts::TAU;
 use northfinder_core::angle::Turn;
 use rand::Rng;
 
-use crate::instrument::phasor::{self, Bank};
+use crate::instrument::phasor::{self, Bank, Lattice};
 
 /// The number of sinusoids that realise the random ripple.
 pub const RANDOM_TONES: usize = 16;
@@ -174,10 +174,10 @@ impl Spin {
         (angle, rate)
     }
 
-    /// The motion's phasors on the grid `t_m = m·spacing` from grid point `first`
+    /// The motion's phasors on `lattice` from its point `first`
     /// ([`crate::instrument::phasor`]), for a platform at speed from the start (`None` for a
     /// spin-up or an index-and-dwell profile, which the caller evaluates by [`Spin::state`]).
-    pub fn banks(&self, spacing: f64, first: i64) -> Option<SpinBanks> {
+    pub fn banks(&self, lattice: Lattice, first: i64) -> Option<SpinBanks> {
         if self.index.is_some() || self.spin_up != 0.0 {
             return None;
         }
@@ -198,7 +198,7 @@ impl Spin {
             })
             .collect();
         Some(SpinBanks {
-            bank: Bank::new(vec![vec![nominal], ripple], spacing, first),
+            bank: Bank::new(vec![vec![nominal], ripple], lattice, first),
             start: self.start,
             rate: self.rate,
             offset: self

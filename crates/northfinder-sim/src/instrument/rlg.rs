@@ -10,8 +10,8 @@
 //!
 //! `ω_out = 0` for `|ω_s| < Ω_L`,   `ω_out = sign(ω_s)·√(ω_s² − Ω_L²)` otherwise (the beat law).
 //!
-//! In increment mode the output is the angle `∫ω_out dt` over each sample interval (Simpson's
-//! rule on two panels, with the drift held at the sample's value) plus the white noise's angle,
+//! In increment mode the output is the angle `∫ω_out dt` over each sample interval (the
+//! four-point Gauss–Lobatto rule, [`lobatto`], with the drift held at the sample's value) plus the white noise's angle,
 //! counted in whole pulses of weight q: the counter keeps the running total θ and reports
 //! `q·(⌊θ_k/q + φ⌋ − ⌊θ_{k−1}/q + φ⌋)`, so no angle is lost — the increments sum to the total
 //! within one pulse. The counter's phase φ ∈ [0, 1), where the record's start falls between two
@@ -111,8 +111,76 @@ impl Counter {
     }
 }
 
-/// `∫ f` over `[a, b]` by Simpson's rule on two panels, from f at a, ¼, ½, ¾ and b.
-pub fn simpson(values: [f64; 5], a: f64, b: f64) -> f64 {
-    let [f0, f1, f2, f3, f4] = values;
-    (b - a) / 12.0 * (f0 + 4.0 * f1 + 2.0 * f2 + 4.0 * f3 + f4)
+/// The inner nodes of the four-point Gauss–Lobatto rule, as fractions of the interval:
+/// `(1 ∓ 1/√5)/2`.
+pub const INNER: [f64; 2] = [0.276_393_202_250_021_06, 0.723_606_797_749_978_9];
+
+/// `∫ f` over `[a, b]` by the four-point Gauss–Lobatto rule, from f at a, at the [`INNER`]
+/// nodes and at b: `(b − a)·(f₀ + 5f₁ + 5f₂ + f₃)/12`, exact for polynomials of degree 5, its
+/// error `−(b − a)⁷·f⁽⁶⁾/1 512 000`. For a tone of angular frequency ω over one sample
+/// interval Δt that is a relative `(ωΔt)⁶/1.5·10⁶`, below the composite Simpson rule's
+/// `(ωΔt)⁴/46 080` on four panels (five evaluations, three inner) at every frequency up to
+/// the Nyquist frequency: 9·10⁻⁶ against 1.2·10⁻⁴ at 24.3 Hz and 100 Hz sampling, 9·10⁻⁴
+/// against 2.3·10⁻³ at 50 Hz; with two inner evaluations a sample instead of three.
+pub fn lobatto(values: [f64; 4], a: f64, b: f64) -> f64 {
+    let [f0, f1, f2, f3] = values;
+    (b - a) / 12.0 * (f0 + f3 + 5.0 * (f1 + f2))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The nodes are `(1 ∓ 1/√5)/2`, and the rule integrates every power up to t⁵ exactly
+    /// (`∫₀¹ tⁿ = 1/(n + 1)`), t⁶ not (its error `−6!/1 512 000` by the error term).
+    #[test]
+    fn the_rule_is_exact_to_degree_five() {
+        let c = 1.0 / 5f64.sqrt();
+        assert!((INNER[0] - (1.0 - c) / 2.0).abs() < 1e-16);
+        assert!((INNER[1] - (1.0 + c) / 2.0).abs() < 1e-16);
+        let at = |f: &dyn Fn(f64) -> f64| [f(0.0), f(INNER[0]), f(INNER[1]), f(1.0)];
+        for n in 0..=5 {
+            let rule = lobatto(at(&|t: f64| t.powi(n)), 0.0, 1.0);
+            assert!(
+                (rule - 1.0 / f64::from(n + 1)).abs() < 1e-15,
+                "t^{n}: {rule}"
+            );
+        }
+        let error = lobatto(at(&|t: f64| t.powi(6)), 0.0, 1.0) - 1.0 / 7.0;
+        assert!((error - 720.0 / 1_512_000.0).abs() < 1e-12, "t^6: {error}");
+    }
+
+    /// A tone `cos(ωt + p)` over one interval of 10 ms (100 Hz sampling) against its closed form
+    /// `(sin(ωΔt + p) − sin p)/ω`, the worst over 63 phases, relative to the integral's amplitude
+    /// `2·sin(ωΔt/2)/ω`: within 1.2× the error term's `(ωΔt)⁶/1 512 000` at 10 and 24.3 Hz, and
+    /// below the four-panel Simpson rule's error at every frequency up to the Nyquist frequency.
+    #[test]
+    fn a_tone_is_integrated_better_than_by_simpson() {
+        let dt = 0.01;
+        let simpson = |f: &dyn Fn(f64) -> f64| {
+            dt / 12.0
+                * (f(0.0) + 4.0 * f(0.25 * dt) + 2.0 * f(0.5 * dt) + 4.0 * f(0.75 * dt) + f(dt))
+        };
+        for hz in [1.0, 10.0, 24.3, 31.7, 45.0, 50.0] {
+            let w = core::f64::consts::TAU * hz;
+            let amplitude = 2.0 * (w * dt / 2.0).sin() / w;
+            let (mut ours, mut theirs) = (0.0f64, 0.0f64);
+            for k in 0..63 {
+                let p = 0.1 * f64::from(k);
+                let f = |t: f64| (w * t + p).cos();
+                let exact = ((w * dt + p).sin() - p.sin()) / w;
+                let rule = lobatto([f(0.0), f(INNER[0] * dt), f(INNER[1] * dt), f(dt)], 0.0, dt);
+                ours = ours.max((rule - exact).abs() / amplitude);
+                theirs = theirs.max((simpson(&f) - exact).abs() / amplitude);
+            }
+            assert!(
+                ours < theirs,
+                "{hz} Hz: {ours:e} against Simpson's {theirs:e}"
+            );
+            if hz <= 25.0 {
+                let term = (w * dt).powi(6) / 1_512_000.0;
+                assert!(ours < 1.2 * term, "{hz} Hz: {ours:e} against {term:e}");
+            }
+        }
+    }
 }
