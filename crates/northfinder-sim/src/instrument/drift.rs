@@ -93,10 +93,14 @@ impl Drift {
 }
 
 impl DriftState {
-    /// The drift at the current sample; then advances.
-    pub fn step<R: Rng>(&mut self, rng: &mut R) -> f64 {
-        let markov: f64 = self.markov.iter_mut().map(|c| c.step(rng)).sum();
-        let walk = self.walk.as_mut().map_or(0.0, |w| w.step(rng));
+    /// The drift at the current sample; then advances. The generator is worked on as a local
+    /// copy (its state then stays in registers across the components' draws, rather than being
+    /// stored back after each), the same draws in the same order.
+    pub fn step<R: Rng + Clone>(&mut self, rng: &mut R) -> f64 {
+        let mut local = rng.clone();
+        let markov: f64 = self.markov.iter_mut().map(|c| c.step(&mut local)).sum();
+        let walk = self.walk.as_mut().map_or(0.0, |w| w.step(&mut local));
+        *rng = local;
         markov + walk
     }
 }

@@ -532,8 +532,9 @@ impl Sweep {
 
     /// [`Sweep::run_with`], a point whose scenario is `known`'s taken from it rather than run
     /// again (the same trials, bit for bit: [`Outcome::first`]; the same budgets), its trials
-    /// counted to `progress` at once. A report's sweeps pass in its own Monte Carlo: the
-    /// duration and rate sweeps each hold the scenario itself as a point.
+    /// counted to `progress` at once. A report's rate sweep is passed its Monte Carlo: the
+    /// scenario's own rate is one of its points (its duration sweep, run first, gives the Monte
+    /// Carlo its first trials instead: [`Sweep::run_keeping`]).
     pub fn run_known(
         &self,
         source: &Source,
