@@ -598,15 +598,15 @@ struct Grid {
     spin: SpinBanks,
     base: base::Banks,
     lattice: Lattice,
-    /// m.
-    index: i64,
+    /// The current point's period and place in it ([`Lattice::position`]).
+    position: (i64, usize),
 }
 
 impl Grid {
     fn advance(&mut self) {
         self.spin.advance();
         self.base.advance();
-        self.index += 1;
+        self.position = self.lattice.next(self.position);
     }
 }
 
@@ -708,7 +708,7 @@ impl<'a, R: Rng + Clone + Jump> Stream<'a, R> {
             spin,
             base: base.banks(lattice, first),
             lattice,
-            index: first,
+            position: lattice.position(first),
         });
         Self {
             sim,
@@ -769,7 +769,7 @@ impl<'a, R: Rng + Clone + Jump> Stream<'a, R> {
         let Some(grid) = &self.phasors else {
             return self.at(t);
         };
-        let delta = t - grid.lattice.time(grid.index);
+        let delta = t - grid.lattice.time_at(grid.position.0, grid.position.1);
         let Some((alpha, rate, turn)) = grid.spin.state(t, delta) else {
             return self.at(t);
         };

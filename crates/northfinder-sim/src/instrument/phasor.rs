@@ -114,8 +114,30 @@ impl Lattice {
     /// `t_m`, s.
     #[inline]
     pub fn time(&self, m: i64) -> f64 {
+        let (q, j) = self.position(m);
+        self.time_at(q, j)
+    }
+
+    /// Point m's period q and place j in it (`m = q·P + j`).
+    pub fn position(&self, m: i64) -> (i64, usize) {
         let p = self.points as i64;
-        m.div_euclid(p) as f64 * self.period + self.offsets[m.rem_euclid(p) as usize]
+        (m.div_euclid(p), m.rem_euclid(p) as usize)
+    }
+
+    /// `t_m` of the point at place j of period q: `q·T + o_j`, s.
+    #[inline]
+    pub fn time_at(&self, q: i64, j: usize) -> f64 {
+        q as f64 * self.period + self.offsets[j]
+    }
+
+    /// The position after (q, j).
+    #[inline]
+    pub fn next(&self, (q, j): (i64, usize)) -> (i64, usize) {
+        if j + 1 < self.points {
+            (q, j + 1)
+        } else {
+            (q + 1, 0)
+        }
     }
 
     /// The step from point j of a period to the next, s.
@@ -145,6 +167,8 @@ pub struct Bank {
     lattice: Lattice,
     /// m.
     index: i64,
+    /// m's place in its period.
+    place: usize,
     /// Whether to work the blocks with AVX.
     avx: bool,
 }
@@ -210,6 +234,7 @@ impl Bank {
             fastest,
             lattice,
             index: first,
+            place: lattice.position(first).1,
             avx,
         };
         bank.anchor();
@@ -232,7 +257,8 @@ impl Bank {
     #[inline]
     pub fn advance(&mut self) {
         // The step from the point left.
-        let j = self.index.rem_euclid(self.lattice.points as i64) as usize;
+        let j = self.place;
+        self.place = self.lattice.next((0, j)).1;
         self.index += 1;
         if self.index % ANCHOR == 0 {
             self.anchor();
