@@ -151,17 +151,23 @@ impl Lattice {
 }
 
 /// A bank of groups of tones stepping along a [`Lattice`]: each group its own `(S, C)`.
-/// The tones of every group are held four to a block (`Block`, a group's last padded with tones
-/// of weight 0),
-/// so that the per-tone work is straight-line arithmetic on four lanes; where the processor has
-/// AVX the blocks are worked in its 256-bit registers (without FMA, so every product and sum is
-/// rounded as without AVX: a seed gives the same record on every machine).
+/// The tones are held four to a block (`Block`), so that the per-tone work is straight-line
+/// arithmetic on four lanes; where the processor has AVX the blocks are worked in its 256-bit
+/// registers (without FMA, so every product and sum is rounded as without AVX: a seed gives the
+/// same record on every machine).
+///
+/// A group of three tones or more has blocks of its own, tone i in lane i mod 4, its last block
+/// padded with tones of weight 0. A group of one or two tones takes the free lanes of a block
+/// where they fit (a larger group's last, or another small group's), else a block of its own:
+/// its sum is then its one tone, or its two tones' single sum, whichever lanes they are in, as it
+/// was in a block of its own (a group's lanes are summed `(l₀ + l₂) + (l₁ + l₃)`, the others'
+/// lanes adding nothing to it). The navigation-grade vehicle's platform and base take 7 blocks
+/// so instead of 9.
 #[derive(Clone, Debug)]
 pub struct Bank {
     blocks: Vec<Block>,
-    /// Where each group's blocks end: group g holds blocks `ends[g − 1]..ends[g]` (every block
-    /// holds tones of one group only).
-    ends: Vec<usize>,
+    /// How many groups.
+    groups: usize,
     /// max_j |ν_j|.
     fastest: f64,
     lattice: Lattice,
@@ -176,6 +182,11 @@ pub struct Bank {
 /// Four tones, lane by lane.
 #[derive(Clone, Copy, Debug, Default)]
 struct Block {
+    /// The group of every tone of the block, or [`MIXED`] when the block holds tones of several
+    /// (then `masks` says which lanes are whose).
+    group: u8,
+    /// Lane by lane, all ones where the lane's tone is of group g, else 0 (a mixed block's).
+    masks: [[u64; 4]; GROUPS],
     frequency: [f64; 4],
     phase: [f64; 4],
     sin_weight: [f64; 4],
@@ -191,6 +202,12 @@ struct Block {
 /// The most groups a bank holds.
 pub const GROUPS: usize = 3;
 
+/// A block's group when it holds tones of several.
+const MIXED: u8 = u8::MAX;
+
+/// A lane's group when it holds no tone (padding).
+const FREE: u8 = u8::MAX;
+
 impl Bank {
     /// A bank of `groups` (at most [`GROUPS`]) of tones on `lattice`, standing at its point
     /// `first`.
@@ -201,36 +218,78 @@ impl Bank {
             .flatten()
             .map(|t| t.frequency.abs())
             .fold(0.0, f64::max);
-        let (mut blocks, mut ends) = (Vec::new(), Vec::new());
-        for tones in &groups {
+        // Each block's lanes' groups, then the blocks made from them.
+        let mut layout: Vec<[(u8, Option<Tone>); 4]> = Vec::new();
+        for (g, tones) in groups.iter().enumerate().filter(|(_, t)| t.len() > 2) {
             for four in tones.chunks(4) {
+                let mut lanes = [(FREE, None); 4];
+                for (l, t) in four.iter().enumerate() {
+                    lanes[l] = (g as u8, Some(*t));
+                }
+                layout.push(lanes);
+            }
+        }
+        for (g, tones) in groups
+            .iter()
+            .enumerate()
+            .filter(|(_, t)| (1..=2).contains(&t.len()))
+        {
+            let fits = |lanes: &[(u8, Option<Tone>); 4]| {
+                lanes.iter().filter(|(group, _)| *group == FREE).count() >= tones.len()
+            };
+            let k = match layout.iter().position(fits) {
+                Some(k) => k,
+                None => {
+                    layout.push([(FREE, None); 4]);
+                    layout.len() - 1
+                }
+            };
+            let mut free = (0..4)
+                .filter(|&l| layout[k][l].0 == FREE)
+                .collect::<Vec<_>>();
+            free.truncate(tones.len());
+            for (&l, t) in free.iter().zip(tones) {
+                layout[k][l] = (g as u8, Some(*t));
+            }
+        }
+        let blocks = layout
+            .iter()
+            .map(|lanes| {
                 // The padding: frequency 0 and weights 0, its phasor 1 (it adds exactly 0).
                 let mut b = Block {
                     step_cos: [[1.0; 4]; POINTS],
                     ..Block::default()
                 };
-                for (l, t) in four.iter().enumerate() {
+                for (l, (g, tone)) in lanes.iter().enumerate() {
+                    let Some(t) = tone else { continue };
                     b.frequency[l] = t.frequency;
                     b.phase[l] = t.phase;
                     b.sin_weight[l] = t.sin_weight;
                     b.cos_weight[l] = t.cos_weight;
+                    b.masks[usize::from(*g)][l] = u64::MAX;
                     for j in 0..lattice.points {
                         let step = Turn::of(t.frequency * lattice.step(j));
                         b.step_cos[j][l] = step.cos;
                         b.step_sin[j][l] = step.sin;
                     }
                 }
-                blocks.push(b);
-            }
-            ends.push(blocks.len());
-        }
+                let mut used = lanes.iter().map(|(g, _)| *g).filter(|&g| g != FREE);
+                let first = used.next().unwrap_or(0);
+                b.group = if used.all(|g| g == first) {
+                    first
+                } else {
+                    MIXED
+                };
+                b
+            })
+            .collect();
         #[cfg(target_arch = "x86_64")]
         let avx = std::is_x86_feature_detected!("avx");
         #[cfg(not(target_arch = "x86_64"))]
         let avx = false;
         let mut bank = Self {
             blocks,
-            ends,
+            groups: groups.len(),
             fastest,
             lattice,
             index: first,
@@ -283,10 +342,10 @@ impl Bank {
         #[cfg(target_arch = "x86_64")]
         if self.avx {
             // SAFETY: the processor has AVX, checked when the bank was made.
-            unsafe { sums_avx(&self.blocks, &self.ends, delta, out) };
+            unsafe { sums_avx(&self.blocks, self.groups, delta, out) };
             return true;
         }
-        sums_blocks(&self.blocks, &self.ends, delta, out);
+        sums_blocks(&self.blocks, self.groups, delta, out);
         true
     }
 }
@@ -332,28 +391,37 @@ fn total(l: [f64; 4]) -> f64 {
 /// Each tone's weighted `sin θ(t_m + δ)` and `cos θ(t_m + δ)` added lane by lane over its
 /// group's blocks (which are consecutive), each group's lanes then summed into `out`.
 #[inline(always)]
-fn sums_blocks(blocks: &[Block], ends: &[usize], delta: f64, out: &mut [(f64, f64)]) {
-    let mut from = 0;
-    for (o, &end) in out.iter_mut().zip(ends) {
-        let (mut sums, mut cosums) = ([0.0; 4], [0.0; 4]);
-        for b in &blocks[from..end] {
-            // [`small`] lane by lane, each step its own loop over the four lanes (which the
-            // compiler turns into one vector operation each).
-            let x = lanes(|l| b.frequency[l] * delta);
-            let x2 = lanes(|l| x[l] * x[l]);
-            let ts = lanes(|l| x[l] * (1.0 - x2[l] * (1.0 / 6.0) * (1.0 - x2[l] * (1.0 / 20.0))));
-            let tc = lanes(|l| {
-                1.0 - x2[l] * 0.5 * (1.0 - x2[l] * (1.0 / 12.0) * (1.0 - x2[l] * (1.0 / 30.0)))
-            });
-            let s = lanes(|l| b.sin_weight[l] * (b.sin[l] * tc[l] + b.cos[l] * ts[l]));
-            let c = lanes(|l| b.cos_weight[l] * (b.cos[l] * tc[l] - b.sin[l] * ts[l]));
+fn sums_blocks(blocks: &[Block], groups: usize, delta: f64, out: &mut [(f64, f64)]) {
+    let mut acc = [([0.0; 4], [0.0; 4]); GROUPS];
+    for b in blocks {
+        // [`small`] lane by lane, each step its own loop over the four lanes (which the
+        // compiler turns into one vector operation each).
+        let x = lanes(|l| b.frequency[l] * delta);
+        let x2 = lanes(|l| x[l] * x[l]);
+        let ts = lanes(|l| x[l] * (1.0 - x2[l] * (1.0 / 6.0) * (1.0 - x2[l] * (1.0 / 20.0))));
+        let tc = lanes(|l| {
+            1.0 - x2[l] * 0.5 * (1.0 - x2[l] * (1.0 / 12.0) * (1.0 - x2[l] * (1.0 / 30.0)))
+        });
+        let s = lanes(|l| b.sin_weight[l] * (b.sin[l] * tc[l] + b.cos[l] * ts[l]));
+        let c = lanes(|l| b.cos_weight[l] * (b.cos[l] * tc[l] - b.sin[l] * ts[l]));
+        let mut add = |g: usize, mask: [u64; 4]| {
+            let (sums, cosums) = &mut acc[g];
             for l in 0..4 {
-                sums[l] += s[l];
-                cosums[l] += c[l];
+                // A lane of another group adds +0 (a sum from +0 is never −0: unchanged).
+                sums[l] += f64::from_bits(s[l].to_bits() & mask[l]);
+                cosums[l] += f64::from_bits(c[l].to_bits() & mask[l]);
             }
+        };
+        if b.group == MIXED {
+            for (g, &mask) in b.masks.iter().enumerate().take(groups) {
+                add(g, mask);
+            }
+        } else {
+            add(usize::from(b.group), [u64::MAX; 4]);
         }
+    }
+    for (o, (sums, cosums)) in out.iter_mut().zip(acc).take(groups) {
         *o = (total(sums), total(cosums));
-        from = end;
     }
 }
 
@@ -368,7 +436,7 @@ fn lanes(f: impl Fn(usize) -> f64) -> [f64; 4] {
 /// registers over its blocks.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
-fn sums_avx(blocks: &[Block], ends: &[usize], delta: f64, out: &mut [(f64, f64)]) {
+fn sums_avx(blocks: &[Block], groups: usize, delta: f64, out: &mut [(f64, f64)]) {
     use core::arch::x86_64::*;
     let k = |v: f64| _mm256_set1_pd(v);
     let one = k(1.0);
@@ -378,41 +446,49 @@ fn sums_avx(blocks: &[Block], ends: &[usize], delta: f64, out: &mut [(f64, f64)]
         let pair = _mm_add_pd(_mm256_castpd256_pd128(v), _mm256_extractf128_pd::<1>(v));
         _mm_cvtsd_f64(_mm_add_sd(pair, _mm_unpackhi_pd(pair, pair)))
     };
-    let mut from = 0;
-    for (o, &end) in out.iter_mut().zip(ends) {
-        let (mut sums, mut cosums) = (_mm256_setzero_pd(), _mm256_setzero_pd());
-        for b in &blocks[from..end] {
-            // SAFETY: every pointer is to a [f64; 4] (unaligned loads).
-            unsafe {
-                let x = _mm256_mul_pd(_mm256_loadu_pd(b.frequency.as_ptr()), d);
-                let x2 = _mm256_mul_pd(x, x);
-                // x·(1 − x²/6·(1 − x²/20))
-                let inner = _mm256_sub_pd(one, _mm256_mul_pd(x2, k(1.0 / 20.0)));
-                let ts = _mm256_mul_pd(
-                    x,
-                    _mm256_sub_pd(one, _mm256_mul_pd(_mm256_mul_pd(x2, k(1.0 / 6.0)), inner)),
-                );
-                // 1 − x²/2·(1 − x²/12·(1 − x²/30))
-                let inner = _mm256_sub_pd(one, _mm256_mul_pd(x2, k(1.0 / 30.0)));
-                let middle =
-                    _mm256_sub_pd(one, _mm256_mul_pd(_mm256_mul_pd(x2, k(1.0 / 12.0)), inner));
-                let tc = _mm256_sub_pd(one, _mm256_mul_pd(_mm256_mul_pd(x2, k(0.5)), middle));
-                let s0 = _mm256_loadu_pd(b.sin.as_ptr());
-                let c0 = _mm256_loadu_pd(b.cos.as_ptr());
-                let s = _mm256_mul_pd(
-                    _mm256_loadu_pd(b.sin_weight.as_ptr()),
-                    _mm256_add_pd(_mm256_mul_pd(s0, tc), _mm256_mul_pd(c0, ts)),
-                );
-                let c = _mm256_mul_pd(
-                    _mm256_loadu_pd(b.cos_weight.as_ptr()),
-                    _mm256_sub_pd(_mm256_mul_pd(c0, tc), _mm256_mul_pd(s0, ts)),
-                );
-                sums = _mm256_add_pd(sums, s);
-                cosums = _mm256_add_pd(cosums, c);
+    let mut acc = [(_mm256_setzero_pd(), _mm256_setzero_pd()); GROUPS];
+    for b in blocks {
+        // SAFETY: every pointer is to a [f64; 4] or a [u64; 4] (unaligned loads).
+        unsafe {
+            let x = _mm256_mul_pd(_mm256_loadu_pd(b.frequency.as_ptr()), d);
+            let x2 = _mm256_mul_pd(x, x);
+            // x·(1 − x²/6·(1 − x²/20))
+            let inner = _mm256_sub_pd(one, _mm256_mul_pd(x2, k(1.0 / 20.0)));
+            let ts = _mm256_mul_pd(
+                x,
+                _mm256_sub_pd(one, _mm256_mul_pd(_mm256_mul_pd(x2, k(1.0 / 6.0)), inner)),
+            );
+            // 1 − x²/2·(1 − x²/12·(1 − x²/30))
+            let inner = _mm256_sub_pd(one, _mm256_mul_pd(x2, k(1.0 / 30.0)));
+            let middle = _mm256_sub_pd(one, _mm256_mul_pd(_mm256_mul_pd(x2, k(1.0 / 12.0)), inner));
+            let tc = _mm256_sub_pd(one, _mm256_mul_pd(_mm256_mul_pd(x2, k(0.5)), middle));
+            let s0 = _mm256_loadu_pd(b.sin.as_ptr());
+            let c0 = _mm256_loadu_pd(b.cos.as_ptr());
+            let s = _mm256_mul_pd(
+                _mm256_loadu_pd(b.sin_weight.as_ptr()),
+                _mm256_add_pd(_mm256_mul_pd(s0, tc), _mm256_mul_pd(c0, ts)),
+            );
+            let c = _mm256_mul_pd(
+                _mm256_loadu_pd(b.cos_weight.as_ptr()),
+                _mm256_sub_pd(_mm256_mul_pd(c0, tc), _mm256_mul_pd(s0, ts)),
+            );
+            if b.group == MIXED {
+                for (g, mask) in b.masks.iter().enumerate().take(groups) {
+                    // A lane of another group adds +0 (a sum from +0 is never −0: unchanged).
+                    let m = _mm256_castsi256_pd(_mm256_loadu_si256(mask.as_ptr().cast()));
+                    let (sums, cosums) = &mut acc[g];
+                    *sums = _mm256_add_pd(*sums, _mm256_and_pd(s, m));
+                    *cosums = _mm256_add_pd(*cosums, _mm256_and_pd(c, m));
+                }
+            } else {
+                let (sums, cosums) = &mut acc[usize::from(b.group)];
+                *sums = _mm256_add_pd(*sums, s);
+                *cosums = _mm256_add_pd(*cosums, c);
             }
         }
+    }
+    for (o, (sums, cosums)) in out.iter_mut().zip(acc).take(groups) {
         *o = (reduce(sums), reduce(cosums));
-        from = end;
     }
 }
 
@@ -504,8 +580,8 @@ mod tests {
             let delta = 1e-6 * (m as f64 * 0.37).sin();
             let (mut a, mut b) = ([(0.0, 0.0); GROUPS], [(0.0, 0.0); GROUPS]);
             // SAFETY: the processor has AVX, just checked.
-            unsafe { sums_avx(&bank.blocks, &bank.ends, delta, &mut a) };
-            sums_blocks(&bank.blocks, &bank.ends, delta, &mut b);
+            unsafe { sums_avx(&bank.blocks, bank.groups, delta, &mut a) };
+            sums_blocks(&bank.blocks, bank.groups, delta, &mut b);
             assert_eq!(a, b, "sums at {m}");
             // SAFETY: as above.
             let j = (m % 3) as usize;
@@ -514,6 +590,46 @@ mod tests {
             for (x, y) in bank.blocks.iter().zip(&portable) {
                 assert_eq!((x.sin, x.cos), (y.sin, y.cos), "phasors at {m}");
             }
+        }
+    }
+
+    /// Small groups packed into other groups' free lanes sum as they do alone, to the bit: a
+    /// group of five tones, one of one and one of two, in one bank of two blocks, against each
+    /// group in a bank of its own, over 1000 steps of a three-point lattice at offsets within
+    /// the limit; AVX and portable alike.
+    #[test]
+    fn packed_groups_sum_as_alone() {
+        let all = tones();
+        let extra: Vec<Tone> = all
+            .iter()
+            .map(|t| Tone {
+                frequency: 0.7 * t.frequency,
+                phase: t.phase + 1.0,
+                ..*t
+            })
+            .collect();
+        let groups = vec![all.clone(), vec![extra[1]], vec![extra[2], extra[3]]];
+        let lattice = Lattice::periodic(1e-3, &[0.0, 2.7e-4, 7.2e-4]);
+        let mut bank = Bank::new(groups.clone(), lattice, -3);
+        assert_eq!(bank.blocks.len(), 2, "five tones and three in two blocks");
+        let mut alone: Vec<Bank> = groups
+            .iter()
+            .map(|g| Bank::new(vec![g.clone()], lattice, -3))
+            .collect();
+        for m in 0..1000 {
+            let delta = 2e-6 * (m as f64 * 0.37).sin();
+            let mut out = [(0.0, 0.0); 3];
+            assert!(bank.sums(delta, &mut out));
+            let mut portable = [(0.0, 0.0); 3];
+            sums_blocks(&bank.blocks, bank.groups, delta, &mut portable);
+            assert_eq!(out, portable, "AVX against portable at {m}");
+            for (g, b) in alone.iter_mut().enumerate() {
+                let mut one = [(0.0, 0.0)];
+                assert!(b.sums(delta, &mut one));
+                assert_eq!(out[g], one[0], "group {g} at {m}");
+                b.advance();
+            }
+            bank.advance();
         }
     }
 
