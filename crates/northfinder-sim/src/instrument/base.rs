@@ -34,7 +34,7 @@
 use std::f64::consts::{PI, TAU};
 
 use northfinder_core::angle::Turn;
-use northfinder_core::frame::{rot_x_by, rot_y_by, Body, Rotation, Vector};
+use northfinder_core::frame::{Body, Rotation, Vector};
 use northfinder_core::Attitude;
 
 use crate::instrument::phasor::{self, Bank, Lattice};
@@ -256,12 +256,21 @@ impl Base {
 
     /// The attitude matrix and body rate from the turns of yaw, pitch and roll and the Euler
     /// angles' rates `dot`.
+    ///
+    /// The body rate `(0, γ̇, 0) + R_y(γ)·(θ̇, 0, 0) + R_y(γ)·R_x(θ)·(0, 0, −Ȧ)` multiplied out:
+    /// `(c_γ·θ̇ − s_γ·c_θ·w, γ̇ + s_θ·w, s_γ·θ̇ + c_γ·c_θ·w)` with `w = −Ȧ`. The products by the
+    /// matrices' zeros are left out: they add only zeros to the nonzero terms, so the components
+    /// equal those of the matrices applied (a zero's sign aside, which the Earth rate added to
+    /// them removes; tested).
     fn state_by([yaw, pitch, roll]: [Turn; 3], dot: Attitude) -> State {
-        let ry: Rotation<Body, Body> = rot_y_by(roll);
-        let rx: Rotation<Body, Body> = rot_x_by(pitch);
-        let rate = Vector::rfu(0.0, dot.roll, 0.0)
-            + ry.apply(Vector::rfu(dot.pitch, 0.0, 0.0))
-            + ry.apply(rx.apply(Vector::rfu(0.0, 0.0, -dot.azimuth)));
+        let (sr, cr) = (roll.sin, roll.cos);
+        let w = -dot.azimuth;
+        let (u1, u2) = (pitch.sin * w, pitch.cos * w);
+        let rate = Vector::rfu(
+            cr * dot.pitch + -sr * u2,
+            dot.roll + u1,
+            sr * dot.pitch + cr * u2,
+        );
         State {
             nav_to_body: Attitude::nav_to_body_by(yaw, pitch, roll),
             rate,
@@ -328,5 +337,52 @@ impl Banks {
             roll: roll.1,
         };
         Some(Base::state_by(turns, dot))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use northfinder_core::frame::{rot_x_by, rot_y_by};
+
+    /// The body rate multiplied out equals the matrices applied: over 20 000 attitudes
+    /// and Euler rates spread over ±π and ±10 rad/s, with some rates exactly 0 (an axis
+    /// without sway).
+    #[test]
+    fn the_body_rate_is_the_matrices_applied() {
+        let mut state = 0x853c_49e6_748f_ea9b_u64;
+        let mut draw = |scale: f64| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            ((state >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 2.0 * scale
+        };
+        for k in 0..20_000 {
+            let turns = [0, 1, 2].map(|_| Turn::of(draw(PI)));
+            let mut dot = Attitude {
+                azimuth: draw(10.0),
+                pitch: draw(10.0),
+                roll: draw(10.0),
+            };
+            match k % 4 {
+                1 => dot.azimuth = 0.0,
+                2 => dot.pitch = 0.0,
+                3 => dot.roll = 0.0,
+                _ => {}
+            }
+            let ry: Rotation<Body, Body> = rot_y_by(turns[2]);
+            let rx: Rotation<Body, Body> = rot_x_by(turns[1]);
+            let reference = Vector::rfu(0.0, dot.roll, 0.0)
+                + ry.apply(Vector::rfu(dot.pitch, 0.0, 0.0))
+                + ry.apply(rx.apply(Vector::rfu(0.0, 0.0, -dot.azimuth)));
+            let rate = Base::state_by(turns, dot).rate;
+            for (a, b) in [
+                (rate.x, reference.x),
+                (rate.y, reference.y),
+                (rate.z, reference.z),
+            ] {
+                assert!(a == b, "{k}: {a:e} against {b:e}");
+            }
+        }
     }
 }
