@@ -105,11 +105,7 @@ pub fn run(args: Args) -> Result<()> {
         let start = Instant::now();
         // One record a trial for all the methods (common random numbers make them the same).
         let taken = kept.as_ref().map_or(&[][..], |k| &k.outcomes[..]);
-        let taken_trials = taken
-            .iter()
-            .map(|o| (o.trials.len() as u64).min(args.trials))
-            .min()
-            .unwrap_or(0);
+        let taken_trials = study::montecarlo::taken_trials(taken, &methods, args.trials, args.seed);
         (0..taken_trials * methods.len() as u64).for_each(|_| bar.inc());
         let runs = study::montecarlo::run_each_after(
             &scenario,

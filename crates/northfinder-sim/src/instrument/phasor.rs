@@ -133,10 +133,19 @@ impl Lattice {
     /// The position after (q, j).
     #[inline]
     pub fn next(&self, (q, j): (i64, usize)) -> (i64, usize) {
+        match self.after(j) {
+            0 => (q + 1, 0),
+            j => (q, j),
+        }
+    }
+
+    /// The place after place j (0 after the period's last).
+    #[inline]
+    fn after(&self, j: usize) -> usize {
         if j + 1 < self.points {
-            (q, j + 1)
+            j + 1
         } else {
-            (q + 1, 0)
+            0
         }
     }
 
@@ -317,7 +326,7 @@ impl Bank {
     pub fn advance(&mut self) {
         // The step from the point left.
         let j = self.place;
-        self.place = self.lattice.next((0, j)).1;
+        self.place = self.lattice.after(j);
         self.index += 1;
         if self.index % ANCHOR == 0 {
             self.anchor();

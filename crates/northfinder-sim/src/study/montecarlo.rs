@@ -190,21 +190,7 @@ pub fn run_each_after(
     if let Err(e) = check_trials(trials) {
         return methods.iter().map(|_| Err(e)).collect();
     }
-    let taken = first.len() == methods.len()
-        && first
-            .iter()
-            .zip(methods)
-            .all(|(o, &m)| o.method == m && o.seed == seed);
-    let taken: Vec<&[Trial]> = methods
-        .iter()
-        .enumerate()
-        .map(|(m, _)| match taken {
-            true => &first[m].trials[..first[m].trials.len().min(trials as usize)],
-            false => &[][..],
-        })
-        .collect();
-    // Every method continues from the fewest trials taken of any (they share their records).
-    let from = taken.iter().map(|t| t.len()).min().unwrap_or(0) as u64;
+    let from = taken_trials(first, methods, trials, seed);
     let sim = Simulator::new(scenario);
     let truth = *sim.truth();
     let to_trial = |index: u64, solution: Result<Solution, SolveError>| {
@@ -214,7 +200,9 @@ pub fn run_each_after(
     };
     // The taken trials up to `from`, then those run.
     let joined = |m: usize, ran: Vec<Result<Trial, TrialError>>| {
-        taken[m][..from as usize]
+        first
+            .get(m)
+            .map_or(&[][..], |o| &o.trials[..from as usize])
             .iter()
             .copied()
             .map(Ok)
@@ -274,6 +262,27 @@ pub fn run_each_after(
         .into_iter()
         .map(|o| o.expect("every method run"))
         .collect()
+}
+
+/// How many of the first trials [`run_each_after`] takes from `first` for a run of `trials`
+/// trials of `methods` with `seed`: the fewest any method's run holds (the methods share their
+/// records), at most `trials`; none unless `first` holds one run for each method, in order, of
+/// this seed.
+pub fn taken_trials(first: &[Outcome], methods: &[Method], trials: u64, seed: u64) -> u64 {
+    let matches = first.len() == methods.len()
+        && first
+            .iter()
+            .zip(methods)
+            .all(|(o, &m)| o.method == m && o.seed == seed);
+    if !matches {
+        return 0;
+    }
+    first
+        .iter()
+        .map(|o| o.trials.len() as u64)
+        .min()
+        .unwrap_or(0)
+        .min(trials)
 }
 
 /// [`run_each`] of each of `scenarios` (in their order: `runs[s][m]`), where they are one
