@@ -63,44 +63,125 @@ pub fn basis(c1: f64, s1: f64, tau: f64) -> Terms {
     x
 }
 
-/// The entries of a symmetric `TERMS`×`TERMS` matrix's upper triangle.
-pub const PACKED: usize = TERMS * (TERMS + 1) / 2;
+/// The side of a [`Gram`]'s block: four entries of a row, an AVX register's worth.
+pub const LANES: usize = 4;
 
-/// `Σ w·x·xᵀ` over a set of samples: its upper triangle packed row by row, (0,0), (0,1), …,
-/// (0,15), (1,1), … (1088 bytes rather than 2048: the finder keeps eight of them).
+/// The 4×4 blocks of a [`Gram`]'s upper triangle: the blocks (r, c) with r ≤ c.
+const BLOCKS: usize = (TERMS / LANES) * (TERMS / LANES + 1) / 2;
+
+/// `Σ w·x·xᵀ` over a set of samples: its upper triangle in the 4×4 blocks on and above the
+/// diagonal, row by row: (0, 0), (0, 1), …, (0, 3), (1, 1), … (ten blocks, 1280 bytes rather
+/// than a full matrix's 2048: the finder keeps eight of them). The entries below the diagonal within the diagonal blocks are summed too, for the
+/// block's sake, and never read: entry (i, j) is read only for i ≤ j, always the sum of
+/// `(w·x_i)·x_j` in the samples' order.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Gram(pub [f64; PACKED]);
+pub struct Gram([[[f64; LANES]; LANES]; BLOCKS]);
 
 impl Default for Gram {
     fn default() -> Self {
-        Self([0.0; PACKED])
+        Self([[[0.0; LANES]; LANES]; BLOCKS])
     }
 }
 
 impl Gram {
-    /// Adds `w·x·xᵀ`.
+    /// Adds `w·x·xᵀ`: to each block (r, c), `(w·x_i)·x_j` for its rows i and columns j, a row's
+    /// four columns at a time (in AVX's registers where the processor has them: the same
+    /// products and sums, each rounded as without).
     #[inline(always)]
     pub fn add(&mut self, x: &Terms, w: f64) {
-        let mut k = 0;
-        for i in 0..TERMS {
-            let wx = w * x[i];
-            for xj in &x[i..] {
-                self.0[k] += wx * xj;
-                k += 1;
+        #[cfg(target_arch = "x86_64")]
+        if crate::avx::get() {
+            // SAFETY: the processor has AVX (checked just now).
+            return unsafe { self.add_avx(x, w) };
+        }
+        self.add_portable(x, w);
+    }
+
+    /// [`Gram::add`] on any processor.
+    #[inline(always)]
+    fn add_portable(&mut self, x: &Terms, w: f64) {
+        self.add_rows::<0>(x, w);
+        self.add_rows::<1>(x, w);
+        self.add_rows::<2>(x, w);
+        self.add_rows::<3>(x, w);
+    }
+
+    /// [`Gram::add`] for the blocks of block row `R` (rows `4R … 4R + 3`), each row's `w·x_i`
+    /// taken once for all its blocks.
+    #[inline(always)]
+    fn add_rows<const R: usize>(&mut self, x: &Terms, w: f64) {
+        let wx: [f64; LANES] = core::array::from_fn(|i| w * x[LANES * R + i]);
+        let first = Self::block(R, R);
+        for c in R..TERMS / LANES {
+            let columns: [f64; LANES] = core::array::from_fn(|l| x[LANES * c + l]);
+            let block = &mut self.0[first + c - R];
+            for (sums, wx) in block.iter_mut().zip(wx) {
+                for (s, xj) in sums.iter_mut().zip(columns) {
+                    *s += wx * xj;
+                }
             }
         }
+    }
+
+    /// [`Gram::add`] in AVX's registers: each row's `w·x_i` broadcast to four lanes, times the
+    /// four columns of each of its blocks, added to their sums.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    #[inline]
+    fn add_avx(&mut self, x: &Terms, w: f64) {
+        self.add_rows_avx::<0>(x, w);
+        self.add_rows_avx::<1>(x, w);
+        self.add_rows_avx::<2>(x, w);
+        self.add_rows_avx::<3>(x, w);
+    }
+
+    /// [`Gram::add_rows`] in AVX's registers.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    #[inline]
+    fn add_rows_avx<const R: usize>(&mut self, x: &Terms, w: f64) {
+        use core::arch::x86_64::*;
+        let w = _mm256_set1_pd(w);
+        let wx: [__m256d; LANES] =
+            core::array::from_fn(|i| _mm256_mul_pd(w, _mm256_broadcast_sd(&x[LANES * R + i])));
+        let first = Self::block(R, R);
+        for c in R..TERMS / LANES {
+            // SAFETY: every pointer is to four f64 (`x`'s at 4c … 4c + 3, c < 4, and a block's
+            // row): unaligned loads and stores.
+            unsafe {
+                let columns = _mm256_loadu_pd(x.as_ptr().add(LANES * c));
+                for (sums, wx) in self.0[first + c - R].iter_mut().zip(wx) {
+                    let p = sums.as_mut_ptr();
+                    _mm256_storeu_pd(
+                        p,
+                        _mm256_add_pd(_mm256_loadu_pd(p), _mm256_mul_pd(wx, columns)),
+                    );
+                }
+            }
+        }
+    }
+
+    /// The index of block (r, c), r ≤ c: the blocks before row r's, `Σ_{q<r} (4 − q)`, then
+    /// r's from its diagonal one.
+    const fn block(r: usize, c: usize) -> usize {
+        (TERMS / LANES) * r - r * r.saturating_sub(1) / 2 + c - r
     }
 
     /// Adds another set of sums.
     pub fn merge(&mut self, other: &Self) {
         for (a, b) in self.0.iter_mut().zip(&other.0) {
-            *a += b;
+            for (a, b) in a.iter_mut().zip(b) {
+                for (a, b) in a.iter_mut().zip(b) {
+                    *a += b;
+                }
+            }
         }
     }
 
     /// The entry (i, j), i ≤ j.
     pub fn at(&self, i: usize, j: usize) -> f64 {
-        self.0[i * TERMS - i * (i + 1) / 2 + j]
+        debug_assert!(i <= j);
+        self.0[Self::block(i / LANES, j / LANES)][i % LANES][j % LANES]
     }
 
     /// The symmetric matrix.
@@ -114,6 +195,25 @@ impl Gram {
 pub fn add_values(values: &mut Terms, x: &Terms, wy: f64) {
     for (v, xi) in values.iter_mut().zip(x) {
         *v += xi * wy;
+    }
+}
+
+/// [`add_values`] in AVX's registers: `w·y` broadcast to four lanes, times `x` four terms at a
+/// time.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+#[inline]
+fn add_values_avx(values: &mut Terms, x: &Terms, wy: f64) {
+    use core::arch::x86_64::*;
+    let wy = _mm256_set1_pd(wy);
+    for c in 0..TERMS / LANES {
+        // SAFETY: both pointers are to four f64 of a 16-term array (4c … 4c + 3, c < 4):
+        // unaligned loads and stores.
+        unsafe {
+            let v = values.as_mut_ptr().add(LANES * c);
+            let x = _mm256_loadu_pd(x.as_ptr().add(LANES * c));
+            _mm256_storeu_pd(v, _mm256_add_pd(_mm256_loadu_pd(v), _mm256_mul_pd(x, wy)));
+        }
     }
 }
 
@@ -136,12 +236,29 @@ pub struct Side {
 }
 
 impl Side {
-    /// Adds a sample of regressors `x` and readings `gyro`, `accel` with weight `w`.
+    /// Adds a sample of regressors `x` and readings `gyro`, `accel` with weight `w` (in AVX's
+    /// registers where the processor has them: the same products and sums, each rounded as
+    /// without).
     #[inline(always)]
     pub fn add(&mut self, x: &Terms, w: f64, gyro: f64, accel: f64) {
-        self.gram.add(x, w);
+        #[cfg(target_arch = "x86_64")]
+        if crate::avx::get() {
+            // SAFETY: the processor has AVX (checked just now).
+            return unsafe { self.add_avx(x, w, gyro, accel) };
+        }
+        self.gram.add_portable(x, w);
         add_values(&mut self.gyro, x, w * gyro);
         add_values(&mut self.accel, x, w * accel);
+    }
+
+    /// [`Side::add`] in AVX's registers.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    #[inline]
+    fn add_avx(&mut self, x: &Terms, w: f64, gyro: f64, accel: f64) {
+        self.gram.add_avx(x, w);
+        add_values_avx(&mut self.gyro, x, w * gyro);
+        add_values_avx(&mut self.accel, x, w * accel);
     }
 
     /// Adds another set of sums.
@@ -265,11 +382,44 @@ mod tests {
         }
     }
 
-    /// A record holding only the model and a known tone at harmonic 3: σ_b² is the tone's power
-    /// over its white-noise variance factor, by hand. On n uniform samples of whole revolutions
-    /// the harmonics are orthogonal with `Σ cos² = n/2`, so c₃ = amplitude and
-    /// `(C_hh)⁻¹ = (n/2)·1`: σ_b² = (n/2)·c₃²/12.
-    /// The packed triangle against the sums of the full matrix.
+    /// The AVX sums against the portable ones, to the bit: the Gram and value sums of a few
+    /// revolutions' samples, with weights of every size.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn avx_and_portable_sums_agree_to_the_bit() {
+        if !crate::avx::get() {
+            return;
+        }
+        let (mut fast, mut slow) = (Side::default(), Side::default());
+        for k in 0..2000 {
+            let angle = 0.0123 * f64::from(k) - 7.0;
+            let (c, s) = (libm::cos(angle), libm::sin(angle));
+            let tau = 0.01 * f64::from(k);
+            let x = basis(c, s, tau);
+            let w = [1.0, 0.3, -0.97, 1.0e-9, 4.0e7][k as usize % 5];
+            let (gyro, accel) = (libm::sin(3.1 * angle) * 1e-5, 9.8 + libm::cos(angle));
+            // SAFETY: the processor has AVX (checked above).
+            unsafe { fast.add_avx(&x, w, gyro, accel) };
+            slow.gram.add_portable(&x, w);
+            add_values(&mut slow.gyro, &x, w * gyro);
+            add_values(&mut slow.accel, &x, w * accel);
+        }
+        let bits = |side: &Side| {
+            let mut all = [0u64; 3 * TERMS * TERMS];
+            for i in 0..TERMS {
+                for j in 0..TERMS {
+                    all[i * TERMS + j] = side.gram.at(i.min(j), i.max(j)).to_bits();
+                }
+                all[TERMS * TERMS + i] = side.gyro[i].to_bits();
+                all[2 * TERMS * TERMS + i] = side.accel[i].to_bits();
+            }
+            all
+        };
+        assert!(bits(&fast) == bits(&slow));
+    }
+
+    /// The chunked triangle against the sums of the full matrix, taken entry by entry in the
+    /// samples' order: the same sums to the bit, on both sides of the diagonal.
     #[test]
     fn the_gram_is_the_outer_products() {
         let (mut gram, mut full) = (Gram::default(), [[0.0; TERMS]; TERMS]);
@@ -279,25 +429,29 @@ mod tests {
                 libm::sin(0.3 * k as f64),
                 k as f64,
             );
-            gram.add(&x, 0.5 + k as f64);
+            let w = 0.5 + 0.37 * k as f64;
+            gram.add(&x, w);
             for i in 0..TERMS {
                 for j in 0..TERMS {
-                    full[i][j] += (0.5 + k as f64) * x[i] * x[j];
+                    full[i][j] += (w * x[i.min(j)]) * x[i.max(j)];
                 }
             }
         }
-        let packed = gram.full();
-        for i in 0..TERMS {
-            for j in 0..TERMS {
-                let (a, b) = (packed[i][j], full[i][j]);
-                assert!(
-                    (a - b).abs() <= 1e-12 * b.abs().max(1.0),
-                    "({i}, {j}): {a} vs {b}"
-                );
+        let mut merged = Gram::default();
+        merged.merge(&gram);
+        for (i, row) in full.iter().enumerate() {
+            for (j, sum) in row.iter().enumerate().skip(i) {
+                assert_eq!(gram.at(i, j).to_bits(), sum.to_bits(), "({i}, {j})");
+                assert_eq!(merged.at(i, j).to_bits(), sum.to_bits(), "({i}, {j})");
             }
         }
+        assert_eq!(gram.full(), full);
     }
 
+    /// A record holding only the model and a known tone at harmonic 3: σ_b² is the tone's power
+    /// over its white-noise variance factor, by hand. On n uniform samples of whole revolutions
+    /// the harmonics are orthogonal with `Σ cos² = n/2`, so c₃ = amplitude and
+    /// `(C_hh)⁻¹ = (n/2)·1`: σ_b² = (n/2)·c₃²/12.
     #[test]
     fn a_tone_at_a_harmonic_is_its_power() {
         let n = 3600;

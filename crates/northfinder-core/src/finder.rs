@@ -54,9 +54,6 @@ const CLOSURE: f64 = 1e-9;
 /// the revolution's samples are what they are.
 const END_SLACK: f64 = 0.25;
 
-#[cfg(target_arch = "x86_64")]
-cpufeatures::new!(avx, "avx");
-
 /// What a north finder is set up with.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Config {
@@ -304,7 +301,7 @@ impl NorthFinder {
         trace: &mut impl Trace,
     ) -> Result<Option<u32>, Error> {
         #[cfg(target_arch = "x86_64")]
-        if avx::get() {
+        if crate::avx::get() {
             // SAFETY: the processor has AVX (checked just now).
             return unsafe { self.push_avx(sample, trace) };
         }
@@ -474,8 +471,9 @@ struct Run {
     origin: f64,
     /// The angle covered so far from the origin (to the end of the last sample's arc), rad.
     covered: f64,
-    /// The encoder fit's basis at the run's first and latest samples.
-    ends: (beside::Terms, beside::Terms),
+    /// The encoder fit's basis at the run's first and latest samples, as its seeds
+    /// `[cos(α+δ), sin(α+δ), τ]` ([`beside::basis`]).
+    ends: ([f64; 3], [f64; 3]),
     revolutions: u32,
     /// The first sample's gyro and accelerometer values, subtracted from every sample before it
     /// is summed (and added back to the means), so that the gyro's large constant part costs no
@@ -661,7 +659,7 @@ impl Run {
             first_time: 0.0,
             origin: 0.0,
             covered: 0.0,
-            ends: ([0.0; beside::TERMS], [0.0; beside::TERMS]),
+            ends: ([0.0; 3], [0.0; 3]),
             revolutions: 0,
             offset: (0.0, 0.0, 0.0),
             direction: 0.0,
@@ -722,9 +720,11 @@ impl Run {
                     .sum::<f64>()
                     + self.offset.2 * x[3]
             };
-            self.covered = (at(&self.ends.1) - at(&self.ends.0)) * n / (n - 1.0);
+            let basis = |[c, s, tau]: [f64; 3]| beside::basis(c, s, tau);
+            let ends = (basis(self.ends.0), basis(self.ends.1));
+            self.covered = (at(&ends.1) - at(&ends.0)) * n / (n - 1.0);
             // Its σ: σ_u²·dxᵀ·A⁻¹·dx, dx the basis' change between the ends.
-            let dx: beside::Terms = core::array::from_fn(|i| self.ends.1[i] - self.ends.0[i]);
+            let dx: beside::Terms = core::array::from_fn(|i| ends.1[i] - ends.0[i]);
             let mut v = 0.0;
             for (i, row) in fitted.inverse.iter().enumerate() {
                 for (j, a) in row.iter().enumerate() {
@@ -1126,9 +1126,9 @@ impl Run {
         }
         let p = &mut self.partial;
         if prev.is_none() {
-            self.ends.0 = side;
+            self.ends.0 = [bg.x[1], bg.x[2], tau];
         }
-        self.ends.1 = side;
+        self.ends.1 = [bg.x[1], bg.x[2], tau];
         p.samples += 1;
         // Second differences of interior samples, for the white-noise estimate.
         let second_difference = if let (Some(pr), Some(n)) = (prev, next) {
@@ -1196,7 +1196,7 @@ mod tests {
     #[cfg(target_arch = "x86_64")]
     #[test]
     fn avx_and_portable_pushes_agree_to_the_bit() {
-        if !avx::get() {
+        if !crate::avx::get() {
             return;
         }
         let site = Site {

@@ -49,6 +49,11 @@ pub mod trace;
 pub mod units;
 pub mod window;
 
+// Whether the processor has AVX (for the sums worked in its 256-bit registers, without FMA: the
+// same roundings as without it).
+#[cfg(target_arch = "x86_64")]
+cpufeatures::new!(avx, "avx");
+
 pub use attitude::Attitude;
 pub use earth::Site;
 pub use error::Error;
