@@ -251,6 +251,50 @@ impl Side {
         add_values(&mut self.accel, x, w * accel);
     }
 
+    /// Adds a sample at `cos(α+δ)`, `sin(α+δ)` and time `tau` ([`basis`]) with weight 1:
+    /// its readings `gyro`, `accel`, and `encoder`'s value `u` (the encoder fit's
+    /// `Σ x·y`, which shares this Gram). Returns the sample's regressors.
+    #[inline(always)]
+    pub fn add_sample(
+        &mut self,
+        encoder: &mut Terms,
+        [c1, s1, tau]: [f64; 3],
+        gyro: f64,
+        accel: f64,
+        u: f64,
+    ) -> Terms {
+        #[cfg(target_arch = "x86_64")]
+        if crate::avx::get() {
+            // SAFETY: the processor has AVX (checked just now).
+            return unsafe { self.add_sample_avx(encoder, [c1, s1, tau], gyro, accel, u) };
+        }
+        let x = basis(c1, s1, tau);
+        self.gram.add_portable(&x, 1.0);
+        add_values(&mut self.gyro, &x, gyro);
+        add_values(&mut self.accel, &x, accel);
+        add_values(encoder, &x, u);
+        x
+    }
+
+    /// [`Side::add_sample`] in AVX's registers (the basis itself by scalar steps).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    fn add_sample_avx(
+        &mut self,
+        encoder: &mut Terms,
+        [c1, s1, tau]: [f64; 3],
+        gyro: f64,
+        accel: f64,
+        u: f64,
+    ) -> Terms {
+        let x = basis(c1, s1, tau);
+        self.gram.add_avx(&x, 1.0);
+        add_values_avx(&mut self.gyro, &x, gyro);
+        add_values_avx(&mut self.accel, &x, accel);
+        add_values_avx(encoder, &x, u);
+        x
+    }
+
     /// [`Side::add`] in AVX's registers.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx")]

@@ -527,10 +527,10 @@ pub struct EncoderFit {
 }
 
 impl EncoderFit {
-    /// Adds a sample of regressors `x` and value `y`.
+    /// Counts a sample of value `y`, whose `Σ x·y` is added with the side fit's sums
+    /// ([`beside::Side::add_sample`]).
     #[inline(always)]
-    fn add(&mut self, x: &beside::Terms, y: f64) {
-        beside::add_values(&mut self.b, x, y);
+    fn count(&mut self, y: f64) {
         self.squares += y * y;
         self.count += 1.0;
     }
@@ -1109,10 +1109,13 @@ impl Run {
             p.accel.add_reading(&ba, cur.accel - self.offset.1);
         }
         // The gyro's basis holds cos and sin of α + δ already.
-        let side = beside::basis(bg.x[1], bg.x[2], tau);
-        p.encoder.add(&side, u - self.offset.2 * tau);
+        let seeds = [bg.x[1], bg.x[2], tau];
         let y = (cur.gyro - self.offset.0, cur.accel - self.offset.1);
-        p.side.add(&side, 1.0, y.0, y.1);
+        let encoder = u - self.offset.2 * tau;
+        let side = p
+            .side
+            .add_sample(&mut p.encoder.b, seeds, y.0, y.1, encoder);
+        p.encoder.count(encoder);
         // The taper's ramps: from the run's start, and to the end of the revolution in progress.
         let ramp = window::RAMP * TAU;
         let to_end = f64::from(self.revolutions + 1) * TAU - u;
@@ -1126,9 +1129,9 @@ impl Run {
         }
         let p = &mut self.partial;
         if prev.is_none() {
-            self.ends.0 = [bg.x[1], bg.x[2], tau];
+            self.ends.0 = seeds;
         }
-        self.ends.1 = [bg.x[1], bg.x[2], tau];
+        self.ends.1 = seeds;
         p.samples += 1;
         // Second differences of interior samples, for the white-noise estimate.
         let second_difference = if let (Some(pr), Some(n)) = (prev, next) {
