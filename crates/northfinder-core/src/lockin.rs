@@ -179,14 +179,24 @@ impl Normal {
     /// Adds a sample's basis.
     #[inline]
     pub fn add_basis(&mut self, basis: &Basis, trend: bool) {
-        let n = if trend { TERMS } else { TERMS - 1 };
-        for i in 0..n {
-            for j in 0..n {
+        if trend {
+            self.add_terms::<TERMS>(basis);
+        } else {
+            self.add_terms::<{ TERMS - 1 }>(basis);
+        }
+        self.count += 1.0;
+    }
+
+    /// [`Normal::add_basis`] over the first `N` terms (a fixed count, so that the compiler
+    /// unrolls the products).
+    #[inline(always)]
+    fn add_terms<const N: usize>(&mut self, basis: &Basis) {
+        for i in 0..N {
+            for j in 0..N {
                 self.a[i][j] += basis.r[i] * basis.x[j];
                 self.b[i][j] += basis.r[i] * basis.r[j];
             }
         }
-        self.count += 1.0;
     }
 
     /// Adds another set of sums (e.g. a finished revolution) to these.
