@@ -268,6 +268,19 @@ impl Side {
             // SAFETY: the processor has AVX (checked just now).
             return unsafe { self.add_sample_avx(encoder, [c1, s1, tau], gyro, accel, u) };
         }
+        self.add_sample_portable(encoder, [c1, s1, tau], gyro, accel, u)
+    }
+
+    /// [`Side::add_sample`] on any processor.
+    #[inline(always)]
+    fn add_sample_portable(
+        &mut self,
+        encoder: &mut Terms,
+        [c1, s1, tau]: [f64; 3],
+        gyro: f64,
+        accel: f64,
+        u: f64,
+    ) -> Terms {
         let x = basis(c1, s1, tau);
         self.gram.add_portable(&x, 1.0);
         add_values(&mut self.gyro, &x, gyro);
@@ -427,7 +440,8 @@ mod tests {
     }
 
     /// The AVX sums against the portable ones, to the bit: the Gram and value sums of a few
-    /// revolutions' samples, with weights of every size.
+    /// revolutions' samples, with weights of every size, and a sample's whole side sums
+    /// ([`Side::add_sample`]: its basis, and the encoder fit's values too) at weight 1.
     #[cfg(target_arch = "x86_64")]
     #[test]
     fn avx_and_portable_sums_agree_to_the_bit() {
@@ -435,6 +449,8 @@ mod tests {
             return;
         }
         let (mut fast, mut slow) = (Side::default(), Side::default());
+        let (mut fast_unit, mut slow_unit) = (Side::default(), Side::default());
+        let (mut fast_encoder, mut slow_encoder) = ([0.0; TERMS], [0.0; TERMS]);
         for k in 0..2000 {
             let angle = 0.0123 * f64::from(k) - 7.0;
             let (c, s) = (libm::cos(angle), libm::sin(angle));
@@ -447,7 +463,19 @@ mod tests {
             slow.gram.add_portable(&x, w);
             add_values(&mut slow.gyro, &x, w * gyro);
             add_values(&mut slow.accel, &x, w * accel);
+            // A sample of weight 1 with the encoder fit's values, basis and all.
+            let u = 0.7 * angle + 1e-3 * libm::sin(5.0 * angle);
+            let seeds = [c, s, tau];
+            // SAFETY: as above.
+            let y = unsafe { fast_unit.add_sample_avx(&mut fast_encoder, seeds, gyro, accel, u) };
+            let z = slow_unit.add_sample_portable(&mut slow_encoder, seeds, gyro, accel, u);
+            assert_eq!(y.map(f64::to_bits), z.map(f64::to_bits));
+            assert_eq!(y.map(f64::to_bits), x.map(f64::to_bits));
         }
+        assert_eq!(
+            fast_encoder.map(f64::to_bits),
+            slow_encoder.map(f64::to_bits)
+        );
         let bits = |side: &Side| {
             let mut all = [0u64; 3 * TERMS * TERMS];
             for i in 0..TERMS {
@@ -460,6 +488,7 @@ mod tests {
             all
         };
         assert!(bits(&fast) == bits(&slow));
+        assert!(bits(&fast_unit) == bits(&slow_unit));
     }
 
     /// The chunked triangle against the sums of the full matrix, taken entry by entry in the
