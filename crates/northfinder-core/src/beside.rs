@@ -246,6 +246,12 @@ impl Side {
             // SAFETY: the processor has AVX (checked just now).
             return unsafe { self.add_avx(x, w, gyro, accel) };
         }
+        self.add_portable(x, w, gyro, accel);
+    }
+
+    /// [`Side::add`] on any processor.
+    #[inline(always)]
+    fn add_portable(&mut self, x: &Terms, w: f64, gyro: f64, accel: f64) {
         self.gram.add_portable(x, w);
         add_values(&mut self.gyro, x, w * gyro);
         add_values(&mut self.accel, x, w * accel);
@@ -281,10 +287,9 @@ impl Side {
         accel: f64,
         u: f64,
     ) -> Terms {
+        // `1·y` is y exactly: the sums are those of weight 1.
         let x = basis(c1, s1, tau);
-        self.gram.add_portable(&x, 1.0);
-        add_values(&mut self.gyro, &x, gyro);
-        add_values(&mut self.accel, &x, accel);
+        self.add_portable(&x, 1.0, gyro, accel);
         add_values(encoder, &x, u);
         x
     }
@@ -300,6 +305,7 @@ impl Side {
         accel: f64,
         u: f64,
     ) -> Terms {
+        // Not through `add_avx`: one call, not two, with weight 1 folded away (the same sums).
         let x = basis(c1, s1, tau);
         self.gram.add_avx(&x, 1.0);
         add_values_avx(&mut self.gyro, &x, gyro);
@@ -460,9 +466,7 @@ mod tests {
             let (gyro, accel) = (libm::sin(3.1 * angle) * 1e-5, 9.8 + libm::cos(angle));
             // SAFETY: the processor has AVX (checked above).
             unsafe { fast.add_avx(&x, w, gyro, accel) };
-            slow.gram.add_portable(&x, w);
-            add_values(&mut slow.gyro, &x, w * gyro);
-            add_values(&mut slow.accel, &x, w * accel);
+            slow.add_portable(&x, w, gyro, accel);
             // A sample of weight 1 with the encoder fit's values, basis and all.
             let u = 0.7 * angle + 1e-3 * libm::sin(5.0 * angle);
             let seeds = [c, s, tau];
