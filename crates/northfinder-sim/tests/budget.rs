@@ -58,3 +58,32 @@ fn budget_predicts_the_monte_carlo() {
         );
     }
 }
+
+/// A method that cannot solve the error-free record (here the band-pass, whose ring-down leaves
+/// no steady revolution in the paper scenario's 72 s) has that record's refusal for its budget,
+/// the same refusal a plain solve of it gives; and its presence changes nothing in the other
+/// methods' budgets.
+#[test]
+fn a_refused_method_leaves_the_others_as_they_are() {
+    use northfinder_sim::simulate::{rng, Simulator};
+    use northfinder_sim::study::budget::{budgets, Budget, BudgetError};
+    let sc = scenario("paper", &[]);
+    let with = budgets(
+        &sc,
+        &[Method::Paper, Method::PaperBandPass, Method::Optimal],
+    );
+    let without = budgets(&sc, &[Method::Paper, Method::Optimal]);
+    let refusal = Simulator::new(&noise_free(&sc))
+        .solve(Method::PaperBandPass, rng(0, 0))
+        .expect_err("the band-pass rings down past the record");
+    assert!(
+        matches!(refusal, northfinder_solve::SolveError::RingDown { .. }),
+        "{refusal:?}"
+    );
+    let refused = with[1].as_ref().expect_err("the band-pass is refused");
+    assert_eq!(refused.error, refusal);
+    assert_eq!(refused.term, "nothing (the error-free instrument)");
+    let ok = |b: &Result<Budget, BudgetError>| b.as_ref().expect("solved").clone();
+    assert_eq!(ok(&with[0]), ok(&without[0]));
+    assert_eq!(ok(&with[2]), ok(&without[1]));
+}

@@ -111,7 +111,10 @@ pub fn budget(scenario: &Scenario, method: Method) -> Result<Budget, BudgetError
 }
 
 /// The budgets of `scenario` for each of `methods`, in their order: [`budget`] of each, each
-/// noise-free record made once for all of them, the records in parallel.
+/// noise-free record made once for all of them, the records in parallel. The error-free record
+/// is solved first: a method it refuses (the band-pass, where its ring-down leaves no steady
+/// revolution) has that refusal for its budget, and the records with errors are solved by the
+/// others alone, for what they would cost without it.
 ///
 /// With a calibration ([`Scenario::calibration`]), the biases of the groups it covers
 /// ([`CALIBRATED`]) give way to what is left of them: the bias of one noise-free record with all
@@ -478,9 +481,34 @@ fn deterministic_terms_each(
             })
     });
     // solutions[v][i][t][m] for the groups `which` of each value (the others left empty), the
-    // trials `trials`.
-    let solve_trials = |which: &[Vec<usize>], trials: std::ops::Range<u64>| -> Vec<Solutions> {
+    // trials `trials`, by the methods `alive[v]` (indices into `methods`); a method not alive
+    // at a value holds its reference's refusal there, which is what its budget then returns.
+    let solve_trials = |which: &[Vec<usize>],
+                        trials: std::ops::Range<u64>,
+                        alive: &[Vec<Result<(), SolveError>>]|
+     -> Vec<Solutions> {
         let mut out: Vec<Solutions> = lists.iter().map(|l| vec![Vec::new(); l.len()]).collect();
+        // The methods solved for value v (or, in one pass for all values, for any of them), and
+        // each method's answer spread back to its place among `methods`.
+        let solved_by = |keep: &dyn Fn(usize) -> bool| -> Vec<Method> {
+            (0..methods.len())
+                .filter(|&m| keep(m))
+                .map(|m| methods[m])
+                .collect()
+        };
+        let spread = |v: usize, answers: Vec<Result<Solution, SolveError>>, kept: &[usize]| {
+            let mut answers = answers.into_iter();
+            let mut next = kept.iter().peekable();
+            (0..methods.len())
+                .map(|m| match next.peek() {
+                    Some(&&k) if k == m => {
+                        next.next();
+                        answers.next().expect("an answer a method solved")
+                    }
+                    _ => Err(alive[v][m].expect_err("a method left out was refused")),
+                })
+                .collect::<Vec<_>>()
+        };
         if let Some(l) = long {
             let mut groups: Vec<usize> = which.iter().flatten().copied().collect();
             groups.sort_unstable();
@@ -488,23 +516,35 @@ fn deterministic_terms_each(
             let mut ends: Vec<usize> = sims.iter().map(|s| s[0].len()).collect();
             ends.sort_unstable();
             ends.dedup();
+            let kept: Vec<usize> = (0..methods.len())
+                .filter(|&m| alive.iter().any(|a| a[m].is_ok()))
+                .collect();
+            let ms = solved_by(&|m| kept.contains(&m));
             let jobs: Vec<(usize, u64)> = groups
                 .iter()
                 .flat_map(|&i| trials.clone().map(move |t| (i, t)))
                 .collect();
             let solved: Vec<_> = jobs
                 .par_iter()
-                .map(|&(i, t)| sims[l][i].solve_each_prefixes(methods, rng(0, t), &ends))
+                .map(|&(i, t)| sims[l][i].solve_each_prefixes(&ms, rng(0, t), &ends))
                 .collect();
             for (&(i, _), at_ends) in jobs.iter().zip(solved) {
                 for (v, solutions) in out.iter_mut().enumerate() {
                     if which[v].contains(&i) {
                         let j = ends.binary_search(&sims[v][0].len()).expect("a length");
-                        solutions[i].push(at_ends[j].clone());
+                        solutions[i].push(spread(v, at_ends[j].clone(), &kept));
                     }
                 }
             }
         } else {
+            let kept: Vec<Vec<usize>> = alive
+                .iter()
+                .map(|a| (0..methods.len()).filter(|&m| a[m].is_ok()).collect())
+                .collect();
+            let ms: Vec<Vec<Method>> = kept
+                .iter()
+                .map(|k| solved_by(&|m| k.contains(&m)))
+                .collect();
             let jobs: Vec<(usize, usize, u64)> = which
                 .iter()
                 .enumerate()
@@ -516,16 +556,42 @@ fn deterministic_terms_each(
                 .collect();
             let solved: Vec<_> = jobs
                 .par_iter()
-                .map(|&(v, i, t)| sims[v][i].solve_each(methods, rng(0, t)))
+                .map(|&(v, i, t)| sims[v][i].solve_each(&ms[v], rng(0, t)))
                 .collect();
             for (&(v, i, _), solutions) in jobs.iter().zip(solved) {
-                out[v][i].push(solutions);
+                out[v][i].push(spread(v, solutions, &kept[v]));
             }
         }
         out
     };
-    let all: Vec<Vec<usize>> = lists.iter().map(|l| (0..l.len()).collect()).collect();
-    let mut solutions = solve_trials(&all, 0..2);
+    // The references first, by every method: a method that cannot solve a value's error-free
+    // record (the band-pass where its ring-down leaves no steady revolution) has that refusal
+    // for its budget there, and its records with errors are not solved at all.
+    let everyone: Vec<Vec<Result<(), SolveError>>> =
+        lists.iter().map(|_| vec![Ok(()); methods.len()]).collect();
+    let references: Vec<Vec<usize>> = lists.iter().map(|_| vec![0]).collect();
+    let mut solutions = solve_trials(&references, 0..2, &everyone);
+    let alive: Vec<Vec<Result<(), SolveError>>> = solutions
+        .iter()
+        .map(|s| {
+            (0..methods.len())
+                .map(|m| {
+                    s[0][0][m]
+                        .as_ref()
+                        .and(s[0][1][m].as_ref())
+                        .map(|_| ())
+                        .map_err(|e| *e)
+                })
+                .collect()
+        })
+        .collect();
+    let groups: Vec<Vec<usize>> = lists.iter().map(|l| (1..l.len()).collect()).collect();
+    let first = solve_trials(&groups, 0..2, &alive);
+    for (solutions, first) in solutions.iter_mut().zip(first) {
+        for (i, chunk) in first.into_iter().enumerate().skip(1) {
+            solutions[i] = chunk;
+        }
+    }
     let error = |solutions: &Solutions, v: usize, i: usize, t: usize, m: usize| {
         let wrong = |term: &'static str| move |error| BudgetError { term, error };
         let reference = solutions[0][t][m].map_err(wrong(lists[v][0].0))?;
@@ -557,7 +623,7 @@ fn deterministic_terms_each(
                 .collect()
         })
         .collect();
-    let more = solve_trials(&which, 2..PHASE_TRIALS);
+    let more = solve_trials(&which, 2..PHASE_TRIALS, &alive);
     for (v, (solutions, more)) in solutions.iter_mut().zip(more).enumerate() {
         for (i, chunk) in more.into_iter().enumerate() {
             if which[v].contains(&i) {
