@@ -8,9 +8,12 @@
 //!   byte damage, swapped columns); the count of answers more than 4σ + 0.5′ from the truth
 //!   without any warning must be zero. `PROPTEST_CASES` sets how many records (64 by default
 //!   here, in CI time; the closing measurement ran 10⁴). A wrong latitude is not among the
-//!   mutations: its size shows in the Earth-rate ratio (the table's case), but its sign does not
-//!   (the vertical Earth rate it flips is one with the gyro's unknown drift in the gyro's mean),
-//!   and a wrong hemisphere turns the heading by 2·tan φ·tilt: no record alone can tell.
+//!   mutations: its size shows in the Earth-rate ratio (the table's case); its sign (the
+//!   vertical Earth rate it flips is one with the gyro's unknown drift in the gyro's mean) shows
+//!   only through the tilt: the heading's tilt correction then takes the vertical rate with the
+//!   wrong sign, which turns the heading by about 2·tan φ·tilt and the Earth-rate ratio by as
+//!   much. On a tilted base that is refused (the table's cases, and a mirror image of the
+//!   record, which is the other hemisphere's); on a level one no record alone can tell.
 
 use northfinder_core::angle::wrap_pi;
 use northfinder_core::units::{ARCMIN, ARCSEC, DEG};
@@ -196,6 +199,18 @@ fn the_fields_usual_mistakes() {
             Expect::Refused(&["reads no spin"]),
         ),
         (
+            "record mirrored: encoder and gyro both negated",
+            edit_rows(&one, |_, v| (v[1], v[2]) = (-v[1], -v[2])),
+            30.0,
+            Expect::Refused(&["the other hemisphere", "a mirror image"]),
+        ),
+        (
+            "latitude's sign wrong (−30° given for a 30° record)",
+            one.clone(),
+            -30.0,
+            Expect::Refused(&["the other hemisphere, latitude 30.000°"]),
+        ),
+        (
             "latitude 45° given for a 30° record",
             one.clone(),
             45.0,
@@ -245,6 +260,43 @@ fn the_fields_usual_mistakes() {
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// A mirror image of a record (its encoder and its gyro negated, as a user who negates the
+/// wrong one of them to pass the spin check makes it) is the same instrument's record in the
+/// other hemisphere: it solves there, at −φ, with the heading `180° − A`, and its refusal at φ
+/// names that heading and the true one, `A`. So does a true record solved at −φ. The paper
+/// scenario's base is tilted (1.5°, −2°): at 30° the wrong hemisphere moves the Earth-rate ratio
+/// by about 2·tan φ·tilt ≈ 4%, many times its σ.
+#[test]
+fn a_mirror_image_is_the_other_hemisphere() {
+    let one = csv_of(42, 72.0);
+    let mirrored = edit_rows(&one, |_, v| (v[1], v[2]) = (-v[1], -v[2]));
+    for method in [Method::Paper, Method::Optimal] {
+        let true_heading = solve(&one, 30.0, method).unwrap().solution.attitude.azimuth;
+        let south = solve(&mirrored, -30.0, method).unwrap();
+        // The mirror symmetry: A' = 180° − A, to the rounding of two solves.
+        let mirrored_heading = south.solution.attitude.azimuth;
+        let sum = wrap_pi(true_heading + mirrored_heading - std::f64::consts::PI);
+        assert!(sum.abs() < 1e-9, "{method:?}: A + A' − 180° = {sum:e} rad");
+        assert!(
+            (south.solution.earth_rate_ratio - 1.0).abs() < 5.0 * south.solution.sigma.azimuth,
+            "{method:?}: the mirror fits −30°: {}",
+            south.solution.earth_rate_ratio
+        );
+        // Refused at 30°, the true heading and the mirror's named.
+        let e = solve(&mirrored, 30.0, method).unwrap_err();
+        let heading = |a: f64| format!("heading {:.3}°", a / DEG);
+        let mirror = format!("to be negated ({})", heading(true_heading));
+        let other = format!("latitude -30.000° ({})", heading(mirrored_heading));
+        for needle in [mirror, other] {
+            assert!(e.contains(&needle), "{method:?}: no `{needle}` in: {e}");
+        }
+        // The true record at −30° is refused naming the heading at 30°.
+        let e = solve(&one, -30.0, method).unwrap_err();
+        let needle = format!("latitude 30.000° ({})", heading(true_heading));
+        assert!(e.contains(&needle), "{method:?}: no `{needle}` in: {e}");
+    }
 }
 
 /// One line: the refusal, or the answer's error in σ and arcmin with its warnings.

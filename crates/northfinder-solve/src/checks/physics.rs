@@ -13,7 +13,9 @@
 //! Refused (the record cannot be what its header says, and no heading from it can be trusted):
 //! a spin ratio off 1 by more than [`SPIN_REFUSE`], a gravity ratio off 1 by more than
 //! [`GRAVITY_REFUSE`] or a negative accelerometer mean, an Earth-rate ratio outside
-//! [[`EARTH_RATE_MIN`], [`EARTH_RATE_MAX`]], more than [`OUTLIERS_REFUSE`] of the rows outlying.
+//! [[`EARTH_RATE_MIN`], [`EARTH_RATE_MAX`]] or off 1 (as warned of below) where the same
+//! latitude in the other hemisphere fits (a wrong sign, or a mirror image of the record:
+//! [`Implausible::Hemisphere`]), more than [`OUTLIERS_REFUSE`] of the rows outlying.
 //! Warned (the answer stands, degraded or to be checked): a spin ratio off by more than
 //! [`SPIN_WARN`], a gravity ratio off by more than [`GRAVITY_WARN`], an Earth-rate ratio more
 //! than [`EARTH_RATE_SIGMAS`] of its σ and [`EARTH_RATE_WARN`] off 1, any gap, any outlier.
@@ -101,6 +103,26 @@ pub enum Implausible {
         ratio: f64,
         /// The latitude given, rad.
         latitude: f64,
+    },
+    /// The Earth rate is far off what the latitude implies, and fits the same latitude in the
+    /// other hemisphere: the latitude's sign is wrong, or the record is a mirror image (the
+    /// encoder and the gyro both counting the other way), or (when it fits one) the latitude's
+    /// magnitude is wrong, or the gyro's scale or skew is off. Their headings differ, and the
+    /// record cannot tell which it is.
+    Hemisphere {
+        /// The Earth-rate ratio at the latitude given.
+        ratio: f64,
+        /// Its σ.
+        sigma: f64,
+        /// The latitude given, rad.
+        latitude: f64,
+        /// The heading at the latitude given, rad.
+        given: f64,
+        /// The heading at −φ (where the ratio fits), rad.
+        azimuth: f64,
+        /// The latitude of the given sign whose Earth rate the ratio fits, and the heading
+        /// there (rad); None if none does.
+        magnitude: Option<(f64, f64)>,
     },
     /// Too many readings jump out of their neighbours.
     Outliers {
@@ -235,7 +257,12 @@ pub fn check(
         return Err(Implausible::EarthRate { ratio, latitude });
     }
     let sigma = solution.sigma.azimuth;
-    if (ratio - 1.0).abs() > EARTH_RATE_WARN && (ratio - 1.0).abs() > EARTH_RATE_SIGMAS * sigma {
+    let off =
+        |r: f64| (r - 1.0).abs() > EARTH_RATE_WARN && (r - 1.0).abs() > EARTH_RATE_SIGMAS * sigma;
+    if off(ratio) {
+        if let Some(refusal) = other_hemisphere(setup, solution, off) {
+            return Err(refusal);
+        }
         warnings.push(Warning::EarthRate {
             ratio,
             sigma,
@@ -282,6 +309,55 @@ pub fn check(
     Ok(warnings)
 }
 
+/// The refusal of a record whose Earth rate is off (`off`) at the latitude given and not at
+/// the same latitude in the other hemisphere, if it is one ([`Implausible::Hemisphere`]).
+///
+/// A record mirrored, its encoder and its gyro both negated (α → −α, g → −g: each a sign
+/// flipped to pass the spin check), is the same instrument's record at latitude −φ, the
+/// vertical Earth rate `Ω·sin φ` turned over: at −φ it solves with its own Earth rate, the
+/// heading `180° − A` and the roll negated. At the latitude given the heading's tilt
+/// correction, `W_y = Ω·cos φ·cos ψ·cos θ + Ω·sin φ·sin θ` (and its roll twin, DESIGN §3),
+/// takes the vertical rate with the wrong sign, and the Earth rate comes out off 1 by about
+/// `2·tan φ·tilt`: 4% at 45° and 1.4° of tilt, many times its σ. Both ratios are taken from
+/// the solution's own lock-in outputs and tilt ([`northfinder_core::solve::heading`]). A level
+/// base shows neither hemisphere's rate better than the other (the ratios are equal): a
+/// mirrored level record cannot be told from the record, which is why the spin check's hint
+/// says which way the encoder must count.
+fn other_hemisphere(
+    setup: &Setup,
+    solution: &Solution,
+    off: impl Fn(f64) -> bool,
+) -> Option<Implausible> {
+    let d = &solution.demodulation;
+    let (pitch, roll) = (solution.attitude.pitch, solution.attitude.roll);
+    let at = |latitude: f64| {
+        let site = northfinder_core::Site {
+            latitude,
+            ..setup.site
+        };
+        northfinder_core::solve::heading(&d.gyro, &setup.geometry.gyro, &site, pitch, roll)
+    };
+    let latitude = setup.site.latitude;
+    let (here, there) = (at(latitude), at(-latitude));
+    let distance = |r: f64| (r - 1.0).abs();
+    let fits = !off(there.earth_rate_ratio)
+        && distance(there.earth_rate_ratio) < distance(here.earth_rate_ratio);
+    // The latitude whose horizontal rate the ratio fits: cos φ' = ratio·cos φ.
+    let c = solution.earth_rate_ratio * latitude.cos();
+    let magnitude = (c <= 1.0).then(|| {
+        let fitted = c.acos().copysign(latitude);
+        (fitted, at(fitted).azimuth)
+    });
+    fits.then_some(Implausible::Hemisphere {
+        ratio: solution.earth_rate_ratio,
+        sigma: solution.sigma.azimuth,
+        latitude,
+        given: solution.attitude.azimuth,
+        azimuth: there.azimuth,
+        magnitude,
+    })
+}
+
 /// The gyro's σ on I and Q (their RMS) over what its white noise alone would give,
 /// `√((σ_I² + σ_Q²)/2)/σ_white` ([`BESIDE_WARN`]); None where it is not measured.
 pub fn beside_ratio(solution: &Solution) -> Option<f64> {
@@ -294,7 +370,10 @@ fn spin_mistake(ratio: f64, interval: f64, increments: bool) -> Option<String> {
     let mut candidates: Vec<(f64, String)> = vec![
         (
             -1.0,
-            "the gyro's sign is flipped (or the encoder counts the other way): negate one of them"
+            "the gyro's sign is flipped, or the encoder counts the other way: negate the one \
+             that is wrong (the encoder's angle must increase counter-clockwise seen from above); \
+             negating the other mirrors the record, and its heading (A becomes 180° − A), which \
+             only a tilted base shows"
                 .to_owned(),
         ),
         (
@@ -389,6 +468,46 @@ impl fmt::Display for Implausible {
                  the skew, the gyro's scale and units",
                 latitude / DEG
             ),
+            Implausible::Hemisphere {
+                ratio,
+                sigma,
+                latitude,
+                given,
+                azimuth,
+                magnitude,
+            } => {
+                let deg = |a: f64| a / DEG;
+                write!(
+                    f,
+                    "the gyro saw {ratio:.4} × the horizontal Earth rate latitude {:.3}° implies \
+                     ({:.1} of its σ off 1), and the record fits each of these, whose headings \
+                     differ: the gyro's scale or skew off (heading {:.3}°); ",
+                    deg(latitude),
+                    (ratio - 1.0).abs() / sigma.max(f64::MIN_POSITIVE),
+                    deg(given)
+                )?;
+                if let Some((fitted, at)) = magnitude {
+                    write!(
+                        f,
+                        "latitude {:.3}° (heading {:.3}°); ",
+                        deg(fitted),
+                        deg(at)
+                    )?;
+                }
+                write!(
+                    f,
+                    "the other hemisphere, latitude {:.3}° (heading {:.3}°); a mirror image, \
+                     the encoder and the gyro both counting the other way (a sign flipped on \
+                     each?), both columns to be negated (heading {:.3}°). Check the latitude, \
+                     the gyro's scale, and that the encoder's angle increases counter-clockwise \
+                     seen from above",
+                    deg(-latitude),
+                    deg(azimuth),
+                    deg(northfinder_core::angle::wrap_two_pi(
+                        core::f64::consts::PI - azimuth
+                    )),
+                )
+            }
             Implausible::Outliers { count, rows } => write!(
                 f,
                 "{count} of {rows} rows hold readings that jump out of their neighbours (more \
