@@ -157,13 +157,33 @@ fn list_columns(found: &[String]) -> String {
 }
 
 fn missing_text(alternative: &Option<String>, found: &[String]) -> String {
-    match alternative {
+    let text = match alternative {
         Some(a) => format!(
             " or `{a}` (either is accepted; columns found: {})",
             list_columns(found)
         ),
         None => format!(" (columns found: {})", list_columns(found)),
-    }
+    };
+    text + &separator_hint(found)
+}
+
+/// What a header of one column split by another separator than the comma says: the file's
+/// separator, named (a spreadsheet's export in a locale whose decimal mark is the comma writes
+/// `;`; a logger may write tabs).
+fn separator_hint(found: &[String]) -> String {
+    let [only] = found else {
+        return String::new();
+    };
+    [(';', "`;`"), ('\t', "tabs"), ('|', "`|`")]
+        .iter()
+        .find(|(c, _)| only.contains(*c))
+        .map(|(_, name)| {
+            format!(
+                ": the columns are separated by {name}; a record's columns are separated by \
+                 commas, its decimal mark a point"
+            )
+        })
+        .unwrap_or_default()
 }
 
 fn write_target(file: &Option<String>) -> String {

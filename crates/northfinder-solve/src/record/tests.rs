@@ -194,6 +194,30 @@ fn missing_column_lists_found_columns() {
     );
 }
 
+/// A spreadsheet's export with `;` between columns (and a decimal comma), or a logger's with
+/// tabs, is one column to a comma-separated reader: the message names the separator.
+#[test]
+fn another_separator_is_named() {
+    for (text, name) in [
+        (
+            "time_s;encoder_rad;gyro_rad_s;accel_m_s2\n0;1,5;2;3\n",
+            "separated by `;`",
+        ),
+        (
+            "time_s\tencoder_rad\tgyro_rad_s\taccel_m_s2\n0\t1\t2\t3\n",
+            "separated by tabs",
+        ),
+    ] {
+        let (e, msg) = err_str(text);
+        assert!(matches!(&e, RecordError::MissingColumn { .. }), "{e:?}");
+        assert!(msg.contains(name), "{msg}");
+        assert!(msg.contains("separated by commas"), "{msg}");
+    }
+    // A comma-separated header names no separator.
+    let (_, msg) = err_str("time_s,encoder_rad,gyro,accel_m_s2\n0,1,2,3\n");
+    assert!(!msg.contains("separated by"), "{msg}");
+}
+
 #[test]
 fn column_names_are_exact() {
     let (e, _) = err_str("Time_s,encoder_rad,gyro_rad_s,accel_m_s2\n0,1,2,3\n");
