@@ -151,7 +151,15 @@ fn increment_record_errors_name_the_file_line() {
     let path = edited(dir.path(), "dtheta-stall.csv", &base, |l| {
         stall_encoder(l, 501, 1001)
     });
-    solve_fails(&path, &["dtheta-stall.csv", "line 1501", "has not moved"]);
+    // The platform stood still for rows 501–1501 and turned again at line 1502.
+    solve_fails(
+        &path,
+        &[
+            "dtheta-stall.csv",
+            "line 1502",
+            "stood still for 10.00 s (1001 rows",
+        ],
+    );
     let path = edited(dir.path(), "dtheta-blank.csv", &base, |l| {
         step_encoder(l, 3001, 0.05);
         l.insert(1, String::new()); // the bad row is now on line 3002

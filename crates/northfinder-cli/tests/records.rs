@@ -57,11 +57,15 @@ const BAD_EDITS: [BadEdit; 10] = [
         edit: |l| step_encoder(l, 3001, -0.05),
         needles: &["back.csv", "line 3001", "turned back"],
     },
-    // The encoder stands still for 1001 rows.
+    // The encoder stands still for 1001 rows, then turns again at line 1502.
     BadEdit {
         file: "stall.csv",
         edit: |l| stall_encoder(l, 501, 1001),
-        needles: &["stall.csv", "line 1501", "has not moved"],
+        needles: &[
+            "stall.csv",
+            "line 1502",
+            "stood still for 10.00 s (1001 rows",
+        ],
     },
     // A row with a field missing.
     BadEdit {

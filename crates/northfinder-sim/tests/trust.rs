@@ -299,6 +299,49 @@ fn a_mirror_image_is_the_other_hemisphere() {
     }
 }
 
+/// A logger started 3 s before the motor and stopped 3 s after the platform: the rows at rest
+/// (the encoder reading one angle, the gyro without the spin) are left out with a warning, and
+/// the answer is the turning record's to the bit. Without that, the rest at the end joins the
+/// last revolution (this record ends on one) and wrecks it.
+#[test]
+fn rest_at_the_records_ends_is_left_out() {
+    let one = csv_of(42, 72.0);
+    let lines: Vec<&str> = one.lines().collect();
+    let fields = |l: &str| {
+        l.split(',')
+            .map(|f| f.parse().unwrap())
+            .collect::<Vec<f64>>()
+    };
+    let (first, last) = (fields(lines[1]), fields(lines[lines.len() - 1]));
+    let mut text = format!("{}\n", lines[0]);
+    for k in (1..=300).rev() {
+        let t = first[0] - 0.01 * k as f64;
+        text += &format!("{t},{},{},{}\n", first[1], 1e-5, first[3]);
+    }
+    for l in &lines[1..] {
+        text += &format!("{l}\n");
+    }
+    for k in 1..=300 {
+        let t = last[0] + 0.01 * k as f64;
+        text += &format!("{t},{},{},{}\n", last[1], 1e-5, last[3]);
+    }
+    for method in [Method::Paper, Method::Optimal] {
+        let clean = solve(&one, 30.0, method).unwrap();
+        let rested = solve(&text, 30.0, method).unwrap();
+        assert_eq!(rested.solution, clean.solution, "{method:?}");
+        let warned = warning_text(&rested);
+        for needle in [
+            "rest: the platform stood still at the start (300 rows",
+            "at the end (300 rows",
+        ] {
+            assert!(
+                warned.contains(needle),
+                "{method:?}: no `{needle}` in {warned}"
+            );
+        }
+    }
+}
+
 /// One line: the refusal, or the answer's error in σ and arcmin with its warnings.
 fn outcome(got: &Result<Solved, String>) -> String {
     match got {

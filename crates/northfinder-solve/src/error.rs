@@ -31,6 +31,21 @@ pub enum SolveError {
     },
     /// The record cannot be what its header says ([`crate::checks::physics`]).
     Implausible(Implausible),
+    /// The platform stood still in the middle of the record and then turned again
+    /// ([`crate::checks::rest`]).
+    Stopped {
+        /// The row it turned again at, 0-based.
+        index: usize,
+        /// The rows it stood still.
+        rows: usize,
+        /// For how long, s.
+        seconds: f64,
+    },
+    /// The encoder read one angle in every row: the platform never turned.
+    NeverTurned {
+        /// The rows.
+        rows: usize,
+    },
     /// The band-pass cannot ring down and leave a whole revolution in the record's steady part.
     RingDown {
         /// The ring-down the band-pass drops, s.
@@ -77,6 +92,7 @@ impl SolveError {
         match self {
             SolveError::Core(e) => e.index(),
             SolveError::GapTooLong { index, .. } => Some(*index),
+            SolveError::Stopped { index, .. } => Some(*index),
             _ => None,
         }
     }
@@ -116,6 +132,16 @@ impl fmt::Display for SolveError {
                 northfinder_core::finder::MAX_STEP / northfinder_core::units::DEG
             ),
             SolveError::Implausible(i) => write!(f, "{i}"),
+            SolveError::Stopped { rows, seconds, .. } => write!(
+                f,
+                "the platform stood still for {seconds:.2} s ({rows} rows, the encoder reading \
+                 one angle) and then turned again: the lock-in needs one steady spin; solve the \
+                 parts before and after the stop apart"
+            ),
+            SolveError::NeverTurned { rows } => write!(
+                f,
+                "the platform did not turn: the encoder read one angle in all {rows} rows"
+            ),
             SolveError::RingDown {
                 settle,
                 steady,
@@ -201,6 +227,20 @@ impl Error {
             file: file.to_owned(),
             line: error.index().map(line),
             error,
+        }
+    }
+}
+
+impl From<crate::checks::rest::Still> for SolveError {
+    fn from(still: crate::checks::rest::Still) -> Self {
+        use crate::checks::rest::Still;
+        match still {
+            Still::Stopped { index, span } => SolveError::Stopped {
+                index,
+                rows: span.rows,
+                seconds: span.to - span.from,
+            },
+            Still::Never { rows } => SolveError::NeverTurned { rows },
         }
     }
 }

@@ -30,7 +30,7 @@ use northfinder_core::solve::Problem;
 use northfinder_core::{Error, NorthFinder, Solution};
 
 use crate::checks::screen::GAP_FACTOR;
-use crate::checks::{physics, Phase, Screen, Screened, Warning};
+use crate::checks::{physics, Phase, Rest, Screen, Screened, Warning};
 use crate::method::Method;
 use crate::record::{Channels, GyroOutput, Layout, Row};
 use crate::setup::Setup;
@@ -118,6 +118,8 @@ pub struct Session {
 struct Front {
     layout: Layout,
     setup: Setup,
+    /// The rows at rest at the record's ends, left out before the screen.
+    rest: Rest,
     screen: Screen,
     feed: Feed,
     rows: usize,
@@ -161,6 +163,7 @@ impl Front {
         Ok(Self {
             layout,
             setup: *setup,
+            rest: Rest::default(),
             screen: Screen::new(
                 layout.channels.count(),
                 layout.gyro == GyroOutput::Increment,
@@ -189,16 +192,24 @@ impl Front {
     ) -> Result<(), SolveError> {
         let index = self.rows;
         self.rows += 1;
-        let feed = &mut self.feed;
-        feed.interval = self.screen.sampling_interval();
-        self.screen.push(index, line, row, &mut |i, r| {
-            feed.push(i, r, solvers, alone)
+        let (feed, screen) = (&mut self.feed, &mut self.screen);
+        self.rest.push(index, line, row, &mut |index, line, row| {
+            feed.interval = screen.sampling_interval();
+            screen.push(index, line, row, &mut |i, r| {
+                feed.push(i, r, solvers, alone)
+            })
         })
     }
 
     /// The record has ended: the rows the screen still holds judged and fed.
     fn finish(&mut self, solvers: &mut [Solver], alone: bool) -> Result<(), SolveError> {
-        let feed = &mut self.feed;
+        let (feed, screen) = (&mut self.feed, &mut self.screen);
+        self.rest.finish(&mut |index, line, row| {
+            feed.interval = screen.sampling_interval();
+            screen.push(index, line, row, &mut |i, r| {
+                feed.push(i, r, solvers, alone)
+            })
+        })?;
         self.screen.settle();
         self.screen
             .finish(&mut |i, r| feed.push(i, r, solvers, alone))
@@ -342,7 +353,10 @@ impl Front {
             &self.setup,
             self.layout.gyro,
             solution,
-            self.screen.screened(),
+            Screened {
+                resting: self.rest.resting(),
+                ..self.screen.screened()
+            },
             slip,
         )
     }
@@ -556,6 +570,11 @@ mod tests {
             SolveError::Core(e) => e,
             e => panic!("{e}"),
         };
+        run_session(samples, output).map_err(unwrap)
+    }
+
+    /// [`run`], the session's own refusals as they are.
+    fn run_session(samples: Vec<Sample>, output: GyroOutput) -> Result<Solution, SolveError> {
         let setup = Setup::new(
             Site {
                 latitude: 0.5,
@@ -567,9 +586,9 @@ mod tests {
         let mut session =
             Session::new(&setup, Method::Sine, Layout::pair(output), Pairing::All).unwrap();
         for s in samples {
-            session.push(Row::from(s)).map_err(unwrap)?;
+            session.push(Row::from(s))?;
         }
-        session.finish().map(|a| a.solution).map_err(unwrap)
+        session.finish().map(|a| a.solution)
     }
 
     /// Steady spin of 0.05° a sample at 100 Hz, the paper's level instrument facing north at
@@ -627,6 +646,8 @@ mod tests {
                 assert_eq!(e, Error::EncoderReversed { index: bad }, "{output:?}");
             }
         }
+        // A stop in the middle: the session refuses it at the row the platform turns again,
+        // naming the rows it stood still.
         for bad in [100, 1500] {
             let mut s = samples(3000);
             let held = s[bad - 1].encoder;
@@ -634,8 +655,11 @@ mod tests {
                 row.encoder = held;
             }
             for output in GyroOutput::ALL {
-                let e = run(s.clone(), output).unwrap_err();
-                assert_eq!(e, Error::EncoderStalled { index: bad + 1000 }, "{output:?}");
+                let e = run_session(s.clone(), output).unwrap_err();
+                assert!(
+                    matches!(e, SolveError::Stopped { index, rows: 1001, .. } if index == bad + 1001),
+                    "{output:?}: {e:?}"
+                );
             }
         }
         let mut s = samples(1000);

@@ -4,8 +4,10 @@
 
 pub mod phase;
 pub mod physics;
+pub mod rest;
 pub mod screen;
 
 pub use phase::{Phase, Slip};
 pub use physics::{Implausible, Warning};
+pub use rest::{Rest, Resting};
 pub use screen::{Gaps, Outliers, Screen, Screened};

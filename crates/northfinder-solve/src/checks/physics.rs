@@ -178,6 +178,9 @@ pub enum Warning {
         /// The pulse weight, rad.
         pulse: f64,
     },
+    /// Rows at the record's start or end, the platform at rest, were left out
+    /// ([`super::rest`]).
+    AtRest(super::Resting),
     /// The record's last line ended without a line feed: it may have been cut short.
     Unterminated {
         /// Its line.
@@ -296,6 +299,10 @@ pub fn check(
         warnings.push(Warning::CoarsePulses {
             pulse: screened.gyro_step,
         });
+    }
+    let resting = screened.resting;
+    if resting.leading.is_some() || resting.trailing.is_some() {
+        warnings.push(Warning::AtRest(resting));
     }
     if screened.gaps.count > 0 {
         warnings.push(Warning::Gaps {
@@ -556,6 +563,28 @@ impl fmt::Display for Warning {
                 pulse / ARCSEC,
                 PULSE_WARN / ARCSEC
             ),
+            Warning::AtRest(resting) => {
+                let span = |s: &super::rest::Span| {
+                    format!("{} rows, t = {:.3}–{:.3} s", s.rows, s.from, s.to)
+                };
+                let ends: Vec<String> = [
+                    resting
+                        .leading
+                        .map(|s| format!("at the start ({})", span(&s))),
+                    resting
+                        .trailing
+                        .map(|s| format!("at the end ({})", span(&s))),
+                ]
+                .into_iter()
+                .flatten()
+                .collect();
+                write!(
+                    f,
+                    "rest: the platform stood still {}, the encoder reading one angle: those \
+                     rows are left out",
+                    ends.join(" and ")
+                )
+            }
             Warning::Gaps { gaps, interval } => {
                 let (longest, line) = gaps.longest.unwrap_or((0.0, 0));
                 write!(

@@ -107,6 +107,9 @@ pub struct Screened {
     /// The coarsest step of the gyro channels' lattices ([`common_step`]), in the gyro column's
     /// unit (rad for increments: the pulse weight); 0 when the readings are on none.
     pub gyro_step: f64,
+    /// The rows left out before the screen, the platform at rest at the record's ends
+    /// ([`super::rest`]).
+    pub resting: super::Resting,
 }
 
 /// A histogram of |e| on a log₂ scale, four bins an octave from 2⁻¹⁰⁰ to 2¹⁰⁰: quantiles to
