@@ -151,11 +151,16 @@ impl Rest {
             None if self.turned => self.longest = self.longest.max(self.held.len()),
             None => {}
         }
+        self.turned |= self.reading.is_some();
+        self.reading = Some(row.encoder);
+        // The usual run, one row: it leaves as the new one takes its place.
+        if let [only] = self.held.as_mut_slice() {
+            let (i, l, r) = core::mem::replace(only, (index, line, row));
+            return emit(i, l, r);
+        }
         for (i, l, r) in self.held.drain(..) {
             emit(i, l, r)?;
         }
-        self.turned |= self.reading.is_some();
-        self.reading = Some(row.encoder);
         self.held.push((index, line, row));
         Ok(())
     }
