@@ -193,6 +193,12 @@ impl Front {
         let index = self.rows;
         self.rows += 1;
         let (feed, screen) = (&mut self.feed, &mut self.screen);
+        if self.rest.through(row.encoder) {
+            feed.interval = screen.sampling_interval();
+            return screen.push(index, line, row, &mut |i, r| {
+                feed.push(i, r, solvers, alone)
+            });
+        }
         self.rest.push(index, line, row, &mut |index, line, row| {
             feed.interval = screen.sampling_interval();
             screen.push(index, line, row, &mut |i, r| {

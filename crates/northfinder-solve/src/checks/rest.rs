@@ -84,7 +84,8 @@ pub enum Still {
 pub struct Rest {
     /// The current run's encoder reading.
     reading: Option<f64>,
-    /// Its rows (row index, line, row), until it ends or is known to be a rest.
+    /// Its rows waiting (row index, line, row), until it ends or is known to be a rest: the
+    /// whole first run, and of every later run its repeats (its first row has gone through).
     held: Vec<(usize, u64, Row)>,
     /// The run, once it is known to be a rest (its rows left out).
     resting: Option<Span>,
@@ -107,6 +108,22 @@ impl Rest {
     /// What was left out so far.
     pub fn resting(&self) -> Resting {
         self.left
+    }
+
+    /// Whether a row reading `encoder` goes straight through, taken as [`Rest::push`] would
+    /// take it: the usual row, a new reading after a run of one row of a platform that has
+    /// turned. Else it must go to [`Rest::push`].
+    #[inline]
+    pub fn through(&mut self, encoder: f64) -> bool {
+        let usual = self.turned
+            && self.held.is_empty()
+            && self.resting.is_none()
+            && self.reading != Some(encoder);
+        if usual {
+            self.longest = self.longest.max(1);
+            self.reading = Some(encoder);
+        }
+        usual
     }
 
     /// Takes row `index` (from `line`); calls `emit` with each row let through, in order.
@@ -132,13 +149,9 @@ impl Rest {
                         let kept = self.held.pop().expect("the run's latest row");
                         self.resting = Span::of(&self.held);
                         self.held = vec![kept];
-                    } else if self.turned && self.held.len() >= STOPPED_ROWS {
-                        // The run's first row is the last of the spin: through; the others
-                        // are the stop.
-                        self.resting = Span::of(&self.held[1..]);
-                        let (i, l, r) = self.held[0];
+                    } else if self.turned && 1 + self.held.len() >= STOPPED_ROWS {
+                        self.resting = Span::of(&self.held);
                         self.held.clear();
-                        emit(i, l, r)?;
                     }
                 }
             }
@@ -148,18 +161,18 @@ impl Rest {
         match self.resting.take() {
             Some(span) if self.turned => return Err(Still::Stopped { index, span }.into()),
             Some(span) => self.left.leading = Some(span),
-            None if self.turned => self.longest = self.longest.max(self.held.len()),
+            None if self.turned => self.longest = self.longest.max(1 + self.held.len()),
             None => {}
         }
         self.turned |= self.reading.is_some();
         self.reading = Some(row.encoder);
-        // The usual run, one row: it leaves as the new one takes its place.
-        if let [only] = self.held.as_mut_slice() {
-            let (i, l, r) = core::mem::replace(only, (index, line, row));
-            return emit(i, l, r);
-        }
         for (i, l, r) in self.held.drain(..) {
             emit(i, l, r)?;
+        }
+        // Once the platform has turned, a run's first row goes through at once (the usual
+        // run is that row alone); only its repeats wait.
+        if self.turned {
+            return emit(index, line, row);
         }
         self.held.push((index, line, row));
         Ok(())
@@ -180,11 +193,11 @@ impl Rest {
             self.left.trailing = Some(span);
             return Ok(());
         }
-        // The run's first row is the last of the spin; the others, if they are a stop, left
-        // out.
-        if self.turned && self.held.len() > 1 + TRAILING_ROWS.max(4 * self.longest) {
-            self.left.trailing = Span::of(&self.held[1..]);
-            self.held.truncate(1);
+        // The last run's first row, the spin's last, has gone through; its repeats, if they
+        // are a stop, are left out.
+        if self.turned && self.held.len() > TRAILING_ROWS.max(4 * self.longest) {
+            self.left.trailing = Span::of(&self.held);
+            self.held.clear();
         }
         for (i, l, r) in self.held.drain(..) {
             emit(i, l, r)?;
@@ -213,7 +226,12 @@ mod tests {
             Ok(())
         };
         for (k, &e) in encoders.iter().enumerate() {
-            rest.push(k, k as u64 + 2, row(k, e), &mut emit)?;
+            // As the session takes rows: the usual one straight through.
+            if rest.through(e) {
+                emit(k, k as u64 + 2, row(k, e))?;
+            } else {
+                rest.push(k, k as u64 + 2, row(k, e), &mut emit)?;
+            }
         }
         rest.finish(&mut emit)?;
         Ok((out, rest.resting()))
