@@ -5,8 +5,8 @@
 //! its encoder still for [`DIRECTION_ROWS`] rows, and one still for more than [`MAX_STILL`] rows
 //! anywhere, and rows at rest at the end of a record that ends on a revolution's boundary would
 //! join its last revolution (their readings all at one angle, the spin missing from the gyro),
-//! and wreck it. So a run of rows reading one encoder angle to the bit is held here until it
-//! ends, and left out:
+//! and wreck it. So a run of rows reading one encoder angle (to within [`BAND`]: an encoder at
+//! rest may flicker by a count) is held here until it ends, and left out:
 //!
 //! - at the start, when it is more than [`DIRECTION_ROWS`] rows (the core could take no
 //!   direction from it), all but its last row (where the spin starts from);
@@ -26,6 +26,12 @@ use northfinder_core::sample::{DIRECTION_ROWS, MAX_STILL};
 /// A trailing run of one encoder reading longer than this (and than four times the record's
 /// longest while turning) is a platform stopped.
 pub const TRAILING_ROWS: usize = 8;
+
+/// Readings within this of a run's first (rad, 2″: six counts of a 22-bit encoder) are one
+/// reading: an encoder at rest on the edge of a count flickers between its neighbours. A
+/// platform turning takes far more a row (0.05° at 5 °/s and 100 Hz), and one whose 65 rows
+/// stayed within it would be turning at 2″ in 0.65 s: a revolution in a day.
+pub const BAND: f64 = 1e-5;
 
 /// Rows left out at one end of a record: how many, and the times of the first and the last.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -110,15 +116,28 @@ impl Rest {
         self.left
     }
 
+    /// Whether `encoder` reads the current run's angle, within [`BAND`] taken the short way
+    /// round (a wrapped encoder's 2π is its 0). A NaN reads none.
+    #[inline]
+    fn within(&self, encoder: f64) -> bool {
+        self.reading.is_some_and(|r| {
+            let d = encoder - r;
+            let d = if d.abs() <= core::f64::consts::PI {
+                d
+            } else {
+                northfinder_core::angle::wrap_pi(d)
+            };
+            d.abs() <= BAND
+        })
+    }
+
     /// Whether a row reading `encoder` goes straight through, taken as [`Rest::push`] would
     /// take it: the usual row, a new reading after a run of one row of a platform that has
     /// turned. Else it must go to [`Rest::push`].
     #[inline]
     pub fn through(&mut self, encoder: f64) -> bool {
-        let usual = self.turned
-            && self.held.is_empty()
-            && self.resting.is_none()
-            && self.reading != Some(encoder);
+        let usual =
+            self.turned && self.held.is_empty() && self.resting.is_none() && !self.within(encoder);
         if usual {
             self.longest = self.longest.max(1);
             self.reading = Some(encoder);
@@ -134,7 +153,7 @@ impl Rest {
         row: Row,
         emit: &mut impl FnMut(usize, u64, Row) -> Result<(), E>,
     ) -> Result<(), E> {
-        if self.reading == Some(row.encoder) {
+        if self.within(row.encoder) {
             match &mut self.resting {
                 // At rest at the start: the run's latest row is kept, for the first step of
                 // the spin; the one before it is left out.
@@ -277,6 +296,32 @@ mod tests {
         let (leading, trailing) = (left.leading.unwrap(), left.trailing.unwrap());
         assert_eq!((leading.rows, leading.from, leading.to), (99, 0.0, 0.98));
         assert_eq!((trailing.rows, trailing.from, trailing.to), (40, 4.0, 4.39));
+    }
+
+    /// An encoder at rest flickering by a count (0.31″ of a 22-bit one) reads one angle; at
+    /// rest on 2π of a wrapped one, between 2π − q and 0, too.
+    #[test]
+    fn a_flickering_encoder_at_rest_is_at_rest() {
+        let q = core::f64::consts::TAU / 4_194_304.0;
+        let flicker = |k: usize| [0.0, q, 0.0, -q][k % 4];
+        let mut encoders: Vec<f64> = (0..100).map(|k| 0.5 + flicker(k)).collect();
+        encoders.extend(turning(0.51, 300));
+        let last = *encoders.last().unwrap();
+        encoders.extend((0..40).map(|k| last + flicker(k + 1)));
+        let (out, left) = run(&encoders).unwrap();
+        assert_eq!(out, (99..400).collect::<Vec<_>>());
+        assert_eq!(left.leading.map(|s| s.rows), Some(99));
+        assert_eq!(left.trailing.map(|s| s.rows), Some(40));
+        let wrapped: Vec<f64> = (0..100)
+            .map(|k| {
+                if k % 2 == 0 {
+                    core::f64::consts::TAU - q
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        assert_eq!(run(&wrapped), Err(Still::Never { rows: 100 }));
     }
 
     /// A trailing run of eight repeats is let through (a record may end on a few), nine are
