@@ -194,32 +194,37 @@ impl Front {
         self.rows += 1;
         let (feed, screen) = (&mut self.feed, &mut self.screen);
         if self.rest.through(row.encoder) {
-            feed.interval = screen.sampling_interval();
-            return screen.push(index, line, row, &mut |i, r| {
-                feed.push(i, r, solvers, alone)
-            });
+            return screened(screen, feed, solvers, alone, (index, line, row));
         }
-        self.rest.push(index, line, row, &mut |index, line, row| {
-            feed.interval = screen.sampling_interval();
-            screen.push(index, line, row, &mut |i, r| {
-                feed.push(i, r, solvers, alone)
-            })
+        self.rest.push(index, line, row, &mut |i, l, r| {
+            screened(screen, feed, solvers, alone, (i, l, r))
         })
     }
 
     /// The record has ended: the rows the screen still holds judged and fed.
     fn finish(&mut self, solvers: &mut [Solver], alone: bool) -> Result<(), SolveError> {
         let (feed, screen) = (&mut self.feed, &mut self.screen);
-        self.rest.finish(&mut |index, line, row| {
-            feed.interval = screen.sampling_interval();
-            screen.push(index, line, row, &mut |i, r| {
-                feed.push(i, r, solvers, alone)
-            })
-        })?;
+        self.rest
+            .finish(&mut |i, l, r| screened(screen, feed, solvers, alone, (i, l, r)))?;
         self.screen.settle();
         self.screen
             .finish(&mut |i, r| feed.push(i, r, solvers, alone))
     }
+}
+
+/// Row `index`, from `line`, into the screen, which gives `feed` the rows it lets through.
+#[inline]
+fn screened(
+    screen: &mut Screen,
+    feed: &mut Feed,
+    solvers: &mut [Solver],
+    alone: bool,
+    (index, line, row): (usize, u64, Row),
+) -> Result<(), SolveError> {
+    feed.interval = screen.sampling_interval();
+    screen.push(index, line, row, &mut |i, r| {
+        feed.push(i, r, solvers, alone)
+    })
 }
 
 impl Feed {

@@ -379,8 +379,8 @@ fn spin_mistake(ratio: f64, interval: f64, increments: bool) -> Option<String> {
             -1.0,
             "the gyro's sign is flipped, or the encoder counts the other way: negate the one \
              that is wrong (the encoder's angle must increase counter-clockwise seen from above); \
-             negating the other mirrors the record, and its heading (A becomes 180° − A), which \
-             only a tilted base shows"
+             negating the other mirrors the record, turning its heading A into 180° − A, which \
+             only a tilted base shows (the Earth-rate check then refuses it)"
                 .to_owned(),
         ),
         (
