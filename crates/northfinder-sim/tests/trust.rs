@@ -12,8 +12,9 @@
 //!   vertical Earth rate it flips is one with the gyro's unknown drift in the gyro's mean) shows
 //!   only through the tilt: the heading's tilt correction then takes the vertical rate with the
 //!   wrong sign, which turns the heading by about 2·tan φ·tilt and the Earth-rate ratio by as
-//!   much. On a tilted base that is refused (the table's cases, and a mirror image of the
-//!   record, which is the other hemisphere's); on a level one no record alone can tell.
+//!   much. On a tilted base that is warned of with every heading the record fits (the table's
+//!   cases, and a mirror image of the record, which is the other hemisphere's); on a level one
+//!   no record alone can tell.
 
 use northfinder_core::angle::wrap_pi;
 use northfinder_core::units::{ARCMIN, ARCSEC, DEG};
@@ -202,13 +203,13 @@ fn the_fields_usual_mistakes() {
             "record mirrored: encoder and gyro both negated",
             edit_rows(&one, |_, v| (v[1], v[2]) = (-v[1], -v[2])),
             30.0,
-            Expect::Refused(&["the other hemisphere", "a mirror image"]),
+            Expect::Warned(&["the other hemisphere", "a mirror image"]),
         ),
         (
             "latitude's sign wrong (−30° given for a 30° record)",
             one.clone(),
             -30.0,
-            Expect::Refused(&["the other hemisphere, latitude 30.000°"]),
+            Expect::Warned(&["the other hemisphere, latitude 30.000°"]),
         ),
         (
             "latitude 45° given for a 30° record",
@@ -264,7 +265,7 @@ fn the_fields_usual_mistakes() {
 
 /// A mirror image of a record (its encoder and its gyro negated, as a user who negates the
 /// wrong one of them to pass the spin check makes it) is the same instrument's record in the
-/// other hemisphere: it solves there, at −φ, with the heading `180° − A`, and its refusal at φ
+/// other hemisphere: it solves there, at −φ, with the heading `180° − A`, and its warning at φ
 /// names that heading and the true one, `A`. So does a true record solved at −φ. The paper
 /// scenario's base is tilted (1.5°, −2°): at 30° the wrong hemisphere moves the Earth-rate ratio
 /// by about 2·tan φ·tilt ≈ 4%, many times its σ.
@@ -284,16 +285,16 @@ fn a_mirror_image_is_the_other_hemisphere() {
             "{method:?}: the mirror fits −30°: {}",
             south.solution.earth_rate_ratio
         );
-        // Refused at 30°, the true heading and the mirror's named.
-        let e = solve(&mirrored, 30.0, method).unwrap_err();
+        // Warned of at 30°, the true heading and the mirror's named.
+        let e = warning_text(&solve(&mirrored, 30.0, method).unwrap());
         let heading = |a: f64| format!("heading {:.3}°", a / DEG);
         let mirror = format!("to be negated ({})", heading(true_heading));
         let other = format!("latitude -30.000° ({})", heading(mirrored_heading));
         for needle in [mirror, other] {
             assert!(e.contains(&needle), "{method:?}: no `{needle}` in: {e}");
         }
-        // The true record at −30° is refused naming the heading at 30°.
-        let e = solve(&one, -30.0, method).unwrap_err();
+        // The true record at −30° is warned of, naming the heading at 30°.
+        let e = warning_text(&solve(&one, -30.0, method).unwrap());
         let needle = format!("latitude 30.000° ({})", heading(true_heading));
         assert!(e.contains(&needle), "{method:?}: no `{needle}` in: {e}");
     }

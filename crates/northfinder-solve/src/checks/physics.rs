@@ -13,12 +13,12 @@
 //! Refused (the record cannot be what its header says, and no heading from it can be trusted):
 //! a spin ratio off 1 by more than [`SPIN_REFUSE`], a gravity ratio off 1 by more than
 //! [`GRAVITY_REFUSE`] or a negative accelerometer mean, an Earth-rate ratio outside
-//! [[`EARTH_RATE_MIN`], [`EARTH_RATE_MAX`]] or off 1 (as warned of below) where the same
-//! latitude in the other hemisphere fits (a wrong sign, or a mirror image of the record:
-//! [`Implausible::Hemisphere`]), more than [`OUTLIERS_REFUSE`] of the rows outlying.
+//! [[`EARTH_RATE_MIN`], [`EARTH_RATE_MAX`]], more than [`OUTLIERS_REFUSE`] of the rows outlying.
 //! Warned (the answer stands, degraded or to be checked): a spin ratio off by more than
 //! [`SPIN_WARN`], a gravity ratio off by more than [`GRAVITY_WARN`], an Earth-rate ratio more
-//! than [`EARTH_RATE_SIGMAS`] of its σ and [`EARTH_RATE_WARN`] off 1, any gap, any outlier.
+//! than [`EARTH_RATE_SIGMAS`] of its σ and [`EARTH_RATE_WARN`] off 1 (naming every heading the
+//! record fits where the same latitude in the other hemisphere fits it: a wrong sign, or a
+//! mirror image of the record, [`Warning::Hemisphere`]), any gap, any outlier.
 
 use core::fmt;
 
@@ -104,26 +104,6 @@ pub enum Implausible {
         /// The latitude given, rad.
         latitude: f64,
     },
-    /// The Earth rate is far off what the latitude implies, and fits the same latitude in the
-    /// other hemisphere: the latitude's sign is wrong, or the record is a mirror image (the
-    /// encoder and the gyro both counting the other way), or (when it fits one) the latitude's
-    /// magnitude is wrong, or the gyro's scale or skew is off. Their headings differ, and the
-    /// record cannot tell which it is.
-    Hemisphere {
-        /// The Earth-rate ratio at the latitude given.
-        ratio: f64,
-        /// Its σ.
-        sigma: f64,
-        /// The latitude given, rad.
-        latitude: f64,
-        /// The heading at the latitude given, rad.
-        given: f64,
-        /// The heading at −φ (where the ratio fits), rad.
-        azimuth: f64,
-        /// The latitude of the given sign whose Earth rate the ratio fits, and the heading
-        /// there (rad); None if none does.
-        magnitude: Option<(f64, f64)>,
-    },
     /// Too many readings jump out of their neighbours.
     Outliers {
         /// Rows left out.
@@ -185,6 +165,29 @@ pub enum Warning {
     Unterminated {
         /// Its line.
         line: u64,
+    },
+    /// The Earth rate is off what the latitude implies, beyond its noise (as
+    /// [`Warning::EarthRate`]), and fits the same latitude in the other hemisphere: the
+    /// latitude's sign is wrong, or the record is a mirror image (the encoder and the gyro both
+    /// counting the other way), or (when it fits one) the latitude's magnitude is wrong, or the
+    /// gyro's scale or skew is off. Their headings differ, the record cannot tell which it is,
+    /// and the warning names each. (A warning, not a refusal: a true record whose ratio is off
+    /// for another reason by about the hemispheres' difference fits the other one by chance;
+    /// one of a hundred navigation-grade trials at 40 °/s did, 5.7σ off.)
+    Hemisphere {
+        /// The Earth-rate ratio at the latitude given.
+        ratio: f64,
+        /// Its σ.
+        sigma: f64,
+        /// The latitude given, rad.
+        latitude: f64,
+        /// The heading at the latitude given, rad.
+        given: f64,
+        /// The heading at −φ (where the ratio fits), rad.
+        azimuth: f64,
+        /// The latitude of the given sign whose Earth rate the ratio fits, and the heading
+        /// there (rad); None if none does.
+        magnitude: Option<(f64, f64)>,
     },
     /// The Earth rate is off what the latitude implies, beyond its noise.
     EarthRate {
@@ -263,14 +266,13 @@ pub fn check(
     let off =
         |r: f64| (r - 1.0).abs() > EARTH_RATE_WARN && (r - 1.0).abs() > EARTH_RATE_SIGMAS * sigma;
     if off(ratio) {
-        if let Some(refusal) = other_hemisphere(setup, solution, off) {
-            return Err(refusal);
-        }
-        warnings.push(Warning::EarthRate {
-            ratio,
-            sigma,
-            latitude,
-        });
+        warnings.push(
+            other_hemisphere(setup, solution, off).unwrap_or(Warning::EarthRate {
+                ratio,
+                sigma,
+                latitude,
+            }),
+        );
     }
     if let Some(c) = &setup.calibration {
         let (rate, campaign) = (d.mean_rate.abs(), c.rates[0]);
@@ -316,8 +318,9 @@ pub fn check(
     Ok(warnings)
 }
 
-/// The refusal of a record whose Earth rate is off (`off`) at the latitude given and not at
-/// the same latitude in the other hemisphere, if it is one ([`Implausible::Hemisphere`]).
+/// The warning of a record whose Earth rate is off (`off`) at the latitude given and not at
+/// the same latitude in the other hemisphere, if it is one ([`Warning::Hemisphere`]): the
+/// Earth-rate warning with every heading the record fits.
 ///
 /// A record mirrored, its encoder and its gyro both negated (α → −α, g → −g: each a sign
 /// flipped to pass the spin check), is the same instrument's record at latitude −φ, the
@@ -334,7 +337,7 @@ fn other_hemisphere(
     setup: &Setup,
     solution: &Solution,
     off: impl Fn(f64) -> bool,
-) -> Option<Implausible> {
+) -> Option<Warning> {
     let d = &solution.demodulation;
     let (pitch, roll) = (solution.attitude.pitch, solution.attitude.roll);
     let at = |latitude: f64| {
@@ -355,7 +358,7 @@ fn other_hemisphere(
         let fitted = c.acos().copysign(latitude);
         (fitted, at(fitted).azimuth)
     });
-    fits.then_some(Implausible::Hemisphere {
+    fits.then_some(Warning::Hemisphere {
         ratio: solution.earth_rate_ratio,
         sigma: solution.sigma.azimuth,
         latitude,
@@ -380,7 +383,7 @@ fn spin_mistake(ratio: f64, interval: f64, increments: bool) -> Option<String> {
             "the gyro's sign is flipped, or the encoder counts the other way: negate the one \
              that is wrong (the encoder's angle must increase counter-clockwise seen from above); \
              negating the other mirrors the record, turning its heading A into 180° − A, which \
-             only a tilted base shows (the Earth-rate check then refuses it)"
+             only a tilted base shows (the Earth-rate check then warns of it)"
                 .to_owned(),
         ),
         (
@@ -475,46 +478,6 @@ impl fmt::Display for Implausible {
                  the skew, the gyro's scale and units",
                 latitude / DEG
             ),
-            Implausible::Hemisphere {
-                ratio,
-                sigma,
-                latitude,
-                given,
-                azimuth,
-                magnitude,
-            } => {
-                let deg = |a: f64| a / DEG;
-                write!(
-                    f,
-                    "the gyro saw {ratio:.4} × the horizontal Earth rate latitude {:.3}° implies \
-                     ({:.1} of its σ off 1), and the record fits each of these, whose headings \
-                     differ: the gyro's scale or skew off (heading {:.3}°); ",
-                    deg(latitude),
-                    (ratio - 1.0).abs() / sigma.max(f64::MIN_POSITIVE),
-                    deg(given)
-                )?;
-                if let Some((fitted, at)) = magnitude {
-                    write!(
-                        f,
-                        "latitude {:.3}° (heading {:.3}°); ",
-                        deg(fitted),
-                        deg(at)
-                    )?;
-                }
-                write!(
-                    f,
-                    "the other hemisphere, latitude {:.3}° (heading {:.3}°); a mirror image, \
-                     the encoder and the gyro both counting the other way (a sign flipped on \
-                     each?), both columns to be negated (heading {:.3}°). Check the latitude, \
-                     the gyro's scale, and that the encoder's angle increases counter-clockwise \
-                     seen from above",
-                    deg(-latitude),
-                    deg(azimuth),
-                    deg(northfinder_core::angle::wrap_two_pi(
-                        core::f64::consts::PI - azimuth
-                    )),
-                )
-            }
             Implausible::Outliers { count, rows } => write!(
                 f,
                 "{count} of {rows} rows hold readings that jump out of their neighbours (more \
@@ -633,6 +596,46 @@ impl fmt::Display for Warning {
                  the units",
                 (ratio - 1.0) * 9.80665 / MICRO_G
             ),
+            Warning::Hemisphere {
+                ratio,
+                sigma,
+                latitude,
+                given,
+                azimuth,
+                magnitude,
+            } => {
+                let deg = |a: f64| a / DEG;
+                write!(
+                    f,
+                    "Earth rate: the gyro saw {ratio:.4} × the horizontal Earth rate latitude {:.3}° implies \
+                     ({:.1} of its σ off 1), and the record fits each of these, whose headings \
+                     differ: the gyro's scale or skew off (heading {:.3}°); ",
+                    deg(latitude),
+                    (ratio - 1.0).abs() / sigma.max(f64::MIN_POSITIVE),
+                    deg(given)
+                )?;
+                if let Some((fitted, at)) = magnitude {
+                    write!(
+                        f,
+                        "latitude {:.3}° (heading {:.3}°); ",
+                        deg(fitted),
+                        deg(at)
+                    )?;
+                }
+                write!(
+                    f,
+                    "the other hemisphere, latitude {:.3}° (heading {:.3}°); a mirror image, \
+                     the encoder and the gyro both counting the other way (a sign flipped on \
+                     each?), both columns to be negated (heading {:.3}°). Check the latitude, \
+                     the gyro's scale, and that the encoder's angle increases counter-clockwise \
+                     seen from above",
+                    deg(-latitude),
+                    deg(azimuth),
+                    deg(northfinder_core::angle::wrap_two_pi(
+                        core::f64::consts::PI - azimuth
+                    )),
+                )
+            }
             Warning::EarthRate {
                 ratio,
                 sigma,
