@@ -97,6 +97,7 @@ enum Expect {
 }
 
 #[test]
+#[allow(clippy::approx_constant)] // π rounded on purpose, as a logger may write it
 fn the_fields_usual_mistakes() {
     let one = csv_of(42, 72.0);
     let four = csv_of(42, 288.0);
@@ -212,6 +213,33 @@ fn the_fields_usual_mistakes() {
             Expect::Warned(&["the other hemisphere, latitude 30.000°"]),
         ),
         (
+            "an unwrapped encoder reading 0.1% fast (a gear ratio off), four revolutions",
+            edit_rows(
+                &csv_with(42, &["sampling.duration_s=288", "encoder.wrapped=false"]),
+                |_, v| v[1] *= 1.001,
+            ),
+            30.0,
+            Expect::Warned(&["phase slip", "encoder scale off by +"]),
+        ),
+        (
+            "a wrapped encoder 0.1% fast over one revolution from 0 (it reaches 2π·1.001, no wrap)",
+            edit_rows(&one, |_, v| v[1] *= 1.001),
+            30.0,
+            Expect::Warned(&["phase slip", "encoder scale off by +"]),
+        ),
+        (
+            "a wrapped encoder's angle written with π as 3.1416, four revolutions",
+            edit_rows(&four, |_, v| v[1] *= 3.1416 / std::f64::consts::PI),
+            30.0,
+            Expect::Warned(&["wrapped readings span 6.2832000 rad a turn, not 2π"]),
+        ),
+        (
+            "a wrapped encoder reading 0.1% fast (its counts per revolution off), four revolutions",
+            edit_rows(&four, |_, v| v[1] *= 1.001),
+            30.0,
+            Expect::Refused(&["wrapped readings span 6.2894685 rad a turn", "2π/6.2894685"]),
+        ),
+        (
             "latitude 45° given for a 30° record",
             one.clone(),
             45.0,
@@ -298,6 +326,48 @@ fn a_mirror_image_is_the_other_hemisphere() {
         let needle = format!("latitude 30.000° ({})", heading(true_heading));
         assert!(e.contains(&needle), "{method:?}: no `{needle}` in: {e}");
     }
+}
+
+/// The navigation-grade instrument's own records raise no phase-slip warning. Its
+/// accelerometer's bias instability puts 5–7 times more noise near the rotation frequency than
+/// its sample-to-sample scatter, and more still below it, and the phase check took the scatter
+/// for its σ: 8σ "slips" on records with nothing wrong (and on the spin-up, which the solution
+/// does not use). Before the change 24 of these 40 records (1 to 5 revolutions, with and
+/// without a 20-s spin-up ahead) were warned of. The check's σ now carries the noise near the
+/// rotation frequency as the solution measures it; its z then has an rms of 1.1–2.0 (50 seeds
+/// of each length, at most 7.2), the rest of the bias instability's noise below the rotation
+/// frequency, so 5σ alone would still warn of a few in a hundred; the heading share (a slip
+/// warned of only when its heading error is above half the heading's σ) keeps them silent. A
+/// slip of 0.1% of the encoder's scale is still warned of (the table's case).
+#[test]
+fn the_navigation_grade_instrument_shows_no_phase_slip() {
+    let mut warned = Vec::new();
+    for seed in 1..=5 {
+        for (spin_up, steady) in [(0.0, 72.0), (0.0, 108.0), (0.0, 144.0), (0.0, 288.0)]
+            .into_iter()
+            .chain([(20.0, 108.0), (20.0, 144.0), (20.0, 288.0), (20.0, 360.0)])
+        {
+            let sc = common::scenario(
+                "navigation-grade",
+                &[
+                    &format!("platform.spin_up_s={spin_up}"),
+                    &format!("sampling.duration_s={}", spin_up + steady),
+                ],
+            );
+            let mut bytes = Vec::new();
+            Simulator::new(&sc).record(seed).write(&mut bytes).unwrap();
+            let record = Record::read(&bytes[..], "nav.csv").unwrap();
+            let setup = Setup::new(sc.site(), sc.geometry()).unwrap();
+            let solved =
+                northfinder_solve::solve(&record, "nav.csv", &setup, Method::Optimal, Pairing::All)
+                    .unwrap();
+            let text = warning_text(&solved);
+            if text.contains("phase slip") {
+                warned.push(format!("seed {seed}, {spin_up} + {steady} s: {text}"));
+            }
+        }
+    }
+    assert!(warned.is_empty(), "{}", warned.join("\n"));
 }
 
 /// A logger started 3 s before the motor and stopped 3 s after the platform: the rows at rest

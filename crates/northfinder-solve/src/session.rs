@@ -30,7 +30,7 @@ use northfinder_core::solve::Problem;
 use northfinder_core::{Error, NorthFinder, Solution};
 
 use crate::checks::screen::GAP_FACTOR;
-use crate::checks::{physics, Phase, Rest, Screen, Screened, Warning};
+use crate::checks::{phase, physics, Phase, Rest, Screen, Screened, Warning};
 use crate::method::Method;
 use crate::record::{Channels, GyroOutput, Layout, Row};
 use crate::setup::Setup;
@@ -359,7 +359,20 @@ impl Front {
     /// A method's combined solution calibrated, and checked against the rows.
     fn assess(&self, method: Method, solution: Solution) -> Result<Assessed, SolveError> {
         let solution = self.setup.calibrated(method, solution)?;
-        let slip = self.feed.phase.slip(solution.demodulation.mean_rate);
+        let d = &solution.demodulation;
+        // The rows of the revolutions solved (from the first's midpoint, for increments).
+        let turns = f64::from(d.revolutions) * core::f64::consts::TAU / d.mean_rate.abs();
+        let span = phase::Span {
+            from: d.start_time,
+            to: d.start_time + turns,
+            rows: d.samples_used,
+        };
+        let interval = self.screen.sampling_interval();
+        let slip = self
+            .feed
+            .phase
+            .slip(d.mean_rate, span, interval, d.accel_noise);
+
         assess(
             &self.setup,
             self.layout.gyro,

@@ -25,7 +25,7 @@ use core::fmt;
 use northfinder_core::units::{ARCSEC, DEG, MICRO_G};
 use northfinder_core::Solution;
 
-use super::phase::{Slip, SCALE_WARN, SIGMAS};
+use super::phase::{Slip, HEADING_SHARE, SCALE_WARN, SIGMAS};
 use super::screen::{Gaps, Outliers, Screened};
 use crate::record::GyroOutput;
 use crate::setup::Setup;
@@ -104,6 +104,9 @@ pub enum Implausible {
         /// The latitude given, rad.
         latitude: f64,
     },
+    /// A wrapped encoder's readings span more than [`TURN_REFUSE`] off 2π a turn
+    /// ([`super::wrap`]).
+    EncoderTurn(super::Turn),
     /// Too many readings jump out of their neighbours.
     Outliers {
         /// Rows left out.
@@ -137,8 +140,15 @@ pub enum Warning {
         ratio: f64,
     },
     /// The accelerometer's signal slips in phase against the encoder's angle
-    /// ([`super::phase`]).
-    PhaseSlip(Slip),
+    /// ([`super::phase`]), by more than [`HEADING_SHARE`] of the heading's σ.
+    PhaseSlip {
+        /// The slip.
+        slip: Slip,
+        /// The heading error it implies, rad ([`Slip::heading`]).
+        heading: f64,
+    },
+    /// A wrapped encoder's readings span more or less than 2π a turn ([`super::wrap`]).
+    EncoderTurn(super::Turn),
     /// The encoder repeats its reading in more than [`REPEATS_WARN`] of the rows: its count is
     /// coarser than the platform's turn in a sample.
     CoarseEncoder {
@@ -225,6 +235,13 @@ pub fn check(
             rows: screened.rows,
         });
     }
+    // A wrong turn corrupts every step across a wrap, and so every check after it.
+    if let Some(turn) = screened.turn.filter(super::Turn::off) {
+        if turn.scale.abs() > TURN_REFUSE {
+            return Err(Implausible::EncoderTurn(turn));
+        }
+        warnings.push(Warning::EncoderTurn(turn));
+    }
     // The spin: the gyro's mean against cos β times the encoder's (the drift and the vertical
     // Earth rate are below 10⁻² of it). A static record (the indexed method) has none.
     let spin = setup.geometry.gyro.skew.cos() * d.mean_rate;
@@ -282,8 +299,12 @@ pub fn check(
         }
     }
     if let Some(slip) = slip {
-        if slip.scale.abs() > SCALE_WARN && slip.scale.abs() > SIGMAS * slip.sigma {
-            warnings.push(Warning::PhaseSlip(slip));
+        let heading = slip.heading(d.revolutions);
+        if slip.scale.abs() > SCALE_WARN
+            && slip.scale.abs() > SIGMAS * slip.sigma
+            && heading > HEADING_SHARE * solution.sigma.azimuth
+        {
+            warnings.push(Warning::PhaseSlip { slip, heading });
         }
     }
     if spinning && screened.repeats as f64 > REPEATS_WARN * screened.rows as f64 {
@@ -478,6 +499,7 @@ impl fmt::Display for Implausible {
                  the skew, the gyro's scale and units",
                 latitude / DEG
             ),
+            Implausible::EncoderTurn(turn) => turn_text(f, turn, "the encoder's", ""),
             Implausible::Outliers { count, rows } => write!(
                 f,
                 "{count} of {rows} rows hold readings that jump out of their neighbours (more \
@@ -489,9 +511,54 @@ impl fmt::Display for Implausible {
     }
 }
 
+/// A wrapped encoder whose turn is off 2π by more than this is refused: the step across each
+/// wrap is then 6·10⁻⁵ rad (13″) off, once a revolution, and the heading a degree or more
+/// (10⁻⁴: the navigation-grade record 11° off, its σ as large).
+pub const TURN_REFUSE: f64 = 1e-5;
+
+/// What a wrapped encoder's turn off 2π means, and what to do: `whose` the readings are,
+/// `verdict` after the cause.
+fn turn_text(
+    f: &mut fmt::Formatter<'_>,
+    turn: super::Turn,
+    whose: &str,
+    verdict: &str,
+) -> fmt::Result {
+    let span = turn.span();
+    write!(
+        f,
+        "{whose} wrapped readings span {span:.7} rad a turn, not 2π ({:+.2e} of it, {:.0} of its \
+         σ, over {} wrap{}): the step across each wrap is {:.2e} rad off its neighbours', \
+         which the lock-in reads as a once-per-revolution signal{verdict}; was the angle written \
+         with π rounded (3.1416?) or with the wrong counts per revolution? multiply the column \
+         by 2π/{span:.7}, or give it unwrapped",
+        turn.scale,
+        turn.scale.abs() / turn.sigma.max(f64::MIN_POSITIVE),
+        turn.wraps,
+        if turn.wraps == 1 { "" } else { "s" },
+        span - core::f64::consts::TAU,
+    )
+}
+
+/// The Earth-rate warning's last hint: a once-per-revolution error of the platform, which no
+/// check of the record can tell from the Earth's signal. An encoder's eccentricity e reads as a
+/// rate `e·ω·cos(α + p)` once a revolution, which the optimal method (removing the encoder's
+/// rate from the gyro) takes as `cos β·e·ω` of signal: 1″ at 5 °/s moves the Earth-rate ratio
+/// and the heading by up to 0.6% and 20′ together (the navigation-grade instrument's 1″ gives
+/// 1.007 × on average, 1.0008 without its once-per-revolution errors).
+const ONCE_PER_REVOLUTION: &str = "; or the platform's once-per-revolution errors are not \
+     calibrated (an encoder's eccentricity, a rate ripple: `northfinder calibrate`), which \
+     move the heading too";
+
 impl fmt::Display for Warning {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
+            Warning::EncoderTurn(turn) => turn_text(
+                f,
+                turn,
+                "encoder: its",
+                ", and the heading may be off by more than its σ",
+            ),
             Warning::CoarseEncoder { repeats, rows } => write!(
                 f,
                 "encoder: {repeats} of {rows} rows ({:.0}%) repeat the reading before them: its \
@@ -570,14 +637,17 @@ impl fmt::Display for Warning {
                     o.count
                 )
             }
-            Warning::PhaseSlip(Slip { scale, sigma }) => write!(
+            Warning::PhaseSlip {
+                slip: Slip { scale, sigma },
+                heading,
+            } => write!(
                 f,
                 "phase slip: the accelerometer's once-per-revolution signal slips against the \
                  encoder's angle as an encoder scale off by {scale:+.2e} would make it ({:.0} of \
                  its σ; ≈ {:.1}′ of heading): check the encoder's counts per revolution, and \
                  that the vehicle did not move during the record",
                 scale.abs() / sigma.max(f64::MIN_POSITIVE),
-                scale.abs() * core::f64::consts::PI / northfinder_core::units::ARCMIN
+                heading / northfinder_core::units::ARCMIN
             ),
             Warning::Unterminated { line } => write!(
                 f,
@@ -655,10 +725,11 @@ impl fmt::Display for Warning {
                         "; it fits latitude ±{:.2}°: check the latitude, the skew, the gyro's \
                          scale and units",
                         c.acos() / DEG
-                    )
+                    )?;
                 } else {
-                    f.write_str(": check the latitude, the skew, the gyro's scale and units")
+                    f.write_str(": check the latitude, the skew, the gyro's scale and units")?;
                 }
+                f.write_str(ONCE_PER_REVOLUTION)
             }
         }
     }

@@ -110,6 +110,8 @@ pub struct Screened {
     /// The rows left out before the screen, the platform at rest at the record's ends
     /// ([`super::rest`]).
     pub resting: super::Resting,
+    /// A wrapped encoder's full turn ([`super::wrap`]); None without wraps.
+    pub turn: Option<super::Turn>,
 }
 
 /// A histogram of |e| on a log₂ scale, four bins an octave from 2⁻¹⁰⁰ to 2¹⁰⁰: quantiles to
@@ -377,6 +379,8 @@ pub struct Screen {
     last_time: Option<f64>,
     /// The last encoder reading, and how many rows in a row have read it.
     run: Option<(f64, usize)>,
+    /// The encoder's wraps.
+    wraps: super::Wraps,
     screened: Screened,
 }
 
@@ -398,6 +402,7 @@ impl Screen {
             first_intervals: Vec::new(),
             last_time: None,
             run: None,
+            wraps: super::Wraps::default(),
             screened: Screened::default(),
         }
     }
@@ -415,6 +420,7 @@ impl Screen {
             .fold(0.0, f64::max);
         Screened {
             gyro_step,
+            turn: self.wraps.turn(),
             ..self.screened
         }
     }
@@ -431,6 +437,7 @@ impl Screen {
         self.interval(line, row.time);
         self.screened.rows += 1;
         self.count_repeats(Some(row.encoder));
+        self.wraps.push(row.time, row.encoder);
         self.window.push_back(Entry {
             index,
             line,

@@ -1,0 +1,190 @@
+//! Whether a wrapped encoder wraps at 2π: the full turn its readings span.
+//!
+//! An encoder column written wrapped with the wrong counts per revolution, or with π rounded
+//! (3.1416, whose 2π is 2.3·10⁻⁶ of itself too long), reads `(1 + s)·(α mod 2π)`: it wraps
+//! from 2π·(1 + s) to 0. Taken the short way round, as the core takes every step, the step
+//! across a wrap is then 2π·s short of the platform's turn, once a revolution: a lock-in reads
+//! that as a once-per-revolution signal, and the optimal method, which takes the encoder's rate
+//! off the gyro, as a rate spike of 2π·s/Δt. The navigation-grade record written with 3.1416
+//! solves 6′ off with its σ doubled (13′), and a 10⁻⁴ scale 11° off; nothing else in the record
+//! names the cause.
+//!
+//! Each wrap (a difference beyond ±π between rows) is measured against the rates of the steps
+//! either side of it, `J = Δ − Δt·(r₋ + r₊)/2`: its size |J| is the encoder's full turn,
+//! 2π·(1 + s). The same measure at every ordinary step, `d − Δt·(r₋ + r₊)/2` (its noise: the
+//! encoder's noise and count, the sampling jitter, the platform's ripple), gives the σ of one
+//! wrap's turn, σ_d. Over n wraps `s = mean|J|/2π − 1`, its σ taken as one wrap's, `σ_d/2π`,
+//! not `σ_d/(2π·√n)`: a noise-free encoder's count falls the same way at every wrap when the
+//! spin is commensurate with the sampling (a count short at each, in the tests), a pattern that
+//! does not average out. The readings' scale is warned of when s is more than [`SIGMAS`] of
+//! that σ and more than [`SCALE_WARN`]. An unwrapped encoder has no wraps, and nothing to
+//! check.
+
+/// How many of its σ a turn's scale must be off to be warned of.
+pub const SIGMAS: f64 = 5.0;
+
+/// The scale error below which a wrap is not warned of: the step across a wrap 6.3·10⁻⁶ rad
+/// off, four counts of a 22-bit encoder (π written as 3.1416 is 2.3·10⁻⁶; as 3.14159,
+/// −8.4·10⁻⁷, which moves the navigation-grade heading by 3′, half its σ).
+pub const SCALE_WARN: f64 = 1e-6;
+
+/// The encoder's full turn as its wraps show it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Turn {
+    /// `s`: the readings span `2π·(1 + s)` a turn.
+    pub scale: f64,
+    /// Its σ.
+    pub sigma: f64,
+    /// The wraps it was measured over.
+    pub wraps: u32,
+}
+
+impl Turn {
+    /// The full turn the readings span, rad.
+    pub fn span(&self) -> f64 {
+        core::f64::consts::TAU * (1.0 + self.scale)
+    }
+
+    /// Whether it is warned of.
+    pub fn off(&self) -> bool {
+        self.scale.abs() > SCALE_WARN && self.scale.abs() > SIGMAS * self.sigma
+    }
+}
+
+/// The wraps of an encoder's readings, measured row by row (see the module docs).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Wraps {
+    /// The last row's time and reading.
+    last: Option<(f64, f64)>,
+    /// The last step's rate and interval, and its difference: the step waiting for the rate
+    /// after it.
+    step: Option<Step>,
+    /// The rate of the step before `step`.
+    before: Option<f64>,
+    /// Σ|J| and how many wraps.
+    turns: f64,
+    wraps: u32,
+    /// Σ of the ordinary steps' squared measure, and how many.
+    squares: f64,
+    steps: u32,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Step {
+    difference: f64,
+    interval: f64,
+    wrap: bool,
+}
+
+impl Step {
+    /// Its rate, taken the short way round.
+    fn rate(&self) -> f64 {
+        let d = if self.wrap {
+            northfinder_core::angle::wrap_pi(self.difference)
+        } else {
+            self.difference
+        };
+        d / self.interval
+    }
+}
+
+impl Wraps {
+    /// Takes a row's time and encoder reading.
+    #[inline]
+    pub fn push(&mut self, time: f64, encoder: f64) {
+        let Some((t, e)) = self.last.replace((time, encoder)) else {
+            return;
+        };
+        let (difference, interval) = (encoder - e, time - t);
+        if !(interval > 0.0 && difference.is_finite()) {
+            // The core refuses such a row; nothing to measure across it.
+            self.step = None;
+            self.before = None;
+            return;
+        }
+        let now = Step {
+            difference,
+            interval,
+            wrap: difference.abs() > core::f64::consts::PI,
+        };
+        if let (Some(middle), Some(before)) = (self.step, self.before) {
+            let after = now.rate();
+            if !now.wrap {
+                let j = middle.difference - middle.interval * 0.5 * (before + after);
+                if middle.wrap {
+                    self.turns += j.abs();
+                    self.wraps += 1;
+                } else {
+                    self.squares += j * j;
+                    self.steps += 1;
+                }
+            }
+        }
+        self.before = self.step.map(|s| s.rate());
+        self.step = Some(now);
+    }
+
+    /// The turn over the wraps so far; None without a wrap measured, or without the ordinary
+    /// steps to give its σ.
+    pub fn turn(&self) -> Option<Turn> {
+        if self.wraps == 0 || self.steps < 2 {
+            return None;
+        }
+        let tau = core::f64::consts::TAU;
+        let spread = (self.squares / f64::from(self.steps)).sqrt();
+        Some(Turn {
+            scale: self.turns / f64::from(self.wraps) / tau - 1.0,
+            sigma: spread / tau,
+            wraps: self.wraps,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use core::f64::consts::TAU;
+
+    /// The turn of `rows` rows of a platform turning `rate` rad/s at 100 Hz, read by an encoder
+    /// of scale 1 + s wrapped at its own 2π·(1 + s), with a count of `q` rad.
+    fn turn(rate: f64, s: f64, q: f64, rows: usize) -> Option<Turn> {
+        let mut w = Wraps::default();
+        for k in 0..rows {
+            let t = k as f64 * 0.01;
+            let angle = (rate * t + 0.3).rem_euclid(TAU);
+            let read = (1.0 + s) * angle;
+            w.push(
+                t,
+                if q > 0.0 {
+                    q * (read / q).floor()
+                } else {
+                    read
+                },
+            );
+        }
+        w.turn()
+    }
+
+    /// Hand-derived: an encoder wrapped at 2π·(1 + s) shows s, to the count it reads (here a
+    /// count short at each wrap: 2.4·10⁻⁷ of the turn); one wrapped at 2π, 0 as closely, not
+    /// warned of; both spin directions; an unwrapped (or never wrapping) record, nothing.
+    #[test]
+    #[allow(clippy::approx_constant)] // π rounded on purpose, as a logger may write it
+    fn a_wrap_shows_the_encoders_turn() {
+        let rate = 5f64.to_radians();
+        let q = TAU / 4_194_304.0;
+        for sign in [1.0, -1.0] {
+            let exact = turn(sign * rate, 0.0, q, 14_400).unwrap();
+            assert_eq!(exact.wraps, 2);
+            assert!(!exact.off(), "{exact:?}");
+            let count = q / TAU;
+            assert!(exact.scale.abs() <= 1.01 * count, "{exact:?}");
+            // π written as 3.1416.
+            let s = 3.1416 / core::f64::consts::PI - 1.0;
+            let rounded = turn(sign * rate, s, q, 14_400).unwrap();
+            assert!(rounded.off(), "{rounded:?}");
+            assert!((rounded.scale - s).abs() <= 1.01 * count, "{rounded:?}");
+        }
+        assert_eq!(turn(rate, 0.0, 0.0, 3000), None);
+    }
+}
