@@ -328,24 +328,31 @@ fn a_mirror_image_is_the_other_hemisphere() {
     }
 }
 
-/// The navigation-grade instrument's own records raise no phase-slip warning. Its
-/// accelerometer's bias instability puts 5–7 times more noise near the rotation frequency than
-/// its sample-to-sample scatter, and more still below it, and the phase check took the scatter
-/// for its σ: 8σ "slips" on records with nothing wrong (and on the spin-up, which the solution
-/// does not use). Before the change 24 of these 40 records (1 to 5 revolutions, with and
-/// without a 20-s spin-up ahead) were warned of. The check's σ now carries the noise near the
-/// rotation frequency as the solution measures it; its z then has an rms of 1.1–2.0 (50 seeds
-/// of each length, at most 7.2), the rest of the bias instability's noise below the rotation
-/// frequency, so 5σ alone would still warn of a few in a hundred; the heading share (a slip
-/// warned of only when its heading error is above half the heading's σ) keeps them silent. A
-/// slip of 0.1% of the encoder's scale is still warned of (the table's case).
+/// The navigation-grade instrument's own records raise no false warning: none but the Earth
+/// rate's, which its encoder's uncalibrated 1″ eccentricity earns (1.007 × on average, many σ
+/// at four revolutions: the hint names it).
+///
+/// - **Phase slip.** Its accelerometer's bias instability puts 5–7 times more noise near the
+///   rotation frequency than its sample-to-sample scatter, and more still below it, and the
+///   phase check took the scatter for its σ: 8σ "slips" on records with nothing wrong (and on
+///   the spin-up, which the solution does not use). Before the change 24 of these records'
+///   first 40 were warned of. The check's σ now carries the noise near the rotation frequency
+///   as the solution measures it; its z then has an rms of 1.1–2.0 (50 seeds of each length,
+///   at most 7.2), the rest of the bias instability's noise below the rotation frequency, so
+///   5σ alone would still warn of a few in a hundred; the heading share (a slip warned of only
+///   when its heading error is above half the heading's σ) keeps them silent. A slip of 0.1%
+///   of the encoder's scale is still warned of (the table's case).
+/// - **Outliers in a slow spin-up.** Its gyro reads 0 pulses a sample, then 1 now and then: a
+///   60-s spin-up's first pulses were outliers against a scale of zero (83 rows, "∞ × the
+///   readings' scatter"). A pulse on the channel's lattice one step from its neighbours' median
+///   is now quantization, and outliers are warned of in the rows solved only.
 #[test]
-fn the_navigation_grade_instrument_shows_no_phase_slip() {
+fn the_navigation_grade_instruments_own_records_raise_no_false_warning() {
     let mut warned = Vec::new();
     for seed in 1..=5 {
         for (spin_up, steady) in [(0.0, 72.0), (0.0, 108.0), (0.0, 144.0), (0.0, 288.0)]
             .into_iter()
-            .chain([(20.0, 108.0), (20.0, 144.0), (20.0, 288.0), (20.0, 360.0)])
+            .chain([(20.0, 108.0), (20.0, 144.0), (20.0, 288.0), (60.0, 144.0)])
         {
             let sc = common::scenario(
                 "navigation-grade",
@@ -361,9 +368,14 @@ fn the_navigation_grade_instrument_shows_no_phase_slip() {
             let solved =
                 northfinder_solve::solve(&record, "nav.csv", &setup, Method::Optimal, Pairing::All)
                     .unwrap();
-            let text = warning_text(&solved);
-            if text.contains("phase slip") {
-                warned.push(format!("seed {seed}, {spin_up} + {steady} s: {text}"));
+            let others: Vec<String> = solved
+                .warnings
+                .iter()
+                .map(|w| w.to_string())
+                .filter(|w| !w.starts_with("Earth rate:"))
+                .collect();
+            if !others.is_empty() {
+                warned.push(format!("seed {seed}, {spin_up} + {steady} s: {others:?}"));
             }
         }
     }

@@ -372,6 +372,10 @@ impl Front {
             .feed
             .phase
             .slip(d.mean_rate, span, interval, d.accel_noise);
+        // The outliers in the rows solved (a row's time, within a sample of the span).
+        let outliers = self
+            .screen
+            .outliers_within(span.from - interval, span.to + interval);
 
         assess(
             &self.setup,
@@ -379,6 +383,7 @@ impl Front {
             solution,
             Screened {
                 resting: self.rest.resting(),
+                outliers,
                 ..self.screen.screened()
             },
             slip,

@@ -235,18 +235,21 @@ pub fn check(
             rows: screened.rows,
         });
     }
-    // A wrong turn corrupts every step across a wrap, and so every check after it.
-    if let Some(turn) = screened.turn.filter(super::Turn::off) {
-        if turn.scale.abs() > TURN_REFUSE {
-            return Err(Implausible::EncoderTurn(turn));
-        }
-        warnings.push(Warning::EncoderTurn(turn));
-    }
+
     // The spin: the gyro's mean against cos β times the encoder's (the drift and the vertical
     // Earth rate are below 10⁻² of it). A static record (the indexed method) has none.
     let spin = setup.geometry.gyro.skew.cos() * d.mean_rate;
     let ratio = d.gyro.mean / spin;
     let spinning = d.revolutions > 0;
+    // A wrong turn corrupts every step across a wrap, and so every check after it. (Judged on
+    // a spinning platform only: an index-and-dwell record wraps in a move, whose rate is no
+    // line across three steps.)
+    if let Some(turn) = screened.turn.filter(|t| spinning && t.off()) {
+        if turn.scale.abs() > TURN_REFUSE {
+            return Err(Implausible::EncoderTurn(turn));
+        }
+        warnings.push(Warning::EncoderTurn(turn));
+    }
     if spinning && !(ratio.is_finite() && (ratio - 1.0).abs() <= SPIN_REFUSE) {
         return Err(Implausible::Spin {
             ratio,

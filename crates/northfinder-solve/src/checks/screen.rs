@@ -34,6 +34,13 @@
 //! is never on the lattice (1e300 shares no step with 104″) or is many steps off it; only a
 //! spike that is itself a whole divisor of a channel read to the bit, at most 1/[`FINE`] of the
 //! reading, can pass as a step. Unquantized readings share no step above 10⁻⁶ of themselves.
+//! On a coarse lattice (fewer than [`FINE`] steps a reading: a gyro at rest or in a slow
+//! spin-up reading 0 or 1 pulse a sample), a reading on the lattice one step from its
+//! neighbours' median is never an outlier, whatever σ̂: that is quantization, and a σ̂ of
+//! zero (most readings 0, their deviations 0) would otherwise make every pulse an outlier, "∞ ×
+//! the readings' scatter". A channel's lattice is first the warm-up's readings' common step
+//! (where they share one: a spike off it leaves the lattice to the readings accepted), then
+//! that of the readings accepted.
 //!
 //! A row with an
 //! outlier in any channel is left out (a gap of one sample, which costs only that sample), or,
@@ -136,6 +143,17 @@ const OCTAVES: f64 = 100.0;
 const PER_OCTAVE: f64 = 4.0;
 
 impl Scale {
+    /// A scale that only keeps a lattice (no bins): the warm-up's seed.
+    fn new_lattice() -> Self {
+        Self {
+            bins: Vec::new(),
+            zeros: 0,
+            count: 0,
+            cached: (0.0, 0),
+            step: None,
+        }
+    }
+
     fn new() -> Self {
         Self {
             bins: vec![0; (2.0 * OCTAVES * PER_OCTAVE) as usize],
@@ -381,8 +399,15 @@ pub struct Screen {
     run: Option<(f64, usize)>,
     /// The encoder's wraps.
     wraps: super::Wraps,
+    /// The first [`LISTED`] outliers: time, line, channel and z.
+    listed: Vec<(f64, u64, usize, f64)>,
     screened: Screened,
 }
+
+/// Outliers listed with their times, so that those in the rows solved can be told
+/// ([`Screen::outliers_within`]); beyond them (a record refused for its outliers long before,
+/// at 1% of its rows, unless it has 400 000 rows) every outlier counts.
+pub const LISTED: usize = 4096;
 
 /// A run of this many rows or more reading the same encoder angle is a platform at rest, not a
 /// coarse count ([`Screened::repeats`]): 2.56 s at 100 Hz, where an 8-bit encoder turning at
@@ -403,8 +428,30 @@ impl Screen {
             last_time: None,
             run: None,
             wraps: super::Wraps::default(),
+            listed: Vec::new(),
             screened: Screened::default(),
         }
+    }
+
+    /// The outliers among the rows from time `from` to `to` (s), the rows a solution used: a
+    /// reading left out or repaired elsewhere (a slow spin-up's first pulses, which a channel
+    /// read as zeros to the bit before them cannot tell from a spike) did not reach the answer,
+    /// and is not warned of. Every outlier, when more than [`LISTED`] were found.
+    pub fn outliers_within(&self, from: f64, to: f64) -> Outliers {
+        let all = self.screened.outliers;
+        if all.count > self.listed.len() {
+            return all;
+        }
+        self.listed
+            .iter()
+            .filter(|&&(time, ..)| (from..=to).contains(&time))
+            .fold(Outliers::default(), |mut o, &(_, line, k, z)| {
+                o.count += 1;
+                if o.worst.is_none_or(|(_, _, w)| z > w) {
+                    o.worst = Some((line, k, z));
+                }
+                o
+            })
     }
 
     /// The record's sampling interval as settled so far (s; 0 before [`WARM_UP`] rows).
@@ -449,10 +496,12 @@ impl Screen {
                 return Ok(());
             }
             self.warmed = true;
-            // The warm-up's readings set the scale before any of them is judged.
+            // The warm-up's readings set the scale, and their lattice, before any of them is
+            // judged.
             for p in 0..self.window.len() - 2 {
                 self.learn(p);
             }
+            self.seed_lattices();
             while self.pending() + 2 < self.window.len() {
                 self.judge(self.pending(), None, release)?;
             }
@@ -533,6 +582,21 @@ impl Screen {
         means
     }
 
+    /// Each channel's lattice from the warm-up's readings, where they share a step (a spike
+    /// off it leaves the channel's lattice to the readings accepted, as without the seed).
+    fn seed_lattices(&mut self) {
+        for k in 0..2 * self.channels {
+            let column = self.column(k);
+            let mut seed = Scale::new_lattice();
+            for p in 0..self.window.len() {
+                seed.accept(column.at(p));
+            }
+            if let Some(step) = seed.step.filter(|&q| q > 0.0) {
+                self.scales[k].step = Some(step);
+            }
+        }
+    }
+
     /// Judges the row at position p (the first waiting): an outlier leaves the window, a good
     /// row is released; then the window keeps at most two released rows.
     /// `means` are the row's neighbours' means as [`Screen::learn`] gave them (None: taken
@@ -568,6 +632,10 @@ impl Screen {
             let step = self.scales[k].step_with(column.at(p));
             let steps = if step > 0.0 && FINE * step <= mean.abs() {
                 STEPS * step
+            } else if step > 0.0 && self.scales[k].step == Some(step) {
+                // On the channel's coarse lattice: one step from the neighbours' median is
+                // quantization (a quiet gyro's pulse among zeros), never a spike.
+                step * (1.0 + 1e-9)
             } else {
                 0.0
             };
@@ -588,6 +656,9 @@ impl Screen {
             o.count += 1;
             if o.worst.is_none_or(|(_, _, w)| z > w) {
                 o.worst = Some((entry.line, k, z));
+            }
+            if self.listed.len() < LISTED {
+                self.listed.push((entry.row.time, entry.line, k, z));
             }
             if !self.repair {
                 self.window.remove(p);
@@ -980,6 +1051,36 @@ mod tests {
             }
         }
         assert!(answered > 3 * 401 * 2 * 2, "answered {answered}");
+    }
+
+    /// A quiet gyro's increments (a platform at rest, or the start of a slow spin-up): 0 pulses
+    /// a sample but one row in 41 of 1 pulse of 1.6″, from the first row. Fewer than 10% of
+    /// the deviations are then nonzero, σ̂ is zero, and every pulse was an outlier, "∞ × the
+    /// readings' scatter" (83 rows of a 60-s navigation-grade spin-up); on the lattice one step
+    /// from the median, none is. A 1e300 and a 20-pulse reading are each still the one
+    /// outlier.
+    #[test]
+    fn a_quiet_gyros_pulses_are_not_outliers() {
+        let q = 1.6 / 206_264.806;
+        let outliers = |spike: Option<(usize, f64)>| {
+            let mut screen = Screen::new(1, true);
+            let mut release = |_: usize, _: Row| Ok::<(), ()>(());
+            for k in 0..3000 {
+                let mut g = if k % 41 == 3 { q } else { 0.0 };
+                if let Some((_, value)) = spike.filter(|&(at, _)| at == k) {
+                    g = value;
+                }
+                let row = Row::pair(k as f64 * 0.01, k as f64 * 1e-4, g, 5.86);
+                screen.push(k, k as u64 + 2, row, &mut release).unwrap();
+            }
+            screen.finish(&mut release).unwrap();
+            screen.screened().outliers
+        };
+        assert_eq!(outliers(None).count, 0, "{:?}", outliers(None));
+        let o = outliers(Some((1500, 1e300)));
+        assert_eq!((o.count, o.worst.map(|w| w.0)), (1, Some(1502)));
+        let o = outliers(Some((1501, 20.0 * q)));
+        assert_eq!((o.count, o.worst.map(|w| w.0)), (1, Some(1503)));
     }
 
     /// Increments of a 2″ pulse counter, 52 pulses a sample to the bit for 76 rows, then one
