@@ -122,6 +122,33 @@ fn the_fields_usual_mistakes() {
             Expect::Answered(&["gaps: 1", "longest 8.000 s"]),
         ),
         (
+            "a 76-s gap (the platform turned a revolution and 20° unseen, which its encoder shows as 20°)",
+            without_rows(&four, 10_000, 17_600),
+            30.0,
+            Expect::Refused(&["rows missing: the platform turned 380.0", "in the 76.010 s"]),
+        ),
+        (
+            "two records one after the other, 228 s apart",
+            {
+                let later = edit_rows(&one, |_, v| v[0] += 300.0);
+                format!("{one}{}", later.split_once('\n').unwrap().1)
+            },
+            30.0,
+            Expect::Refused(&["rows missing", "in the 228.010 s since the previous row"]),
+        ),
+        (
+            "the gyro's cumulative angle under `gyro_rad_s`",
+            {
+                let mut angle = 0.0;
+                edit_rows(&one, |_, v| {
+                    angle += v[2] * 0.01;
+                    v[2] = angle;
+                })
+            },
+            30.0,
+            Expect::Refused(&["it holds the cumulative angle", "gyro_dtheta_rad"]),
+        ),
+        (
             "accelerometer in g",
             edit_rows(&one, |_, v| v[3] /= g),
             30.0,

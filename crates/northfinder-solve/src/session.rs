@@ -87,13 +87,36 @@ struct Fed {
     count: usize,
     /// The last row fed's time.
     time: Option<f64>,
+    /// Its encoder reading, and the encoder's rate over the step before it (rad/s, the short
+    /// way round), for the turn across a gap.
+    encoder: f64,
+    rate: f64,
 }
 
 impl Fed {
-    fn push(&mut self, index: usize, time: f64) {
+    fn push(&mut self, index: usize, time: f64, encoder: f64) {
         self.rows[self.count % 8] = index;
         self.count += 1;
+        if let Some(t) = self.time.filter(|&t| time > t) {
+            let d = encoder - self.encoder;
+            let d = if d.abs() <= core::f64::consts::PI {
+                d
+            } else {
+                northfinder_core::angle::wrap_pi(d)
+            };
+            self.rate = d / (time - t);
+        }
         self.time = Some(time);
+        self.encoder = encoder;
+    }
+
+    /// The platform's turn across a gap of `seconds` at the rate before it, rad, where it is
+    /// more than the core can bridge (the encoder, read the short way round, cannot tell whole
+    /// turns across it: a 300-s gap at 5 °/s is 1500°, which its readings show as 60°, or as
+    /// nothing).
+    fn turn_across(&self, seconds: f64) -> Option<f64> {
+        let turn = self.rate * seconds;
+        (turn.abs() > northfinder_core::finder::MAX_STEP).then_some(turn)
     }
 
     /// The record's row of the finders' sample `k`.
@@ -237,7 +260,18 @@ impl Feed {
         alone: bool,
     ) -> Result<(), SolveError> {
         let (previous, interval) = (self.fed.time, self.interval);
-        self.fed.push(index, row.time);
+        if let Some(t) =
+            previous.filter(|&t| interval > 0.0 && row.time - t > GAP_FACTOR * interval)
+        {
+            if let Some(step) = self.fed.turn_across(row.time - t) {
+                return Err(SolveError::GapTooLong {
+                    index,
+                    time: row.time - t,
+                    step,
+                });
+            }
+        }
+        self.fed.push(index, row.time, row.encoder);
         self.phase.add(row.time, row.encoder, row.accel[0]);
         let fed = self.fed;
         let gap = |e: Error| -> SolveError {

@@ -89,6 +89,8 @@ pub enum Implausible {
         interval: f64,
         /// Whether the record's gyro column holds increments.
         increments: bool,
+        /// Whether the column grew by cos β times the encoder's travel: the cumulative angle.
+        cumulative: bool,
     },
     /// The accelerometer did not see gravity.
     Gravity {
@@ -255,6 +257,7 @@ pub fn check(
             ratio,
             interval: screened.interval,
             increments: gyro == GyroOutput::Increment,
+            cumulative: cumulative(setup, screened),
         });
     }
     if spinning && (ratio - 1.0).abs() > SPIN_WARN {
@@ -399,6 +402,15 @@ pub fn beside_ratio(solution: &Solution) -> Option<f64> {
 }
 
 /// The common mistake a spin ratio points at, if any (within 3%).
+/// Whether the gyro column grew by cos β times the encoder's travel (within 5%), as a column
+/// of the cumulative angle does.
+fn cumulative(setup: &Setup, screened: &Screened) -> bool {
+    let turned = setup.geometry.gyro.skew.cos() * screened.travel;
+    screened.gyro_ends.is_some_and(|(first, last)| {
+        turned.abs() > core::f64::consts::PI && ((last - first) / turned - 1.0).abs() < 0.05
+    })
+}
+
 fn spin_mistake(ratio: f64, interval: f64, increments: bool) -> Option<String> {
     let near = |x: f64| x != 0.0 && (ratio / x - 1.0).abs() < 0.03;
     let mut candidates: Vec<(f64, String)> = vec![
@@ -458,12 +470,21 @@ impl fmt::Display for Implausible {
                 ratio,
                 interval,
                 increments,
+                cumulative,
             } => {
                 write!(
                     f,
                     "the gyro's mean is {ratio:.4} × cos β·α̇, the spin it must see on this \
                      platform (1 within 1%)"
                 )?;
+                if cumulative {
+                    return f.write_str(
+                        ": the gyro column grew by cos β times the encoder's travel, as the \
+                         angle it has turned: it holds the cumulative angle, not increments \
+                         or rates; give each row's reading less the one before, as \
+                         `gyro_dtheta_rad`",
+                    );
+                }
                 match spin_mistake(ratio, interval, increments) {
                     Some(cause) => write!(f, ": {cause}"),
                     None if ratio.abs() < SPIN_REFUSE => f.write_str(

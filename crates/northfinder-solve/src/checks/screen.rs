@@ -119,6 +119,11 @@ pub struct Screened {
     pub resting: super::Resting,
     /// A wrapped encoder's full turn ([`super::wrap`]); None without wraps.
     pub turn: Option<super::Turn>,
+    /// The first gyro channel's first and last readings (None before a row): a column that
+    /// holds the cumulative angle grows by cos β times the encoder's travel.
+    pub gyro_ends: Option<(f64, f64)>,
+    /// The encoder's travel, every step the short way round, rad.
+    pub travel: f64,
 }
 
 /// A histogram of |e| on a log₂ scale, four bins an octave from 2⁻¹⁰⁰ to 2¹⁰⁰: quantiles to
@@ -468,6 +473,7 @@ impl Screen {
         Screened {
             gyro_step,
             turn: self.wraps.turn(),
+            travel: self.wraps.travel(),
             ..self.screened
         }
     }
@@ -485,6 +491,8 @@ impl Screen {
         self.screened.rows += 1;
         self.count_repeats(Some(row.encoder));
         self.wraps.push(row.time, row.encoder);
+        let g = row.gyro[0];
+        self.screened.gyro_ends = Some(self.screened.gyro_ends.map_or((g, g), |(f, _)| (f, g)));
         self.window.push_back(Entry {
             index,
             line,

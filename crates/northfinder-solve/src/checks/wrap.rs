@@ -28,6 +28,9 @@ pub const SIGMAS: f64 = 5.0;
 /// −8.4·10⁻⁷, which moves the navigation-grade heading by 3′, half its σ).
 pub const SCALE_WARN: f64 = 1e-6;
 
+/// A step longer than this many times either neighbour's is a gap's, and not measured.
+const GAP: f64 = 1.5;
+
 /// The encoder's full turn as its wraps show it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Turn {
@@ -59,14 +62,16 @@ pub struct Wraps {
     /// The last step's rate and interval, and its difference: the step waiting for the rate
     /// after it.
     step: Option<Step>,
-    /// The rate of the step before `step`.
-    before: Option<f64>,
+    /// The rate and interval of the step before `step`.
+    before: Option<(f64, f64)>,
     /// Σ|J| and how many wraps.
     turns: f64,
     wraps: u32,
     /// Σ of the ordinary steps' squared measure, and how many.
     squares: f64,
     steps: u32,
+    /// The encoder's travel, every step taken the short way round, rad.
+    travel: f64,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -107,9 +112,13 @@ impl Wraps {
             interval,
             wrap: difference.abs() > core::f64::consts::PI,
         };
-        if let (Some(middle), Some(before)) = (self.step, self.before) {
+        self.travel += now.rate() * interval;
+        if let (Some(middle), Some((before, gap))) = (self.step, self.before) {
             let after = now.rate();
-            if !now.wrap {
+            // Three steps of one spacing (a gap's step, whose turn the readings cannot tell,
+            // is not measured).
+            let regular = middle.interval <= GAP * gap.min(interval);
+            if !now.wrap && regular {
                 let j = middle.difference - middle.interval * 0.5 * (before + after);
                 if middle.wrap {
                     self.turns += j.abs();
@@ -120,8 +129,13 @@ impl Wraps {
                 }
             }
         }
-        self.before = self.step.map(|s| s.rate());
+        self.before = self.step.map(|s| (s.rate(), s.interval));
         self.step = Some(now);
+    }
+
+    /// The encoder's travel so far, every step the short way round, rad.
+    pub fn travel(&self) -> f64 {
+        self.travel
     }
 
     /// The turn over the wraps so far; None without a wrap measured, or without the ordinary
