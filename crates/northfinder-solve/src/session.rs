@@ -87,24 +87,18 @@ struct Fed {
     count: usize,
     /// The last row fed's time.
     time: Option<f64>,
-    /// Its encoder reading, and the encoder's rate over the step before it (rad/s, the short
-    /// way round), for the turn across a gap.
+    /// Its encoder reading, and the encoder's step before it (the short way round) and that
+    /// step's interval, for the turn across a gap.
     encoder: f64,
-    rate: f64,
+    step: (f64, f64),
 }
 
 impl Fed {
     fn push(&mut self, index: usize, time: f64, encoder: f64) {
         self.rows[self.count % 8] = index;
         self.count += 1;
-        if let Some(t) = self.time.filter(|&t| time > t) {
-            let d = encoder - self.encoder;
-            let d = if d.abs() <= core::f64::consts::PI {
-                d
-            } else {
-                northfinder_core::angle::wrap_pi(d)
-            };
-            self.rate = d / (time - t);
+        if let Some(t) = self.time {
+            self.step = (encoder - self.encoder, time - t);
         }
         self.time = Some(time);
         self.encoder = encoder;
@@ -115,8 +109,14 @@ impl Fed {
     /// turns across it: a 300-s gap at 5 °/s is 1500°, which its readings show as 60°, or as
     /// nothing).
     fn turn_across(&self, seconds: f64) -> Option<f64> {
-        let turn = self.rate * seconds;
-        (turn.abs() > northfinder_core::finder::MAX_STEP).then_some(turn)
+        let (d, dt) = self.step;
+        let d = if d.abs() <= core::f64::consts::PI {
+            d
+        } else {
+            northfinder_core::angle::wrap_pi(d)
+        };
+        let turn = d / dt * seconds;
+        (dt > 0.0 && turn.abs() > northfinder_core::finder::MAX_STEP).then_some(turn)
     }
 
     /// The record's row of the finders' sample `k`.

@@ -55,82 +55,95 @@ impl Turn {
 }
 
 /// The wraps of an encoder's readings, measured row by row (see the module docs).
-#[derive(Clone, Copy, Debug, Default)]
+///
+/// The usual row (its step and the one before it ordinary, less than π) costs a few
+/// additions: its travel, and the measure of the step before it, `d − (d₋ + d₊)/2` (on a
+/// uniform grid the rates' form is that, and a step of another spacing only widens the σ); the
+/// wraps, the first rows and a row the core refuses go the long way ([`Wraps::unusual`]).
+#[derive(Clone, Copy, Debug)]
 pub struct Wraps {
-    /// The last row's time and reading.
-    last: Option<(f64, f64)>,
-    /// The last step's rate and interval, and its difference: the step waiting for the rate
-    /// after it.
-    step: Option<Step>,
-    /// The rate and interval of the step before `step`.
-    before: Option<(f64, f64)>,
+    /// The last row's time and reading (NaN before one).
+    last: (f64, f64),
+    /// The last two steps' differences and intervals, the later second (NaN before them).
+    steps: [(f64, f64); 2],
     /// Σ|J| and how many wraps.
     turns: f64,
     wraps: u32,
     /// Σ of the ordinary steps' squared measure, and how many.
     squares: f64,
-    steps: u32,
+    measured: u32,
     /// The encoder's travel, every step taken the short way round, rad.
     travel: f64,
 }
 
-#[derive(Clone, Copy, Debug)]
-struct Step {
-    difference: f64,
-    interval: f64,
-    wrap: bool,
+impl Default for Wraps {
+    fn default() -> Self {
+        Self {
+            last: (f64::NAN, f64::NAN),
+            steps: [(f64::NAN, f64::NAN); 2],
+            turns: 0.0,
+            wraps: 0,
+            squares: 0.0,
+            measured: 0,
+            travel: 0.0,
+        }
+    }
 }
 
-impl Step {
-    /// Its rate, taken the short way round.
-    fn rate(&self) -> f64 {
-        let d = if self.wrap {
-            northfinder_core::angle::wrap_pi(self.difference)
-        } else {
-            self.difference
-        };
-        d / self.interval
-    }
+/// Whether a step's difference is an ordinary one: finite and less than π (NaN is not).
+#[inline]
+fn ordinary(d: f64) -> bool {
+    d.abs() <= core::f64::consts::PI
 }
 
 impl Wraps {
     /// Takes a row's time and encoder reading.
     #[inline]
     pub fn push(&mut self, time: f64, encoder: f64) {
-        let Some((t, e)) = self.last.replace((time, encoder)) else {
-            return;
-        };
-        let (difference, interval) = (encoder - e, time - t);
-        if !(interval > 0.0 && difference.is_finite()) {
-            // The core refuses such a row; nothing to measure across it.
-            self.step = None;
-            self.before = None;
+        let now = (encoder - self.last.1, time - self.last.0);
+        self.last = (time, encoder);
+        let [before, middle] = self.steps;
+        self.steps = [middle, now];
+        if ordinary(now.0) && ordinary(middle.0) && ordinary(before.0) && now.1 > 0.0 {
+            self.travel += now.0;
+            let j = middle.0 - 0.5 * (before.0 + now.0);
+            self.squares += j * j;
+            self.measured += 1;
             return;
         }
-        let now = Step {
-            difference,
-            interval,
-            wrap: difference.abs() > core::f64::consts::PI,
-        };
-        self.travel += now.rate() * interval;
-        if let (Some(middle), Some((before, gap))) = (self.step, self.before) {
-            let after = now.rate();
-            // Three steps of one spacing (a gap's step, whose turn the readings cannot tell,
-            // is not measured).
-            let regular = middle.interval <= GAP * gap.min(interval);
-            if !now.wrap && regular {
-                let j = middle.difference - middle.interval * 0.5 * (before + after);
-                if middle.wrap {
-                    self.turns += j.abs();
-                    self.wraps += 1;
-                } else {
-                    self.squares += j * j;
-                    self.steps += 1;
-                }
+        self.unusual(before, middle, now);
+    }
+
+    /// [`Wraps::push`] for a step that is a wrap, follows one, or is not a step at all.
+    #[inline(never)]
+    fn unusual(&mut self, before: (f64, f64), middle: (f64, f64), now: (f64, f64)) {
+        let (d, dt) = now;
+        if !(d.is_finite() && dt > 0.0) {
+            // The first row, or one the core refuses: nothing to measure across it.
+            self.steps = [(f64::NAN, f64::NAN); 2];
+            return;
+        }
+        let short = |d: f64| {
+            if ordinary(d) {
+                d
+            } else {
+                northfinder_core::angle::wrap_pi(d)
             }
+        };
+        self.travel += short(d);
+        // A wrap between two ordinary steps of one spacing (a gap's step, whose turn the
+        // readings cannot tell, is not measured), against their rates.
+        let regular = middle.1 <= GAP * before.1.min(dt);
+        if !ordinary(middle.0)
+            && middle.0.is_finite()
+            && ordinary(before.0)
+            && ordinary(d)
+            && regular
+        {
+            let j = middle.0 - middle.1 * 0.5 * (before.0 / before.1 + d / dt);
+            self.turns += j.abs();
+            self.wraps += 1;
         }
-        self.before = self.step.map(|s| (s.rate(), s.interval));
-        self.step = Some(now);
     }
 
     /// The encoder's travel so far, every step the short way round, rad.
@@ -141,11 +154,11 @@ impl Wraps {
     /// The turn over the wraps so far; None without a wrap measured, or without the ordinary
     /// steps to give its σ.
     pub fn turn(&self) -> Option<Turn> {
-        if self.wraps == 0 || self.steps < 2 {
+        if self.wraps == 0 || self.measured < 2 {
             return None;
         }
         let tau = core::f64::consts::TAU;
-        let spread = (self.squares / f64::from(self.steps)).sqrt();
+        let spread = (self.squares / f64::from(self.measured)).sqrt();
         Some(Turn {
             scale: self.turns / f64::from(self.wraps) / tau - 1.0,
             sigma: spread / tau,
