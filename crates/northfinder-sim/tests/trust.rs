@@ -267,6 +267,30 @@ fn the_fields_usual_mistakes() {
             Expect::Refused(&["wrapped readings span 6.2894685 rad a turn", "2π/6.2894685"]),
         ),
         (
+            "the vehicle yawing slowly, 10′ at 0.001 Hz (its rate the Earth's), four revolutions",
+            csv_with(
+                42,
+                &[
+                    "sampling.duration_s=288",
+                    "base.motion=[{axis=\"yaw\",amplitude_arcsec=600.0,frequency_hz=0.001}]",
+                ],
+            ),
+            30.0,
+            Expect::Warned(&["gyro trend: the gyro's mean drifted", "--linear-drift"]),
+        ),
+        (
+            "the vehicle turning steadily, 0.0063 °/s (10° at 10⁻⁴ Hz), four revolutions",
+            csv_with(
+                42,
+                &[
+                    "sampling.duration_s=288",
+                    "base.motion=[{axis=\"yaw\",amplitude_arcsec=36000.0,frequency_hz=0.0001}]",
+                ],
+            ),
+            30.0,
+            Expect::Warned(&["heading: the gyro's once-per-revolution signal turned -0.6"]),
+        ),
+        (
             "latitude 45° given for a 30° record",
             one.clone(),
             45.0,

@@ -272,7 +272,8 @@ impl Feed {
             }
         }
         self.fed.push(index, row.time, row.encoder);
-        self.phase.add(row.time, row.encoder, row.accel[0]);
+        self.phase
+            .add(row.time, row.encoder, row.accel[0], row.gyro[0]);
         let fed = self.fed;
         let gap = |e: Error| -> SolveError {
             let e = e.with_index(fed.row(e.index().unwrap_or(0)));
@@ -402,10 +403,14 @@ impl Front {
             rows: d.samples_used,
         };
         let interval = self.screen.sampling_interval();
-        let slip = self
-            .feed
-            .phase
-            .slip(d.mean_rate, span, interval, d.accel_noise);
+        let phase = &self.feed.phase;
+        let accel = (d.accel_noise, d.accel.in_phase.hypot(d.accel.quadrature));
+        let gyro = (d.gyro_noise, d.gyro.in_phase.hypot(d.gyro.quadrature));
+        let phases = crate::checks::Phases {
+            slip: phase.slip(d.mean_rate, span, interval, accel),
+            turned: phase.turned(span, interval, (gyro, accel)),
+        };
+
         // The outliers in the rows solved (a row's time, within a sample of the span).
         let outliers = self
             .screen
@@ -420,7 +425,7 @@ impl Front {
                 outliers,
                 ..self.screen.screened()
             },
-            slip,
+            phases,
         )
     }
 }
@@ -602,10 +607,10 @@ fn assess(
     gyro: GyroOutput,
     solution: Solution,
     screened: Screened,
-    slip: Option<crate::checks::Slip>,
+    phases: crate::checks::Phases,
 ) -> Result<Assessed, SolveError> {
-    let warnings =
-        physics::check(setup, gyro, &solution, &screened, slip).map_err(SolveError::Implausible)?;
+    let warnings = physics::check(setup, gyro, &solution, &screened, phases)
+        .map_err(SolveError::Implausible)?;
     Ok(Assessed {
         solution,
         warnings,

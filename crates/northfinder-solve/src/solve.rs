@@ -149,7 +149,7 @@ fn whole<J: Iterator<Item = (Row, u64)>>(
     };
     let solution = setup.calibrated(method, solution)?;
     let screened = report.get();
-    let warnings = physics::check(setup, layout.gyro, &solution, &screened, None)
+    let warnings = physics::check(setup, layout.gyro, &solution, &screened, Default::default())
         .map_err(SolveError::Implausible)?;
     Ok(Assessed {
         solution,

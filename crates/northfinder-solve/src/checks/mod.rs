@@ -9,7 +9,7 @@ pub mod rest;
 pub mod screen;
 pub mod wrap;
 
-pub use phase::{Phase, Slip};
+pub use phase::{Phase, Phases, Slip, Turned};
 pub use physics::{Implausible, Warning};
 pub use rest::{Rest, Resting};
 pub use screen::{Gaps, Outliers, Screen, Screened};

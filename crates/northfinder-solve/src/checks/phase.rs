@@ -23,7 +23,8 @@
 //! lie wholly in the span are summed: up to a block at each end of it is left out. The blocks
 //! are [`FIRST_BLOCK`] rows long at first, and merged in pairs whenever there are
 //! [`MAX_BLOCKS`] of them, so that a record of any length is held in bounded memory (the
-//! blocks left out at the ends are then at most 1/2048 of the record each).
+//! blocks left out at the ends are then at most 1/256 of the record each; the sums of 512
+//! blocks, the gyro's and the accelerometer's, take 320 KB).
 //!
 //! **The σ.** The fit's residuals give φ̇ the σ of white noise. An accelerometer's noise near
 //! the rotation frequency is not white: its bias instability (flicker) and a vehicle's sway put
@@ -56,7 +57,7 @@ pub const HEADING_SHARE: f64 = 0.5;
 pub const FIRST_BLOCK: usize = 64;
 
 /// The most blocks held: at this many, neighbours are merged in pairs.
-pub const MAX_BLOCKS: usize = 4096;
+pub const MAX_BLOCKS: usize = 512;
 
 /// The fit's sums over consecutive rows, and the first and last row's times.
 #[derive(Clone, Copy, Debug)]
@@ -65,6 +66,8 @@ struct Block {
     to: f64,
     rows: usize,
     fit: LeastSquares<5>,
+    /// The gyro's: the same terms and a trend of its mean last (a turning vehicle's rate).
+    gyro: LeastSquares<6>,
 }
 
 impl Block {
@@ -74,6 +77,7 @@ impl Block {
             to: time,
             rows: 0,
             fit: LeastSquares::default(),
+            gyro: LeastSquares::default(),
         }
     }
 
@@ -81,6 +85,7 @@ impl Block {
         self.to = later.to;
         self.rows += later.rows;
         self.fit.merge(&later.fit);
+        self.gyro.merge(&later.gyro);
     }
 }
 
@@ -125,13 +130,14 @@ impl Slip {
 }
 
 impl Phase {
-    /// Adds a row: its time, encoder angle and accelerometer reading.
-    pub fn add(&mut self, time: f64, encoder: f64, accel: f64) {
+    /// Adds a row: its time, encoder angle, accelerometer and gyro readings.
+    pub fn add(&mut self, time: f64, encoder: f64, accel: f64, gyro: f64) {
         let tau = time - *self.origin.get_or_insert(time);
         let (s, c) = encoder.sin_cos();
         let size = self.size.max(FIRST_BLOCK);
         let block = self.current.get_or_insert_with(|| Block::starting(time));
         block.fit.add(&[1.0, c, s, tau * c, tau * s], accel);
+        block.gyro.add(&[1.0, c, s, tau * c, tau * s, tau], gyro);
         block.to = time;
         block.rows += 1;
         if block.rows >= size {
@@ -160,51 +166,174 @@ impl Phase {
         self.size = 2 * self.size.max(FIRST_BLOCK);
     }
 
-    /// The slip over the rows of `span` (within `tolerance` s of its ends), at spin `rate`
-    /// (rad/s), its σ scaled by the accelerometer's `noise` on I and Q (see the module docs);
-    /// None if those rows do not determine it.
-    pub fn slip(&self, rate: f64, span: Span, tolerance: f64, noise: Noise) -> Option<Slip> {
-        let mut fit = LeastSquares::<5>::default();
+    /// The blocks' sums over the rows of `span`, within `tolerance` s of its ends.
+    fn within(&self, span: Span, tolerance: f64) -> (LeastSquares<5>, LeastSquares<6>) {
+        let mut fits = (LeastSquares::default(), LeastSquares::default());
         let inside = |b: &&Block| b.from >= span.from - tolerance && b.to <= span.to + tolerance;
         for b in self.blocks.iter().chain(&self.current).filter(inside) {
-            fit.merge(&b.fit);
+            fits.0.merge(&b.fit);
+            fits.1.merge(&b.gyro);
         }
-        let solved = fit.solve()?;
-        let [_, i, q, di, dq] = solved.theta;
-        let power = i * i + q * q;
-        if !(power > 0.0 && rate != 0.0) {
+        fits
+    }
+
+    /// The slip over the rows of `span` (within `tolerance` s of its ends), at spin `rate`
+    /// (rad/s), its σ scaled by the accelerometer's `noise` on I and Q, with its signal's
+    /// amplitude (see the module docs); None if those rows do not determine it.
+    pub fn slip(&self, rate: f64, span: Span, tolerance: f64, noise: (Noise, f64)) -> Option<Slip> {
+        if rate == 0.0 {
             return None;
         }
-        // φ = atan2(Q, I) over the record: dφ/dτ = (I·Q' − Q·I')/(I² + Q²).
-        let rate_of_phase = (i * dq - q * di) / power;
-        // Its σ, linearised in the drift terms (I, Q are far better known than I', Q').
-        let (gi, gq) = (-q / power, i / power);
-        let white = solved.variance
-            * (gi * gi * solved.inverse[3][3]
-                + 2.0 * gi * gq * solved.inverse[3][4]
-                + gq * gq * solved.inverse[4][4]);
-        // The white σ² of I and Q fitted without the drift terms (as the solution fits them)
-        // over the solution's rows, against the solution's own.
-        let plain = LeastSquares::<3> {
-            a: core::array::from_fn(|r| core::array::from_fn(|c| fit.a[r][c])),
-            b: core::array::from_fn(|r| fit.b[r]),
-            squares: fit.squares,
-            count: fit.count,
-        }
-        .solve()?;
-        let rows = fit.count / (span.rows.max(1) as f64);
-        let white_iq = solved.variance * (plain.inverse[1][1] + plain.inverse[2][2]) * rows;
-        let iq = noise.in_phase * noise.in_phase + noise.quadrature * noise.quadrature;
-        let k2 = if white_iq > 0.0 && iq.is_finite() {
-            (iq / white_iq).max(1.0)
-        } else {
-            1.0
-        };
+        let (drift, sigma) = phase_rate(&self.within(span, tolerance).0, span.rows, noise, true)?;
         Some(Slip {
-            scale: rate_of_phase / rate,
-            sigma: (k2 * white).max(0.0).sqrt() / rate.abs(),
+            scale: drift / rate,
+            sigma: sigma / rate.abs(),
         })
     }
+
+    /// How far the gyro's once-per-revolution signal turned against the accelerometer's over
+    /// the rows of `span`: the vehicle's turn, which the encoder (on the vehicle) cannot see,
+    /// while an encoder's scale turns both alike ([`Turned`]). `noise` is the gyro's and the
+    /// accelerometer's on I and Q as the solution measured them, each with its signal's
+    /// amplitude.
+    pub fn turned(
+        &self,
+        span: Span,
+        tolerance: f64,
+        noise: ((Noise, f64), (Noise, f64)),
+    ) -> Option<Turned> {
+        let (accel, gyro) = self.within(span, tolerance);
+        let (a, sa) = phase_rate(&accel, span.rows, noise.1, true)?;
+        // The gyro's σ is the solution's alone: its raw scatter is mostly a pulse counter's,
+        // whose rounding does not accumulate, and far above its noise near the rotation
+        // frequency.
+        let (g, sg) = phase_rate(&gyro, span.rows, noise.0, false)?;
+        let seconds = span.to - span.from;
+        Some(Turned {
+            angle: (g - a) * seconds,
+            sigma: sg.hypot(sa) * seconds,
+            trend: trend(&gyro, span.rows, noise.0)?,
+        })
+    }
+}
+
+/// What the phase fits show over the rows solved, for [`super::physics::check`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Phases {
+    /// The accelerometer's slip against the encoder.
+    pub slip: Option<Slip>,
+    /// The gyro's turn against the accelerometer.
+    pub turned: Option<Turned>,
+}
+
+/// How far the gyro's signal turned against the accelerometer's over the rows solved, and how
+/// its mean drifted.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Turned {
+    /// The turn, rad: `(φ̇_g − φ̇_a)·T`.
+    pub angle: f64,
+    /// Its σ.
+    pub sigma: f64,
+    /// The trend of the gyro's mean.
+    pub trend: Trend,
+}
+
+/// A trend of the gyro's mean over the rows solved: a bias drifting, or a vehicle turning at
+/// a changing rate (the encoder, on it, cannot see that either). Over N whole revolutions a
+/// trend `D'·τ` leaks into the quadrature as `∫τ·sin ωτ`, `−2D'/ω`, of the signal's amplitude
+/// `√(I² + Q²)`: the heading error `2|D'|/(|ω|·√(I² + Q²))` a solve without a linear drift
+/// takes from it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Trend {
+    /// `D'` as a share of the signal's amplitude, 1/s.
+    pub slope: f64,
+    /// Its σ.
+    pub sigma: f64,
+}
+
+impl Trend {
+    /// The heading error it makes in a solve without a linear drift, at spin `rate`, rad.
+    pub fn heading(&self, rate: f64) -> f64 {
+        2.0 * self.slope.abs() / rate.abs()
+    }
+}
+
+/// The gyro fit's trend of the mean (its sixth term), as a share of its signal's amplitude, its
+/// σ scaled as [`phase_rate`]'s (the solution's noise of I and Q over the fit's white).
+fn trend(fit: &LeastSquares<6>, rows: usize, (noise, amplitude): (Noise, f64)) -> Option<Trend> {
+    let solved = fit.solve()?;
+    let t = &solved.theta;
+    let power = t[1] * t[1] + t[2] * t[2];
+    let plain = LeastSquares::<3> {
+        a: core::array::from_fn(|r| core::array::from_fn(|c| fit.a[r][c])),
+        b: core::array::from_fn(|r| fit.b[r]),
+        squares: fit.squares,
+        count: fit.count,
+    }
+    .solve()?;
+    let share = fit.count / (rows.max(1) as f64);
+    let white_iq = solved.variance * (plain.inverse[1][1] + plain.inverse[2][2]) * share / power;
+    let iq = (noise.in_phase * noise.in_phase + noise.quadrature * noise.quadrature)
+        / (amplitude * amplitude);
+    let k2 = match iq / white_iq {
+        k2 if k2.is_finite() && k2 > 0.0 => k2,
+        _ => 1.0,
+    };
+    let amplitude = power.sqrt();
+    (amplitude > 0.0).then(|| Trend {
+        slope: t[5] / amplitude,
+        sigma: (k2 * solved.variance * solved.inverse[5][5])
+            .max(0.0)
+            .sqrt()
+            / amplitude,
+    })
+}
+
+/// The phase's rate `φ̇ = (I·Q' − Q·I')/(I² + Q²)` (rad/s) of a fit whose first five terms are
+/// `1, cos α, sin α, τ·cos α, τ·sin α`, and its σ, scaled by `noise` (the solution's σ of I
+/// and Q over `rows` rows, with the amplitude √(I² + Q²) of its signal) where that is above the
+/// white σ, or wherever it is when not `floor` (see the module docs); None if the fit is not
+/// determined.
+fn phase_rate<const N: usize>(
+    fit: &LeastSquares<N>,
+    rows: usize,
+    (noise, amplitude): (Noise, f64),
+    floor: bool,
+) -> Option<(f64, f64)> {
+    let solved = fit.solve()?;
+    let t = &solved.theta;
+    let (i, q, di, dq) = (t[1], t[2], t[3], t[4]);
+    let power = i * i + q * q;
+    if power.is_nan() || power <= 0.0 {
+        return None;
+    }
+    // φ = atan2(Q, I) over the record: dφ/dτ = (I·Q' − Q·I')/(I² + Q²).
+    let rate_of_phase = (i * dq - q * di) / power;
+    // Its σ, linearised in the drift terms (I, Q are far better known than I', Q').
+    let (gi, gq) = (-q / power, i / power);
+    let c = &solved.inverse;
+    let white = solved.variance * (gi * gi * c[3][3] + 2.0 * gi * gq * c[3][4] + gq * gq * c[4][4]);
+    // The white σ² of I and Q fitted without the drift terms (as the solution fits them)
+    // over the solution's rows, against the solution's own.
+    let plain = LeastSquares::<3> {
+        a: core::array::from_fn(|r| core::array::from_fn(|c| fit.a[r][c])),
+        b: core::array::from_fn(|r| fit.b[r]),
+        squares: fit.squares,
+        count: fit.count,
+    }
+    .solve()?;
+    // Both as a share of the signal's amplitude: the column's unit need not be the
+    // solution's (a gyro's increments are rates times the interval).
+    let share = fit.count / (rows.max(1) as f64);
+    let white_iq = solved.variance * (plain.inverse[1][1] + plain.inverse[2][2]) * share / power;
+    let iq = (noise.in_phase * noise.in_phase + noise.quadrature * noise.quadrature)
+        / (amplitude * amplitude);
+    let k2 = match iq / white_iq {
+        k2 if k2.is_finite() && floor => k2.max(1.0),
+        k2 if k2.is_finite() && k2 > 0.0 => k2,
+        _ => 1.0,
+    };
+    Some((rate_of_phase, (k2 * white).max(0.0).sqrt()))
 }
 
 #[cfg(test)]
@@ -214,13 +343,15 @@ mod tests {
     const RATE: f64 = 0.087_266_462_599_716_48; // 5 °/s
     const DT: f64 = 0.01;
 
-    /// The noise a solution would give I and Q over `rows` rows of white noise σ: √(2/n)·σ.
-    fn white(rows: usize, sigma: f64) -> Noise {
+    /// The noise a solution would give I and Q over `rows` rows of white noise σ, √(2/n)·σ,
+    /// and the amplitude of the rows' signal, 0.2.
+    fn white(rows: usize, sigma: f64) -> (Noise, f64) {
         let s = sigma * (2.0 / rows as f64).sqrt();
-        Noise {
+        let noise = Noise {
             in_phase: s,
             quadrature: s,
-        }
+        };
+        (noise, 0.2)
     }
 
     /// Row k of a platform turning at RATE, read by an encoder `1 + scale` times its angle, the
@@ -253,7 +384,7 @@ mod tests {
             let n = 14_400;
             for k in 0..n {
                 let (t, e, a) = row(k, s, 1e-4 * ((k * 7919 % 1000) as f64 / 1000.0 - 0.5));
-                phase.add(t, e, a);
+                phase.add(t, e, a, a);
             }
             let slip = phase.slip(RATE, span(0..n), DT, white(n, 0.0)).unwrap();
             assert!((slip.scale - s).abs() < 1e-6 * s.abs() + 1e-8, "{slip:?}");
@@ -274,10 +405,10 @@ mod tests {
             let (t, e, a) = row(k, 0.0, noise(k));
             if k < before {
                 // The spin-up: a signal at another phase.
-                with.add(t, e, a + 0.1 * (e + 2.0).sin());
+                with.add(t, e, a + 0.1 * (e + 2.0).sin(), a);
             } else {
-                alone.add(t - before as f64 * DT, e, a);
-                with.add(t, e, a);
+                alone.add(t - before as f64 * DT, e, a, a);
+                with.add(t, e, a, a);
             }
         }
         let sigma = 3e-4 / 12f64.sqrt();
@@ -312,7 +443,7 @@ mod tests {
         let mut phase = Phase::default();
         for k in 0..n {
             let (t, e, a) = row(k, s, 0.0);
-            phase.add(t, e, a);
+            phase.add(t, e, a, a);
         }
         assert!(phase.blocks.len() < MAX_BLOCKS, "{}", phase.blocks.len());
         let slip = phase.slip(RATE, span(0..n), DT, white(n, 0.0)).unwrap();

@@ -151,6 +151,19 @@ pub enum Warning {
     },
     /// A wrapped encoder's readings span more or less than 2π a turn ([`super::wrap`]).
     EncoderTurn(super::Turn),
+    /// The gyro's mean trends over the revolutions solved by more than [`TURN_SIGMAS`] of its σ,
+    /// leaking more than [`HEADING_SHARE`] of the heading's σ into it, and the solve fitted no
+    /// linear drift ([`super::phase::Trend`]).
+    GyroTrend {
+        /// The trend.
+        trend: super::phase::Trend,
+        /// The heading error it makes, rad.
+        heading: f64,
+    },
+    /// The gyro's once-per-revolution signal turned against the accelerometer's by more than
+    /// [`TURN_SIGMAS`] of its σ and the heading's σ ([`super::phase::Phase::turned`]): the vehicle
+    /// turned during the record.
+    VehicleTurned(super::Turned),
     /// The encoder repeats its reading in more than [`REPEATS_WARN`] of the rows: its count is
     /// coarser than the platform's turn in a sample.
     CoarseEncoder {
@@ -226,7 +239,7 @@ pub fn check(
     gyro: GyroOutput,
     solution: &Solution,
     screened: &Screened,
-    slip: Option<Slip>,
+    phases: super::Phases,
 ) -> Result<Vec<Warning>, Implausible> {
     let mut warnings = Vec::new();
     let d = &solution.demodulation;
@@ -304,7 +317,22 @@ pub fn check(
             warnings.push(Warning::CalibrationRate { rate, campaign });
         }
     }
-    if let Some(slip) = slip {
+    // Over one revolution the drift terms lean on the signal's own (τ·sin α on sin α, τ on
+    // both): their σ is not to be trusted there (a 30° "turn" at 8σ on a still base), and
+    // these checks wait for two.
+    if let Some(turned) = phases.turned.filter(|_| d.revolutions >= TURN_REVOLUTIONS) {
+        let (angle, sigma) = (turned.angle.abs(), turned.sigma);
+        if angle > TURN_SIGMAS * sigma && angle > solution.sigma.azimuth {
+            warnings.push(Warning::VehicleTurned(turned));
+        }
+        let trend = turned.trend;
+        let heading = trend.heading(d.mean_rate);
+        let significant = trend.slope.abs() > TURN_SIGMAS * trend.sigma;
+        if !setup.linear_drift && significant && heading > HEADING_SHARE * solution.sigma.azimuth {
+            warnings.push(Warning::GyroTrend { trend, heading });
+        }
+    }
+    if let Some(slip) = phases.slip {
         let heading = slip.heading(d.revolutions);
         if slip.scale.abs() > SCALE_WARN
             && slip.scale.abs() > SIGMAS * slip.sigma
@@ -535,6 +563,19 @@ impl fmt::Display for Implausible {
     }
 }
 
+/// The revolutions a record must have solved for the vehicle's turn and the gyro's trend to be
+/// judged ([`Warning::VehicleTurned`], [`Warning::GyroTrend`]).
+pub const TURN_REVOLUTIONS: u32 = 2;
+
+/// How many of their σ the vehicle's turn and the gyro's trend must be to be warned of. Their
+/// σ, the solution's noise near the rotation frequency carried to the drift terms, misses the
+/// noise below it, where those terms listen too (as the accelerometer's bias instability for
+/// the phase slip): on 120 clean navigation-grade records of 2–3 revolutions the largest z was
+/// 7 (the trend) and 5 (the turn), with the heading right within its σ. At 10 they are
+/// silent, and a vehicle yawing 10′ at 0.001 Hz (its rate the Earth's, its heading 64′ off)
+/// shows at 125σ.
+pub const TURN_SIGMAS: f64 = 10.0;
+
 /// A wrapped encoder whose turn is off 2π by more than this is refused: the step across each
 /// wrap is then 6·10⁻⁵ rad (13″) off, once a revolution, and the heading a degree or more
 /// (10⁻⁴: the navigation-grade record 11° off, its σ as large).
@@ -577,6 +618,25 @@ const ONCE_PER_REVOLUTION: &str = "; or the platform's once-per-revolution error
 impl fmt::Display for Warning {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
+            Warning::GyroTrend { trend, heading } => write!(
+                f,
+                "gyro trend: the gyro's mean drifted during the revolutions solved ({:.0} of its \
+                 σ: a bias drifting, or the vehicle turning at a changing rate), which leaks \
+                 up to {:.1}′ into the heading, more than half its σ: solve with \
+                 --linear-drift",
+                trend.slope.abs() / trend.sigma.max(f64::MIN_POSITIVE),
+                heading / northfinder_core::units::ARCMIN
+            ),
+            Warning::VehicleTurned(t) => write!(
+                f,
+                "heading: the gyro's once-per-revolution signal turned {:+.3}° against the \
+                 accelerometer's during the revolutions solved ({:.0} of its σ): the vehicle \
+                 turned (the encoder, on it, cannot see that), and no one heading fits the \
+                 record: the answer may be off by more than its σ; solve a record taken with the \
+                 vehicle still",
+                t.angle / DEG,
+                t.angle.abs() / t.sigma.max(f64::MIN_POSITIVE)
+            ),
             Warning::EncoderTurn(turn) => turn_text(
                 f,
                 turn,
@@ -831,7 +891,13 @@ mod tests {
             rows: 7200,
             ..Screened::default()
         };
-        check(&setup, GyroOutput::Rate, &solution, &screened, None)
+        check(
+            &setup,
+            GyroOutput::Rate,
+            &solution,
+            &screened,
+            Default::default(),
+        )
     }
 
     fn refused(r: Result<Vec<Warning>, Implausible>, needle: &str) {

@@ -59,7 +59,7 @@ impl Turn {
 /// The usual row (its step and the one before it ordinary, less than π) costs a few
 /// additions: its travel, and the measure of the step before it, `d − (d₋ + d₊)/2` (on a
 /// uniform grid the rates' form is that, and a step of another spacing only widens the σ); the
-/// wraps, the first rows and a row the core refuses go the long way ([`Wraps::unusual`]).
+/// wraps, the first rows and a row the core refuses go the long way.
 #[derive(Clone, Copy, Debug)]
 pub struct Wraps {
     /// The last row's time and reading (NaN before one).
