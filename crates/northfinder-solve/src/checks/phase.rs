@@ -35,7 +35,7 @@
 //! same I and Q: `k = max(1, σ_IQ/σ_IQ,white)`. For the paper's square-wave lock-in that σ
 //! carries its references' loss too (about 11%), which makes its check that much less eager.
 
-use northfinder_core::lockin::LeastSquares;
+use northfinder_core::lockin::{LeastSquares, Solved};
 use northfinder_core::solve::Noise;
 
 /// How many of its σ a phase drift must be to be warned of.
@@ -260,26 +260,11 @@ impl Trend {
 
 /// The gyro fit's trend of the mean (its sixth term), as a share of its signal's amplitude, its
 /// σ scaled as [`phase_rate`]'s (the solution's noise of I and Q over the fit's white).
-fn trend(fit: &LeastSquares<6>, rows: usize, (noise, amplitude): (Noise, f64)) -> Option<Trend> {
+fn trend(fit: &LeastSquares<6>, rows: usize, noise: (Noise, f64)) -> Option<Trend> {
     let solved = fit.solve()?;
     let t = &solved.theta;
-    let power = t[1] * t[1] + t[2] * t[2];
-    let plain = LeastSquares::<3> {
-        a: core::array::from_fn(|r| core::array::from_fn(|c| fit.a[r][c])),
-        b: core::array::from_fn(|r| fit.b[r]),
-        squares: fit.squares,
-        count: fit.count,
-    }
-    .solve()?;
-    let share = fit.count / (rows.max(1) as f64);
-    let white_iq = solved.variance * (plain.inverse[1][1] + plain.inverse[2][2]) * share / power;
-    let iq = (noise.in_phase * noise.in_phase + noise.quadrature * noise.quadrature)
-        / (amplitude * amplitude);
-    let k2 = match iq / white_iq {
-        k2 if k2.is_finite() && k2 > 0.0 => k2,
-        _ => 1.0,
-    };
-    let amplitude = power.sqrt();
+    let amplitude = t[1].hypot(t[2]);
+    let k2 = noise_scale(fit, &solved, rows, noise, false)?;
     (amplitude > 0.0).then(|| Trend {
         slope: t[5] / amplitude,
         sigma: (k2 * solved.variance * solved.inverse[5][5])
@@ -297,7 +282,7 @@ fn trend(fit: &LeastSquares<6>, rows: usize, (noise, amplitude): (Noise, f64)) -
 fn phase_rate<const N: usize>(
     fit: &LeastSquares<N>,
     rows: usize,
-    (noise, amplitude): (Noise, f64),
+    noise: (Noise, f64),
     floor: bool,
 ) -> Option<(f64, f64)> {
     let solved = fit.solve()?;
@@ -313,8 +298,24 @@ fn phase_rate<const N: usize>(
     let (gi, gq) = (-q / power, i / power);
     let c = &solved.inverse;
     let white = solved.variance * (gi * gi * c[3][3] + 2.0 * gi * gq * c[3][4] + gq * gq * c[4][4]);
-    // The white σ² of I and Q fitted without the drift terms (as the solution fits them)
-    // over the solution's rows, against the solution's own.
+    let k2 = noise_scale(fit, &solved, rows, noise, floor)?;
+    Some((rate_of_phase, (k2 * white).max(0.0).sqrt()))
+}
+
+/// `k²`: the solution's σ² of I and Q (`noise`, over `rows` rows, with its signal's amplitude)
+/// over the white σ² the fit's residuals give the same I and Q fitted without the drift terms
+/// (as the solution fits them), both as a share of their signal's amplitude (the column's unit
+/// need not be the solution's: a gyro's increments are rates times the interval); at least 1
+/// when `floor`.
+fn noise_scale<const N: usize>(
+    fit: &LeastSquares<N>,
+    solved: &Solved<N>,
+    rows: usize,
+    (noise, amplitude): (Noise, f64),
+    floor: bool,
+) -> Option<f64> {
+    let t = &solved.theta;
+    let power = t[1] * t[1] + t[2] * t[2];
     let plain = LeastSquares::<3> {
         a: core::array::from_fn(|r| core::array::from_fn(|c| fit.a[r][c])),
         b: core::array::from_fn(|r| fit.b[r]),
@@ -322,18 +323,15 @@ fn phase_rate<const N: usize>(
         count: fit.count,
     }
     .solve()?;
-    // Both as a share of the signal's amplitude: the column's unit need not be the
-    // solution's (a gyro's increments are rates times the interval).
     let share = fit.count / (rows.max(1) as f64);
     let white_iq = solved.variance * (plain.inverse[1][1] + plain.inverse[2][2]) * share / power;
     let iq = (noise.in_phase * noise.in_phase + noise.quadrature * noise.quadrature)
         / (amplitude * amplitude);
-    let k2 = match iq / white_iq {
+    Some(match iq / white_iq {
         k2 if k2.is_finite() && floor => k2.max(1.0),
         k2 if k2.is_finite() && k2 > 0.0 => k2,
         _ => 1.0,
-    };
-    Some((rate_of_phase, (k2 * white).max(0.0).sqrt()))
+    })
 }
 
 #[cfg(test)]

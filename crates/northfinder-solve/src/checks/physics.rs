@@ -429,7 +429,6 @@ pub fn beside_ratio(solution: &Solution) -> Option<f64> {
     solution.demodulation.base_motion_ratio()
 }
 
-/// The common mistake a spin ratio points at, if any (within 3%).
 /// Whether the gyro column grew by cos β times the encoder's travel (within 5%), as a column
 /// of the cumulative angle does.
 fn cumulative(setup: &Setup, screened: &Screened) -> bool {
@@ -439,6 +438,7 @@ fn cumulative(setup: &Setup, screened: &Screened) -> bool {
     })
 }
 
+/// The common mistake a spin ratio points at, if any (within 3%).
 fn spin_mistake(ratio: f64, interval: f64, increments: bool) -> Option<String> {
     let near = |x: f64| x != 0.0 && (ratio / x - 1.0).abs() < 0.03;
     let mut candidates: Vec<(f64, String)> = vec![
