@@ -24,7 +24,7 @@
 //! are [`FIRST_BLOCK`] rows long at first, and merged in pairs whenever there are
 //! [`MAX_BLOCKS`] of them, so that a record of any length is held in bounded memory (the
 //! blocks left out at the ends are then at most 1/256 of the record each; the sums of 512
-//! blocks, the gyro's and the accelerometer's, take 320 KB).
+//! blocks take 220 KB).
 //!
 //! **The σ.** The fit's residuals give φ̇ the σ of white noise. An accelerometer's noise near
 //! the rotation frequency is not white: its bias instability (flicker) and a vehicle's sway put
@@ -65,9 +65,11 @@ struct Block {
     from: f64,
     to: f64,
     rows: usize,
-    fit: LeastSquares<5>,
-    /// The gyro's: the same terms and a trend of its mean last (a turning vehicle's rate).
+    /// The gyro's fit: the accelerometer's terms and a trend of the mean last (a turning
+    /// vehicle's rate). Its sums of products are the accelerometer's too (their first five
+    /// terms are the same), so only the accelerometer's `Σ x·y` and `Σ y²` are its own.
     gyro: LeastSquares<6>,
+    accel: ([f64; 5], f64),
 }
 
 impl Block {
@@ -76,16 +78,29 @@ impl Block {
             from: time,
             to: time,
             rows: 0,
-            fit: LeastSquares::default(),
             gyro: LeastSquares::default(),
+            accel: ([0.0; 5], 0.0),
         }
     }
 
     fn merge(&mut self, later: &Self) {
         self.to = later.to;
         self.rows += later.rows;
-        self.fit.merge(&later.fit);
         self.gyro.merge(&later.gyro);
+        for (b, l) in self.accel.0.iter_mut().zip(later.accel.0) {
+            *b += l;
+        }
+        self.accel.1 += later.accel.1;
+    }
+
+    /// The accelerometer's fit: the gyro's first five terms' sums, and its own.
+    fn accel(&self) -> LeastSquares<5> {
+        LeastSquares {
+            a: core::array::from_fn(|r| core::array::from_fn(|c| self.gyro.a[r][c])),
+            b: self.accel.0,
+            squares: self.accel.1,
+            count: self.gyro.count,
+        }
     }
 }
 
@@ -136,8 +151,12 @@ impl Phase {
         let (s, c) = encoder.sin_cos();
         let size = self.size.max(FIRST_BLOCK);
         let block = self.current.get_or_insert_with(|| Block::starting(time));
-        block.fit.add(&[1.0, c, s, tau * c, tau * s], accel);
-        block.gyro.add(&[1.0, c, s, tau * c, tau * s, tau], gyro);
+        let x = [1.0, c, s, tau * c, tau * s, tau];
+        block.gyro.add(&x, gyro);
+        for (b, x) in block.accel.0.iter_mut().zip(x) {
+            *b += x * accel;
+        }
+        block.accel.1 += accel * accel;
         block.to = time;
         block.rows += 1;
         if block.rows >= size {
@@ -171,7 +190,7 @@ impl Phase {
         let mut fits = (LeastSquares::default(), LeastSquares::default());
         let inside = |b: &&Block| b.from >= span.from - tolerance && b.to <= span.to + tolerance;
         for b in self.blocks.iter().chain(&self.current).filter(inside) {
-            fits.0.merge(&b.fit);
+            fits.0.merge(&b.accel());
             fits.1.merge(&b.gyro);
         }
         fits
