@@ -433,6 +433,36 @@ fn the_navigation_grade_instruments_own_records_raise_no_false_warning() {
     assert!(warned.is_empty(), "{}", warned.join("\n"));
 }
 
+/// A noise-free record raises no warning: there the σ's of every check are round-off, and any
+/// round-off "many σ" (the gyro-trend check warned of 10⁴⁹ σ, 0.0′, on the south-reversed
+/// vector before its floor). The two noise-free vectors (`vectors/README.md`), by each
+/// streaming method.
+#[test]
+fn a_noise_free_record_raises_no_warning() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../vectors");
+    for (name, latitude, height) in [
+        ("paper-noiseless.csv", 30.0, 50.0),
+        ("south-reversed-3rev.csv", -42.5, 0.0),
+    ] {
+        let text = std::fs::read_to_string(dir.join(name)).unwrap();
+        let record = Record::read(text.as_bytes(), name).unwrap();
+        let site = northfinder_core::earth::Site {
+            latitude: latitude * DEG,
+            height,
+        };
+        let setup = Setup::new(site, northfinder_core::Geometry::PAPER).unwrap();
+        for method in [Method::Paper, Method::Sine, Method::Optimal] {
+            let solved =
+                northfinder_solve::solve(&record, name, &setup, method, Pairing::All).unwrap();
+            assert!(
+                solved.warnings.is_empty(),
+                "{name}, {method:?}: {}",
+                warning_text(&solved)
+            );
+        }
+    }
+}
+
 /// A logger started 3 s before the motor and stopped 3 s after the platform: the rows at rest
 /// (the encoder reading one angle, the gyro without the spin) are left out with a warning, and
 /// the answer is the turning record's to the bit. Without that, the rest at the end joins the

@@ -322,13 +322,15 @@ pub fn check(
     // these checks wait for two.
     if let Some(turned) = phases.turned.filter(|_| d.revolutions >= TURN_REVOLUTIONS) {
         let (angle, sigma) = (turned.angle.abs(), turned.sigma);
-        if angle > TURN_SIGMAS * sigma && angle > solution.sigma.azimuth {
+        let floor = TURN_FLOOR.max(solution.sigma.azimuth);
+        if angle > TURN_SIGMAS * sigma && angle > floor {
             warnings.push(Warning::VehicleTurned(turned));
         }
         let trend = turned.trend;
         let heading = trend.heading(d.mean_rate);
         let significant = trend.slope.abs() > TURN_SIGMAS * trend.sigma;
-        if !setup.linear_drift && significant && heading > HEADING_SHARE * solution.sigma.azimuth {
+        let matters = heading > TURN_FLOOR.max(HEADING_SHARE * solution.sigma.azimuth);
+        if !setup.linear_drift && significant && matters {
             warnings.push(Warning::GyroTrend { trend, heading });
         }
     }
@@ -575,6 +577,11 @@ pub const TURN_REVOLUTIONS: u32 = 2;
 /// silent, and a vehicle yawing 10′ at 0.001 Hz (its rate the Earth's, its heading 64′ off)
 /// shows at 125σ.
 pub const TURN_SIGMAS: f64 = 10.0;
+
+/// The vehicle's turn, and the heading error of the gyro's trend, below which neither is warned
+/// of, rad (0.1′): on a noise-free record their σ and the heading's are round-off, and any
+/// round-off would be "many σ".
+pub const TURN_FLOOR: f64 = northfinder_core::units::ARCMIN / 10.0;
 
 /// A wrapped encoder whose turn is off 2π by more than this is refused: the step across each
 /// wrap is then 6·10⁻⁵ rad (13″) off, once a revolution, and the heading a degree or more
