@@ -383,8 +383,8 @@ fn a_mirror_image_is_the_other_hemisphere() {
 /// rate's, which its encoder's uncalibrated 1″ eccentricity earns (1.007 × on average, many σ
 /// at four revolutions: the hint names it).
 ///
-/// - **Phase slip.** Its accelerometer's bias instability puts 5–7 times more noise near the
-///   rotation frequency than its sample-to-sample scatter, and more still below it, and the
+/// - **Phase slip.** Its accelerometer's bias instability puts 3–6 times more noise (in σ) near
+///   the rotation frequency than its sample-to-sample scatter, and more still below it, and the
 ///   phase check took the scatter for its σ: 8σ "slips" on records with nothing wrong (and on
 ///   the spin-up, which the solution does not use). Before the change 24 of these records'
 ///   first 40 were warned of. The check's σ now carries the noise near the rotation frequency

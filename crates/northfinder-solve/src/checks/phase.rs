@@ -28,8 +28,8 @@
 //!
 //! **The σ.** The fit's residuals give φ̇ the σ of white noise. An accelerometer's noise near
 //! the rotation frequency is not white: its bias instability (flicker) and a vehicle's sway put
-//! more there than its sample-to-sample scatter shows (5–7× more in σ on the navigation-grade
-//! instrument, whose 8σ "slips" were that alone). So φ̇'s σ is scaled by how far the solution's
+//! more there than its sample-to-sample scatter shows (2.7–6.1× in σ on 16 navigation-grade
+//! records, whose 8σ "slips" were that alone). So φ̇'s σ is scaled by how far the solution's
 //! own σ of the accelerometer's I and Q (the noise near the rotation frequency as the record
 //! shows it: [`northfinder_core::solve::Demodulation::accel_noise`]) exceeds the white σ of the
 //! same I and Q: `k = max(1, σ_IQ/σ_IQ,white)`. For the paper's square-wave lock-in that σ
