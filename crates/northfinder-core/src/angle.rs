@@ -41,9 +41,38 @@ pub fn wrap_pi(a: f64) -> f64 {
     }
 }
 
+/// A difference of two angles taken the short way round, in (−π, π]: the difference itself when
+/// it is there already (an unwrapped encoder's step, or a wrapped one's between wraps), so that
+/// the usual step costs a comparison and no round-off; [`wrap_pi`] otherwise (NaN gives 0, as
+/// there).
+#[inline]
+pub fn short(d: f64) -> f64 {
+    if -PI < d && d <= PI {
+        d
+    } else {
+        wrap_pi(d)
+    }
+}
+
 #[cfg(test)]
 mod tests {
-    use super::floor;
+    use super::{floor, short, wrap_pi};
+    use core::f64::consts::PI;
+
+    /// The short way round: a step in (−π, π] to the bit, one beyond it wrapped, the ends as
+    /// [`wrap_pi`] puts them.
+    #[test]
+    fn short_is_the_step_itself_or_wrapped() {
+        for d in [0.0, 1e-9, -1e-9, 0.1, -3.0, PI, PI - 1e-12] {
+            assert_eq!(short(d).to_bits(), d.to_bits(), "{d}");
+        }
+        assert_eq!(short(-PI), PI);
+        for d in [4.0, -4.0, 7.0, 100.0, -2.0 * PI + 0.25] {
+            assert_eq!(short(d), wrap_pi(d), "{d}");
+            assert!(short(d) > -PI && short(d) <= PI, "{d}");
+        }
+        assert!((short(2.0 * PI + 0.25) - 0.25).abs() < 1e-15);
+    }
 
     /// Against libm's floor, at integers, just either side of them, both signs, and beyond 2⁵².
     #[test]

@@ -1,8 +1,6 @@
 //! One instant of the instrument's output, and the checks a stream of them must pass.
 
-use core::f64::consts::PI;
-
-use crate::angle::wrap_pi;
+use crate::angle::short;
 use crate::error::{Error, Quantity};
 use crate::finder::MAX_STEP;
 
@@ -135,14 +133,7 @@ impl Checks {
                 if s.time <= time {
                     return Err(Error::TimeNotIncreasing { index });
                 }
-                let raw = s.encoder - encoder;
-                // The difference itself when it is the short way already (an unwrapped
-                // encoder), so that wrapping costs no round-off.
-                let d = if -PI < raw && raw <= PI {
-                    raw
-                } else {
-                    wrap_pi(raw)
-                };
+                let d = short(s.encoder - encoder);
                 if d.abs() > MAX_STEP {
                     return Err(Error::EncoderStepTooLarge { index, step: d });
                 }

@@ -110,12 +110,7 @@ impl Fed {
     /// nothing).
     fn turn_across(&self, seconds: f64) -> Option<f64> {
         let (d, dt) = self.step;
-        let d = if d.abs() <= core::f64::consts::PI {
-            d
-        } else {
-            northfinder_core::angle::wrap_pi(d)
-        };
-        let turn = d / dt * seconds;
+        let turn = northfinder_core::angle::short(d) / dt * seconds;
         (dt > 0.0 && turn.abs() > northfinder_core::finder::MAX_STEP).then_some(turn)
     }
 

@@ -120,15 +120,8 @@ impl Rest {
     /// round (a wrapped encoder's 2π is its 0). A NaN reads none.
     #[inline]
     fn within(&self, encoder: f64) -> bool {
-        self.reading.is_some_and(|r| {
-            let d = encoder - r;
-            let d = if d.abs() <= core::f64::consts::PI {
-                d
-            } else {
-                northfinder_core::angle::wrap_pi(d)
-            };
-            d.abs() <= BAND
-        })
+        self.reading
+            .is_some_and(|r| northfinder_core::angle::short(encoder - r).abs() <= BAND)
     }
 
     /// Whether a row reading `encoder` goes straight through, taken as [`Rest::push`] would

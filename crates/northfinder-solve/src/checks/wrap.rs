@@ -123,14 +123,7 @@ impl Wraps {
             self.steps = [(f64::NAN, f64::NAN); 2];
             return;
         }
-        let short = |d: f64| {
-            if ordinary(d) {
-                d
-            } else {
-                northfinder_core::angle::wrap_pi(d)
-            }
-        };
-        self.travel += short(d);
+        self.travel += northfinder_core::angle::short(d);
         // A wrap between two ordinary steps of one spacing (a gap's step, whose turn the
         // readings cannot tell, is not measured), against their rates.
         let regular = middle.1 <= GAP * before.1.min(dt);
