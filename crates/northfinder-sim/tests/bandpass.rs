@@ -88,3 +88,64 @@ fn bandpass_rejects_sway_the_square_wave_catches() {
         filtered / ARCMIN
     );
 }
+
+/// The paper scenario's record of `seed` with `sets`, solved by the band-pass as `northfinder
+/// solve` solves a file (through its CSV text), with the `rows` given left out (0-based).
+fn solved_csv(
+    sets: &[&str],
+    seed: u64,
+    cut: core::ops::Range<usize>,
+) -> Result<northfinder_solve::Solved, String> {
+    let sc = paper(sets);
+    let mut bytes = Vec::new();
+    Simulator::new(&sc).record(seed).write(&mut bytes).unwrap();
+    let text: String = String::from_utf8(bytes)
+        .unwrap()
+        .lines()
+        .enumerate()
+        .filter(|&(k, _)| k == 0 || !cut.contains(&(k - 1)))
+        .map(|(_, l)| format!("{l}\n"))
+        .collect();
+    let record = northfinder_solve::Record::read(text.as_bytes(), "bp.csv").unwrap();
+    let setup = northfinder_solve::Setup::new(sc.site(), sc.geometry()).unwrap();
+    northfinder_solve::solve(
+        &record,
+        "bp.csv",
+        &setup,
+        Method::PaperBandPass,
+        northfinder_solve::Pairing::All,
+    )
+    .map_err(|e| e.to_string())
+}
+
+/// The band-pass's answer is checked as a lock-in's is: its rows go through the session's
+/// front once more after the solve.
+/// - A still base raises no warning. (Its white σ was the filtered pass's, whose
+///   sample-to-sample scatter is the resonator's: beside the raw σ it read as base motion
+///   4358 × the white noise on seed 3.)
+/// - A 76-s gap at 5 °/s, 380°, which the encoder read the short way shows as 20°, is refused
+///   as rows missing (it was refused as a spin 1.27 × the gyro's).
+/// - The vehicle yawing 1° at 0.001 Hz puts the heading 3.4° off at a σ of 8.7′ (seed 3): the
+///   vehicle's turn is named (it raised only the Earth-rate warning).
+#[test]
+fn the_bandpass_answer_is_checked_as_the_lock_ins_are() {
+    let long = "sampling.duration_s=576.0";
+    let still = solved_csv(&[long], 3, 0..0).unwrap();
+    assert!(still.warnings.is_empty(), "{:?}", still.warnings);
+
+    // 100 Hz: rows 20 000 to 27 600 are 76 s.
+    let gap = solved_csv(&[long], 3, 20_000..27_600).unwrap_err();
+    assert!(
+        gap.contains("rows missing: the platform turned 380"),
+        "{gap}"
+    );
+
+    let yaw = "base.motion=[{axis=\"yaw\",amplitude_arcsec=3600.0,frequency_hz=0.001}]";
+    let turned = solved_csv(&[long, yaw], 3, 0..0).unwrap();
+    let text: Vec<String> = turned.warnings.iter().map(|w| w.to_string()).collect();
+    assert!(
+        text.iter()
+            .any(|w| w.starts_with("heading: the gyro's once-per-revolution signal turned")),
+        "{text:?}"
+    );
+}

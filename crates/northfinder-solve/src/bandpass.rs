@@ -89,7 +89,11 @@ pub fn solve<I: Iterator<Item = Sample>>(
     after.gyro.mean = d.gyro.mean;
     after.accel.mean = d.accel.mean;
     after.mean_rate = d.mean_rate;
+    // The noise as the raw record shows it, and its white part from the same pass (the
+    // filtered pass's sample-to-sample scatter is the resonator's, not the sensor's: beside the
+    // raw σ it read as base motion thousands of times the white noise on a still base).
     after.gyro_noise = d.gyro_noise;
+    after.gyro_white = d.gyro_white;
     after.accel_noise = d.accel_noise;
     let mut solution = solve_lockins(&config.problem, &after)?;
     solution.sigma = raw.sigma;

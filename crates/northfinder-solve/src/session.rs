@@ -613,6 +613,46 @@ fn assess(
     })
 }
 
+/// What checks a solution made apart from the session (the band-pass's, which reads the record
+/// whole) as a lock-in's is: the rows, with their file lines, through a session's front that
+/// feeds no finder, for what the front sees (the rest at the ends, the screen, a gap across
+/// whole turns, the phases of the revolutions solved, the outliers among them); then the same
+/// assessment. The rows' first error is kept for [`Checker::assess`].
+#[derive(Clone, Debug)]
+pub(crate) struct Checker {
+    front: Front,
+    failed: Option<SolveError>,
+}
+
+impl Checker {
+    pub(crate) fn new(setup: &Setup, layout: Layout, pairing: Pairing) -> Result<Self, SolveError> {
+        Ok(Self {
+            front: Front::new(setup, layout, pairing)?,
+            failed: None,
+        })
+    }
+
+    /// Takes row `line` of its file.
+    pub(crate) fn push(&mut self, row: Row, line: u64) {
+        if self.failed.is_none() {
+            self.failed = self.front.push_line(row, line, &mut [], true).err();
+        }
+    }
+
+    /// `method`'s solution, uncalibrated, checked against the rows pushed.
+    pub(crate) fn assess(
+        mut self,
+        method: Method,
+        solution: Solution,
+    ) -> Result<Assessed, SolveError> {
+        if let Some(e) = self.failed {
+            return Err(e);
+        }
+        self.front.finish(&mut [], true)?;
+        self.front.assess(method, solution)
+    }
+}
+
 /// One channel's solution as it is; several combined ([`crate::triad::combine`]).
 pub(crate) fn combined(mut solutions: Vec<Solution>, problem: &Problem) -> Result<Solution, Error> {
     if solutions.len() == 1 {

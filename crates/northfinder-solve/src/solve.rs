@@ -12,7 +12,7 @@ use crate::checks::{physics, Screened, Warning};
 use crate::error::{Error, SolveError};
 use crate::method::Method;
 use crate::record::{FileRows, GyroOutput, Layout, Reader, RecentLines, Record, Row};
-use crate::session::{combined, Assessed, Pairing, Session};
+use crate::session::{combined, Assessed, Checker, Pairing, Session};
 use crate::setup::Setup;
 use crate::{bandpass, indexed};
 
@@ -123,13 +123,25 @@ fn whole<J: Iterator<Item = (Row, u64)>>(
     let pairs = pairing.pairs(layout.channels)?;
     let solution = match method {
         Method::PaperBandPass => {
+            // The first pass's rows are checked on the way (the others are the same rows).
+            let cell = core::cell::RefCell::new(Checker::new(setup, layout, pairing)?);
+            let (checker, mut unchecked) = (&cell, true);
             let mut solutions = Vec::new();
             for (g, a) in pairs {
                 let config = setup.config_for(method, pair(&geometries, g, a))?;
-                let samples = || screened().map(move |r| r.sample(g, a));
-                solutions.push(bandpass::solve(config, samples, layout.gyro)?);
+                let mut samples = || {
+                    let check = core::mem::take(&mut unchecked);
+                    let rows = pass().inspect(move |&(row, line)| {
+                        if check {
+                            checker.borrow_mut().push(row, line);
+                        }
+                    });
+                    Screening::new(rows, channels, repair, &report).map(move |r| r.sample(g, a))
+                };
+                solutions.push(bandpass::solve(config, &mut samples, layout.gyro)?);
             }
-            combined(solutions, &setup.config(method)?.problem)?
+            let solution = combined(solutions, &setup.config(method)?.problem)?;
+            return cell.into_inner().assess(method, solution);
         }
         _ => match pairs.as_slice() {
             // At rest a triad's channels are fitted together: two positions suffice.

@@ -630,7 +630,7 @@ impl fmt::Display for Warning {
                 "gyro trend: the gyro's mean drifted during the revolutions solved ({:.0} of its \
                  σ: a bias drifting, or the vehicle turning at a changing rate), which leaks \
                  up to {:.1}′ into the heading, more than half its σ: solve with \
-                 --linear-drift",
+                 --linear-drift (by the sine or the optimal method)",
                 trend.slope.abs() / trend.sigma.max(f64::MIN_POSITIVE),
                 heading / northfinder_core::units::ARCMIN
             ),
