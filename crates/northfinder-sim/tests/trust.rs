@@ -173,6 +173,20 @@ fn the_fields_usual_mistakes() {
             Expect::Refused(&["encoder is in degrees"]),
         ),
         (
+            "encoder in degrees, wrapped at 360 (it falls by 359.95 at the first wrap, 72 s in)",
+            edit_rows(&four, |_, v| v[1] = v[1].to_degrees().rem_euclid(360.0)),
+            30.0,
+            Expect::Refused(&["jumped by -359.95", "degrees", "multiply it by π/180"]),
+        ),
+        (
+            "encoder in a 22-bit encoder's counts (582 a row at 5 °/s and 100 Hz)",
+            edit_rows(&one, |_, v| {
+                v[1] = (v[1] / std::f64::consts::TAU * 4_194_304.0).round()
+            }),
+            30.0,
+            Expect::Refused(&["more than a whole turn", "counts in a revolution"]),
+        ),
+        (
             "time in ms",
             edit_rows(&one, |_, v| v[0] *= 1000.0),
             30.0,

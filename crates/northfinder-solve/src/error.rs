@@ -29,6 +29,14 @@ pub enum SolveError {
         /// The encoder's step across it, rad.
         step: f64,
     },
+    /// The encoder's reading changed in one row by more than a turn in radians can (or fell by
+    /// about 360, as a column of degrees does at its wrap): the column is not in radians.
+    EncoderUnits {
+        /// The row, 0-based.
+        index: usize,
+        /// The column's change across it, in the column's unit.
+        step: f64,
+    },
     /// The record cannot be what its header says ([`crate::checks::physics`]).
     Implausible(Implausible),
     /// The platform stood still in the middle of the record and then turned again
@@ -92,6 +100,7 @@ impl SolveError {
         match self {
             SolveError::Core(e) => e.index(),
             SolveError::GapTooLong { index, .. } => Some(*index),
+            SolveError::EncoderUnits { index, .. } => Some(*index),
             SolveError::Stopped { index, .. } => Some(*index),
             _ => None,
         }
@@ -130,6 +139,18 @@ impl fmt::Display for SolveError {
                  covered)",
                 step.abs() / northfinder_core::units::DEG,
                 northfinder_core::finder::MAX_STEP / northfinder_core::units::DEG
+            ),
+            SolveError::EncoderUnits { step, .. } if (step.abs() - 360.0).abs() < 45.0 => write!(
+                f,
+                "the encoder's reading jumped by {step:+.4} in one row, as a column of degrees \
+                 does where it wraps at 360 (a turn is 2π rad): the column must be in radians; \
+                 multiply it by π/180"
+            ),
+            SolveError::EncoderUnits { step, .. } => write!(
+                f,
+                "the encoder's reading changed by {step:+.6} in one row, more than a whole turn \
+                 (2π) in radians: the column must be in radians; if it holds an encoder's \
+                 counts, multiply it by 2π over the counts in a revolution; if degrees, by π/180"
             ),
             SolveError::Implausible(i) => write!(f, "{i}"),
             SolveError::Stopped { rows, seconds, .. } => write!(

@@ -245,6 +245,14 @@ fn screened(
     })
 }
 
+/// Whether an encoder's change in one row, `d` in the column's unit, is one that a column in
+/// radians cannot make: more than a turn and the largest step
+/// ([`northfinder_core::finder::MAX_STEP`]). A 22-bit encoder's counts step by 582 a row at
+/// 5 °/s and 100 Hz; a column of degrees falls by about 360 where it wraps.
+fn not_radians(d: f64) -> bool {
+    d.abs() > core::f64::consts::TAU + northfinder_core::finder::MAX_STEP
+}
+
 impl Feed {
     /// Feeds a row the screen let through to every channel of every solver still running.
     fn push(
@@ -281,6 +289,13 @@ impl Feed {
                         index,
                         time: row.time - t,
                         step,
+                    }
+                }
+                // A step no encoder in radians makes: the column's unit is another.
+                (Error::EncoderStepTooLarge { index, .. }, _) if not_radians(fed.step.0) => {
+                    SolveError::EncoderUnits {
+                        index,
+                        step: fed.step.0,
                     }
                 }
                 (e, _) => SolveError::Core(e),
