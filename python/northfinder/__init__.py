@@ -494,6 +494,7 @@ class MonteCarlo(_Answer):
     azimuth_budget_bias_arcmin: Optional[float]
     azimuth_within_2sigma_fraction: float
     base_motion_warned_fraction: float
+    sway_warned_fraction: float
     tapered_fraction: float
     wall_s: float
     threads: int

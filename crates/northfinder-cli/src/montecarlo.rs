@@ -97,6 +97,7 @@ pub fn summary_json(o: &Outcome, b: Option<&Budget>, scenario: &str) -> serde_js
         "azimuth_budget_bias_arcmin": b.map(|b| b.bias() / ARCMIN + 0.0),
         "azimuth_within_2sigma_fraction": o.azimuth_within_2sigma,
         "base_motion_warned_fraction": o.base_motion_warned,
+        "sway_warned_fraction": o.sway_warned,
         "tapered_fraction": o.tapered,
         "wall_s": o.wall_s,
         "threads": rayon::current_num_threads(),
@@ -225,6 +226,14 @@ fn table(o: &Outcome, b: &Option<Budget>, args: &Args, scenario: &Scenario) -> S
             "  base motion: {:.1}% of trials would be warned by `solve` (the gyro's σ beyond 3× \
              what its white noise alone would give)",
             100.0 * o.base_motion_warned
+        );
+    }
+    if o.sway_warned > 0.0 {
+        outln!(
+            out,
+            "  base motion at twice the rotation frequency: {:.1}% of trials would be warned by \
+             `solve` (a line at three times it)",
+            100.0 * o.sway_warned
         );
     }
     if o.tapered > 0.0 {

@@ -403,17 +403,93 @@ impl Solved {
     /// the accelerometer), taken out before the test. None if it is not finite (readings not
     /// known).
     pub fn white_equivalent(&self, theta: &Terms, known: &[f64; FREE]) -> Option<f64> {
-        let h = TERMS - FREE;
-        let free: [f64; FREE] = core::array::from_fn(|i| theta[h + i] - known[i]);
+        let free = free(theta, known);
+        let variance = self.power(&free) / FREE as f64;
+        (variance.is_finite() && variance >= 0.0).then(|| libm::sqrt(variance))
+    }
+
+    /// `θ_hᵀ·(C_hh)⁻¹·θ_h`: the harmonic coefficients' power over the white noise's variance.
+    fn power(&self, free: &[f64; FREE]) -> f64 {
         let mut q = 0.0;
         for i in 0..FREE {
             for j in 0..FREE {
                 q += free[i] * self.harmonic[i][j] * free[j];
             }
         }
-        let variance = q / FREE as f64;
-        (variance.is_finite() && variance >= 0.0).then(|| libm::sqrt(variance))
+        q
     }
+
+    /// The line at `k` times the rotation frequency (2 ≤ k ≤ [`TOP`]) in a channel whose fit is
+    /// `theta` (`known` taken out, as in [`Solved::white_equivalent`]), against the noise the
+    /// other harmonics show: its amplitude `√(c_k² + s_k²)`, and the σ of each of its
+    /// coefficients, `σ_o·√((C_cc + C_ss)/2)` with
+    ///
+    /// ```text
+    /// σ_o² = θ_oᵀ·(C_oo)⁻¹·θ_o/(FREE − 2)
+    /// ```
+    ///
+    /// the white-equivalent variance of the other ten coefficients θ_o, of their own covariance
+    /// block C_oo: the fit holds harmonic k as a term, so a line there leaves the others'
+    /// estimates as they are (conditioning them on θ_k instead, as `θ_hᵀ·(C_hh)⁻¹·θ_h − q_k`
+    /// does, would carry the line into them through the trend, which every harmonic's sine
+    /// leans on over a few revolutions). A line there, which no noise of a smooth spectrum
+    /// makes, is a motion's: a sway at 2 times the rotation frequency puts one as strong at 3
+    /// times and at 1 (the signal's). None if not determined or `k` is out of range.
+    pub fn line(&self, theta: &Terms, known: &[f64; FREE], k: usize) -> Option<Line> {
+        if !(2..=TOP).contains(&k) {
+            return None;
+        }
+        let free = free(theta, known);
+        let (c, s) = (2 * (k - 2), 2 * (k - 2) + 1);
+        let h = TERMS - FREE;
+        // The other coefficients, in order, and their covariance block.
+        let mut others = [0usize; FREE - 2];
+        for (slot, i) in others
+            .iter_mut()
+            .zip((0..FREE).filter(|&i| i != c && i != s))
+        {
+            *slot = i;
+        }
+        let block: [[f64; FREE - 2]; FREE - 2] = core::array::from_fn(|i| {
+            core::array::from_fn(|j| self.covariance[h + others[i]][h + others[j]])
+        });
+        let inverse = invert(&block, FREE - 2)?;
+        let mut q = 0.0;
+        for i in 0..FREE - 2 {
+            for j in 0..FREE - 2 {
+                q += free[others[i]] * inverse[i][j] * free[others[j]];
+            }
+        }
+        let variance = q.max(0.0) / (FREE - 2) as f64;
+        let own = (self.covariance[h + c][h + c] + self.covariance[h + s][h + s]) / 2.0;
+        let sigma = libm::sqrt(variance * own);
+        let amplitude = libm::hypot(free[c], free[s]);
+        (amplitude.is_finite() && sigma.is_finite()).then_some(Line { amplitude, sigma })
+    }
+}
+
+/// The harmonic coefficients of a fit, `known` taken out.
+fn free(theta: &Terms, known: &[f64; FREE]) -> [f64; FREE] {
+    let h = TERMS - FREE;
+    core::array::from_fn(|i| theta[h + i] - known[i])
+}
+
+/// A line at a harmonic of the rotation frequency ([`Solved::line`]), in the channel's unit.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Line {
+    /// Its amplitude `√(c² + s²)`.
+    pub amplitude: f64,
+    /// The σ of each of its two coefficients, from the other harmonics' noise.
+    pub sigma: f64,
+}
+
+/// The gyro's and the accelerometer's lines at three times the rotation frequency.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Third {
+    /// The gyro's.
+    pub gyro: Line,
+    /// The accelerometer's.
+    pub accel: Line,
 }
 
 /// The factor that makes ±2σ hold 95.45% (the normal law's 2σ) when σ's square has [`FREE`]
@@ -523,6 +599,52 @@ mod tests {
             }
         }
         assert_eq!(gram.full(), full);
+    }
+
+    /// The line at harmonic 3 against the others, by hand: tones at harmonic 3 (0.02, phase
+    /// 0.6) and at each of 2, 4, 5, 6, 7 (ε = 10⁻³). On whole revolutions `C = (2/n)·1`, so
+    /// `q_3 = (n/2)·0.02²`, the others' `σ_o² = (n/2)·5ε²/10`, and the coefficients' σ
+    /// `σ_o·√(2/n) = ε/√2`; the line's amplitude is 0.02. A known part is taken out first; a
+    /// harmonic out of 2…7 has no line. (The fit without its trend term, as a lock-in without a
+    /// linear drift fits.)
+    #[test]
+    fn a_line_stands_against_the_other_harmonics() {
+        let n = 7200;
+        let eps = 1e-3;
+        let (mut gram, mut values) = (Gram::default(), [0.0; TERMS]);
+        for k in 0..n {
+            let x = core::f64::consts::TAU * (k as f64 + 0.5) / n as f64;
+            let mut t = basis(libm::cos(x), libm::sin(x), 0.0);
+            t[3] = x;
+            let others: f64 = [2.0, 4.0, 5.0, 6.0, 7.0]
+                .iter()
+                .map(|&h| eps * libm::cos(h * x + 0.3 * h))
+                .sum();
+            let y = 4.0 + 0.3 * libm::cos(x) + 0.02 * libm::cos(3.0 * x - 0.6) + others;
+            gram.add(&t, 1.0);
+            add_values(&mut values, &t, y);
+        }
+        let a = gram.full();
+        // Without the trend, which the harmonics' sines lean on: whole revolutions make the
+        // harmonics orthogonal to everything else.
+        let solved = Solved::without_trend(&a, &a).unwrap();
+        let theta = solved.theta(&values);
+        let line = solved.line(&theta, &[0.0; FREE], 3).unwrap();
+        assert!((line.amplitude - 0.02).abs() < 1e-12, "{line:?}");
+        let expected = eps / core::f64::consts::SQRT_2;
+        assert!((line.sigma / expected - 1.0).abs() < 1e-9, "{line:?}");
+        // The line known (the encoder fit's ripple, say): none left.
+        let mut known = [0.0; FREE];
+        (known[2], known[3]) = (0.02 * libm::cos(0.6), 0.02 * libm::sin(0.6));
+        let gone = solved.line(&theta, &known, 3).unwrap();
+        assert!(gone.amplitude < 1e-12, "{gone:?}");
+        // At harmonic 5 the tone is ε, against the others' (3 among them).
+        let fifth = solved.line(&theta, &[0.0; FREE], 5).unwrap();
+        assert!((fifth.amplitude - eps).abs() < 1e-12, "{fifth:?}");
+        let others = libm::sqrt((0.02 * 0.02 + 4.0 * eps * eps) / 10.0);
+        assert!((fifth.sigma / others - 1.0).abs() < 1e-9, "{fifth:?}");
+        assert!(solved.line(&theta, &[0.0; FREE], 1).is_none());
+        assert!(solved.line(&theta, &[0.0; FREE], 8).is_none());
     }
 
     /// A record holding only the model and a known tone at harmonic 3: σ_b² is the tone's power

@@ -867,6 +867,12 @@ impl Run {
             gyro_noise: out.gyro_noise,
             accel_noise: out.accel_noise,
             gyro_white: levels.side.0.map(|_| out.white),
+            third: fits.and_then(|(s, g, a)| {
+                Some(beside::Third {
+                    gyro: s.line(&g, ripple, 3)?,
+                    accel: s.line(&a, &[0.0; FREE], 3)?,
+                })
+            }),
             window,
         })
     }

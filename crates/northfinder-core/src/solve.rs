@@ -182,6 +182,11 @@ pub struct Demodulation {
     /// window, a rippling platform). None where [`Demodulation::gyro_noise`] is itself the
     /// white-noise σ (another's readings solved on a traced run, a static record).
     pub gyro_white: Option<f64>,
+    /// The channels' lines at three times the rotation frequency, against their other
+    /// harmonics' noise ([`crate::beside::Solved::line`]): a base swaying at twice the rotation
+    /// frequency puts one as strong into the signal, which no window tells from the Earth's.
+    /// None where the side fit is not made.
+    pub third: Option<crate::beside::Third>,
     /// The lock-ins' window ([`crate::window`]).
     pub window: crate::window::Window,
 }

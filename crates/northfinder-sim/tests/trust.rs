@@ -447,6 +447,72 @@ fn the_navigation_grade_instruments_own_records_raise_no_false_warning() {
     assert!(warned.is_empty(), "{}", warned.join("\n"));
 }
 
+/// The sway of `amplitude` ″ of pitch at `harmonic` times the paper platform's rotation
+/// frequency (1/72 Hz).
+fn pitch_sway(amplitude: f64, harmonic: f64) -> String {
+    format!(
+        "base.motion=[{{axis=\"pitch\",amplitude_arcsec={amplitude},frequency_hz={}}}]",
+        harmonic / 72.0
+    )
+}
+
+/// The warning of a sway at twice the rotation frequency, if any.
+fn sway_warned(s: &Solved) -> Option<northfinder_solve::checks::physics::Sway> {
+    s.warnings.iter().find_map(|w| match w {
+        northfinder_solve::Warning::SwayAtTwice(sway) => Some(*sway),
+        _ => None,
+    })
+}
+
+/// A base swaying at twice the rotation frequency: its tilt θ(t) = A·sin(2ωt + p), seen by a
+/// sensor turning at ω, is halves of A at ω and at 3ω, so the heading takes a bias no window
+/// can reject, and the line at 3ω shows it.
+/// - Noise-free, 1″ of pitch, eight phases of the sway (seeds): each is warned of, its heading
+///   error within the bound the warning gives (the bound is the worst phase's, so the largest
+///   error of the eight is more than half of it).
+/// - With the paper's noise, 1″ (a 3ω line near 50 of its σ, its bias 8′–13′ beside a σ of
+///   7′): each of three seeds warned, the error within the bound. 1″ at 4ω (its halves at 3ω
+///   and 5ω, none at ω): no such warning, the answer within 2 of its σ.
+#[test]
+fn a_sway_at_twice_the_rotation_frequency_is_named() {
+    let twice = pitch_sway(1.0, 2.0);
+    let mut largest: f64 = 0.0;
+    for seed in 1..=8 {
+        let sc = common::noise_free_paper(&[&twice]);
+        let mut bytes = Vec::new();
+        Simulator::new(&sc).record(seed).write(&mut bytes).unwrap();
+        let solved = solve(std::str::from_utf8(&bytes).unwrap(), 30.0, Method::Optimal).unwrap();
+        let sway = sway_warned(&solved).unwrap_or_else(|| panic!("seed {seed}: not warned"));
+        let (error, bound) = (azimuth_error(&solved).abs(), sway.heading() / ARCMIN);
+        assert!(error <= bound, "seed {seed}: {error}′ against {bound}′");
+        largest = largest.max(error / bound);
+    }
+    assert!(largest > 0.5, "the largest error {largest} of the bound");
+
+    for seed in 1..=3 {
+        let solved = solve(&csv_with(seed, &[&twice]), 30.0, Method::Optimal).unwrap();
+        let sway = sway_warned(&solved).unwrap_or_else(|| panic!("seed {seed}: not warned"));
+        assert!(sway.gyro.0 > 20.0, "seed {seed}: {sway:?}");
+        let (error, bound) = (azimuth_error(&solved).abs(), sway.heading() / ARCMIN);
+        assert!(error <= bound, "seed {seed}: {error}′ against {bound}′");
+        assert!(warning_text(&solved).contains("spin the platform at another rate"));
+
+        let four = solve(
+            &csv_with(seed, &[&pitch_sway(1.0, 4.0)]),
+            30.0,
+            Method::Optimal,
+        )
+        .unwrap();
+        assert!(
+            sway_warned(&four).is_none(),
+            "seed {seed}: {}",
+            warning_text(&four)
+        );
+        let z = azimuth_error(&four) * ARCMIN / four.solution.sigma.azimuth;
+        assert!(z.abs() < 2.0, "seed {seed}: {z}σ");
+    }
+}
+
 /// A noise-free record raises no warning: there the σ's of every check are round-off, and any
 /// round-off "many σ" (the gyro-trend check warned of 10⁴⁹ σ, 0.0′, on the south-reversed
 /// vector before its floor). The two noise-free vectors (`vectors/README.md`), by each

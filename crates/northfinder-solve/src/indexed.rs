@@ -120,6 +120,7 @@ pub fn solve_channels(
         accel_noise,
         // No rotation frequency to be beside.
         gyro_white: None,
+        third: None,
         window: northfinder_core::window::Window::Rectangular,
     };
     let problem = Problem {

@@ -19,7 +19,7 @@ use crate::simulate::{rng, Simulator};
 use crate::study::fused::{Plan, Scratch};
 use crate::study::stats::Stats;
 use northfinder_core::window::Window;
-use northfinder_solve::checks::physics::{self, beside_ratio};
+use northfinder_solve::checks::physics::{self, beside_ratio, Sway};
 use northfinder_solve::{Method, SolveError};
 
 /// One trial: its solution and its errors (estimate − truth, SI; azimuth wrapped to (−π, π]).
@@ -127,6 +127,9 @@ pub struct Outcome {
     /// [`northfinder_solve::checks::physics::BESIDE_WARN`] times what its white noise would give
     /// (0 on the fused path, which does not measure it).
     pub base_motion_warned: f64,
+    /// The fraction of trials that `solve` would warn of a base swaying at twice the rotation
+    /// frequency ([`northfinder_solve::checks::physics::Sway`]; 0 on the fused path).
+    pub sway_warned: f64,
     /// The fraction of trials solved in the tapered window ([`northfinder_core::window`]).
     pub tapered: f64,
     /// Wall-clock time of the trials, s.
@@ -403,6 +406,7 @@ fn outcome(
     // A total over the trials as a mean per trial (0 without trials).
     let per_trial = |total: f64| total / results.len().max(1) as f64;
     let arw = sim.gyro_noise() / scenario.sampling.rate_hz.sqrt();
+    let setup = sim.setup().ok();
     Ok(Outcome {
         method,
         seed,
@@ -428,6 +432,12 @@ fn outcome(
             results
                 .iter()
                 .filter(|t| beside_ratio(&t.solution).is_some_and(|r| r > physics::BESIDE_WARN))
+                .count() as f64,
+        ),
+        sway_warned: per_trial(
+            results
+                .iter()
+                .filter(|t| setup.is_some_and(|s| Sway::warned(&s, &t.solution).is_some()))
                 .count() as f64,
         ),
         azimuth_crlb: azimuth_crlb(

@@ -151,6 +151,10 @@ pub enum Warning {
     },
     /// A wrapped encoder's readings span more or less than 2π a turn ([`super::wrap`]).
     EncoderTurn(super::Turn),
+    /// A line at three times the rotation frequency, in the gyro or the accelerometer, may
+    /// come with a bias at the rotation frequency more than [`HEADING_SHARE`] of the heading's
+    /// σ: a base swaying at twice the rotation frequency ([`Sway`]).
+    SwayAtTwice(Sway),
     /// The gyro's mean trends over the revolutions solved by more than [`TURN_SIGMAS`] of its σ,
     /// leaking more than [`HEADING_SHARE`] of the heading's σ into it, and the solve fitted no
     /// linear drift ([`super::phase::Trend`]).
@@ -349,6 +353,9 @@ pub fn check(
             rows: screened.rows,
         });
     }
+    if let Some(sway) = Sway::warned(setup, solution).filter(|_| spinning) {
+        warnings.push(Warning::SwayAtTwice(sway));
+    }
     if let Some(ratio) = beside_ratio(solution).filter(|_| spinning) {
         if ratio > BESIDE_WARN {
             warnings.push(Warning::BaseMotion { ratio });
@@ -429,6 +436,76 @@ fn other_hemisphere(
 /// `√((σ_I² + σ_Q²)/2)/σ_white` ([`BESIDE_WARN`]); None where it is not measured.
 pub fn beside_ratio(solution: &Solution) -> Option<f64> {
     solution.demodulation.base_motion_ratio()
+}
+
+/// How many of their σ the lines at three times the rotation frequency must be to count
+/// ([`Sway`]). Against the noise of the other ten harmonic coefficients, a line's `z²/2` is
+/// F-distributed with 2 and 10 degrees of freedom on a still base of white noise: `P(z > 6) =
+/// (1 + 36/10)⁻⁵ = 4.9·10⁻⁴` for each sensor. Measured (the z's of `montecarlo` trials): on
+/// 4000 paper-scenario records 0.02% of the gyro's z's and 0.05% of the accelerometer's were
+/// above 6; on 2000 navigation-grade records at each of 72, 144 and 288 s at most 0.05% of the
+/// gyro's and 0.15% of the accelerometer's (whose coloured noise fattens the tail; its line's
+/// heading error is `tan φ` times its tilt, which rarely reaches half the heading's σ): a
+/// warning on 0, 1 and 0 of those 2000 records, and on 1 of the 4000. At 5 the gyro's z's were
+/// above it on 0.24% of the 144-s records. What the threshold leaves: a sway's line below it,
+/// whose bias the σ then half counts (1″ of pitch at twice the rotation frequency on the
+/// navigation-grade instrument: warned in 21% of 200 trials, and 66% of all 200 within 2σ).
+pub const LINE_SIGMAS: f64 = 6.0;
+
+/// What the lines at three times the rotation frequency say of a base swaying at twice it
+/// ([`northfinder_core::solve::Demodulation::third`]). A tilt `θ(t) = A·sin(2ωt + ψ)` of the
+/// base, seen by a sensor turning at ω, is `A·sin(2ωt + ψ)·cos(ωt − χ)`: halves of A at 3ω and
+/// at ω, the signal's frequency, where no window tells it from the Earth's (a sway at 4ω puts
+/// its halves at 3ω and 5ω, none at ω). So a line at 3ω of amplitude L may come with a bias of
+/// L at ω, in any phase: `L/|G|` of heading in the gyro (|G| its signal's amplitude), and a tilt
+/// error `L/(g·sin β)` in the accelerometer, which the heading takes `tan φ` times. Each
+/// counts where it is more than [`LINE_SIGMAS`] of its σ; the bound is their sum.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sway {
+    /// The gyro's line in its σ, and the heading error it may make, rad (0 below
+    /// [`LINE_SIGMAS`]).
+    pub gyro: (f64, f64),
+    /// The accelerometer's, likewise.
+    pub accel: (f64, f64),
+}
+
+impl Sway {
+    /// The lines of `solution`, where its side fit was made.
+    pub fn of(setup: &Setup, solution: &Solution) -> Option<Self> {
+        let d = &solution.demodulation;
+        let third = d.third?;
+        let counted = |line: northfinder_core::beside::Line, per: f64| {
+            let z = line.amplitude / line.sigma;
+            let z = if z.is_finite() { z } else { 0.0 };
+            (
+                z,
+                if z > LINE_SIGMAS {
+                    line.amplitude * per
+                } else {
+                    0.0
+                },
+            )
+        };
+        let signal = d.gyro.in_phase.hypot(d.gyro.quadrature);
+        let gravity = setup.site.gravity() * setup.geometry.accel.skew.sin();
+        let tan = setup.site.latitude.tan().abs();
+        Some(Self {
+            gyro: counted(third.gyro, 1.0 / signal),
+            accel: counted(third.accel, tan / gravity),
+        })
+    }
+
+    /// The heading error the lines may make, rad.
+    pub fn heading(&self) -> f64 {
+        self.gyro.1 + self.accel.1
+    }
+
+    /// The lines of `solution` where `solve` warns of them: where the heading error they may
+    /// make is more than [`HEADING_SHARE`] of the heading's σ.
+    pub fn warned(setup: &Setup, solution: &Solution) -> Option<Self> {
+        Self::of(setup, solution)
+            .filter(|sway| sway.heading() > HEADING_SHARE * solution.sigma.azimuth)
+    }
 }
 
 /// Whether the gyro column grew by cos β times the encoder's travel (within 5%), as a column
@@ -617,14 +694,38 @@ fn turn_text(
 /// rate `e·ω·cos(α + p)` once a revolution, which the optimal method (removing the encoder's
 /// rate from the gyro) takes as `cos β·e·ω` of signal: 1″ at 5 °/s moves the Earth-rate ratio
 /// and the heading by up to 0.6% and 20′ together (the navigation-grade instrument's 1″ gives
-/// 1.007 × on average, 1.0008 without its once-per-revolution errors).
+/// 1.007 × on average, 1.0008 without its once-per-revolution errors). A base yawing at the
+/// rotation frequency does the same: its rate, cos β times it on the gyro, is a line at the
+/// signal's frequency (10″ of yaw at 1/72 Hz: the ratio 0.95, the navigation-grade heading 74′
+/// off at 15σ), which neither the window nor the lines beside it can show.
 const ONCE_PER_REVOLUTION: &str = "; or the platform's once-per-revolution errors are not \
-     calibrated (an encoder's eccentricity, a rate ripple: `northfinder calibrate`), which \
-     move the heading too";
+     calibrated (an encoder's eccentricity, a rate ripple: `northfinder calibrate`), or the \
+     base yaws at the rotation frequency (no window tells that from the Earth's signal): \
+     these move the heading too";
 
 impl fmt::Display for Warning {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
+            Warning::SwayAtTwice(sway) => write!(
+                f,
+                "base motion at twice the rotation frequency: {} at three times it ({}), as a \
+                 base swaying at twice it makes, which puts as much at the rotation frequency \
+                 itself, where no window tells it from the Earth's: the heading may be off by \
+                 up to {:.1}′, more than half its σ; spin the platform at another rate (away \
+                 from half the sway's frequency), or steady the base",
+                match (sway.gyro.1 > 0.0, sway.accel.1 > 0.0) {
+                    (true, true) => "the gyro and the accelerometer show a line",
+                    (true, false) => "the gyro shows a line",
+                    _ => "the accelerometer shows a line",
+                },
+                match (sway.gyro.1 > 0.0, sway.accel.1 > 0.0) {
+                    (true, true) =>
+                        format!("{:.0} and {:.0} of their σ", sway.gyro.0, sway.accel.0),
+                    (true, false) => format!("{:.0} of its σ", sway.gyro.0),
+                    _ => format!("{:.0} of its σ", sway.accel.0),
+                },
+                sway.heading() / northfinder_core::units::ARCMIN
+            ),
             Warning::GyroTrend { trend, heading } => write!(
                 f,
                 "gyro trend: the gyro's mean drifted during the revolutions solved ({:.0} of its \
