@@ -207,7 +207,7 @@ pub fn run(args: Args) -> Result<()> {
             args.json,
         )?
     } else {
-        northfinder_solve::solve_path(&args.solver.record, &setup, method, pairing)?
+        solve_file(&args.solver.record, &setup, method, pairing, args.json)?
     };
     warn(&solved);
     if args.json {
@@ -395,4 +395,41 @@ fn dms(deg: f64) -> String {
         rest / 600,
         (rest % 600) as f64 / 10.0
     )
+}
+
+/// The record at `path` solved as [`northfinder_solve::solve_path`] solves it, a lock-in
+/// method's file read through a progress bar of its bytes when stderr is a terminal (a record
+/// of 10⁸ rows takes minutes). Standard input, and the band-pass and the static baseline (which
+/// read a file whole, twice), go without one.
+fn solve_file(
+    path: &std::path::Path,
+    setup: &Setup,
+    method: Method,
+    pairing: Pairing,
+    json: bool,
+) -> Result<Solved> {
+    if !method.streams() || path.as_os_str() == "-" {
+        return Ok(northfinder_solve::solve_path(path, setup, method, pairing)?);
+    }
+    let name = path.display().to_string();
+    let file = std::fs::File::open(path).map_err(|source| {
+        northfinder_solve::Error::from(northfinder_solve::record::RecordError::Io {
+            file: name.clone(),
+            source,
+        })
+    })?;
+    let size = file.metadata().map_or(0, |m| m.len());
+    let bar = crate::text::Progress::bytes(size, json);
+    let reader =
+        northfinder_solve::record::Reader::new(std::io::BufReader::new(bar.read(file)), &name);
+    let solved = northfinder_solve::solve_stream(
+        reader,
+        setup,
+        method,
+        pairing,
+        |_| Ok::<_, northfinder_solve::Error>(false),
+        |_, _, _| Ok(()),
+    );
+    bar.finish();
+    Ok(solved?)
 }

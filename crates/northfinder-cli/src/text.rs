@@ -43,7 +43,7 @@ pub fn sigma_uncertainty_percent(trials: u64) -> f64 {
     100.0 / (2.0 * (trials.max(2) as f64 - 1.0)).sqrt()
 }
 
-/// A progress bar on stderr counting trials: drawn only when stderr is a terminal and the
+/// A progress bar on stderr counting trials (or a file's bytes): drawn only when stderr is a terminal and the
 /// output is not JSON (a pipe, a log file or a test capturing stderr sees nothing of it).
 pub struct Progress(Option<ProgressBar>);
 
@@ -58,6 +58,26 @@ impl Progress {
         )
         .unwrap_or_else(|_| ProgressStyle::default_bar());
         Self(Some(ProgressBar::new(total).with_style(style)))
+    }
+
+    /// A bar for reading a file of `total` bytes, or none (see the type).
+    pub fn bytes(total: u64, json: bool) -> Self {
+        if json || !std::io::stderr().is_terminal() {
+            return Self(None);
+        }
+        let style = ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise}] {wide_bar} {bytes}/{total_bytes} read, ETA {eta}",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar());
+        Self(Some(ProgressBar::new(total).with_style(style)))
+    }
+
+    /// `source` read through the bar (as it is, without one).
+    pub fn read<R: std::io::Read + 'static>(&self, source: R) -> Box<dyn std::io::Read> {
+        match &self.0 {
+            Some(bar) => Box::new(bar.wrap_read(source)),
+            None => Box::new(source),
+        }
     }
 
     /// One trial done (from any thread).
