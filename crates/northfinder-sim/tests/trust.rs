@@ -447,6 +447,67 @@ fn the_navigation_grade_instruments_own_records_raise_no_false_warning() {
     assert!(warned.is_empty(), "{}", warned.join("\n"));
 }
 
+/// A gap in an increment record: a pulse counter that counted through it holds the gap's
+/// pulses in the row after it, one that lost them one sample's. Either was a spike to the
+/// screen, repaired to its neighbours' mean, which put that interval's rate hundreds of times
+/// too low: a 3-s gap moved the navigation-grade heading 7–8° and its σ to 600′–1100′. Now each
+/// row after a gap is judged as one interval's and released over the whole gap (the
+/// counter's increment as it is, the lost one's taken across the gap, and said so). Four
+/// seeds, a 3-s gap at 60 s, both kinds: each answered within 3σ (the σ grows: 9′–19′ against
+/// 6′), with the gaps' warning.
+#[test]
+fn an_increment_records_gaps_keep_its_heading() {
+    let sc = common::scenario("navigation-grade", &[]);
+    let setup = Setup::new(sc.site(), sc.geometry()).unwrap();
+    let truth = sc.truth().attitude.azimuth;
+    for seed in 1..=4 {
+        let mut bytes = Vec::new();
+        Simulator::new(&sc).record(seed).write(&mut bytes).unwrap();
+        let text = String::from_utf8(bytes).unwrap();
+        for counted in [true, false] {
+            // Rows 6000–6300 (60–63 s) lost; the counter's pulses in them added to the next.
+            let mut pulses = 0.0;
+            let mut out = String::new();
+            for (k, line) in text.lines().enumerate() {
+                let data = k.checked_sub(1);
+                let mut v: Vec<String> = line.split(',').map(str::to_owned).collect();
+                if let Some(i) = data {
+                    let gyro: f64 = v[2].parse().unwrap();
+                    if (6000..6300).contains(&i) {
+                        pulses += gyro;
+                        continue;
+                    }
+                    if counted && pulses != 0.0 {
+                        v[2] = format!("{}", gyro + pulses);
+                    }
+                    pulses = 0.0;
+                }
+                out.push_str(&v.join(","));
+                out.push('\n');
+            }
+            let record = Record::read(out.as_bytes(), "gap.csv").unwrap();
+            let solved =
+                northfinder_solve::solve(&record, "gap.csv", &setup, Method::Optimal, Pairing::All)
+                    .unwrap();
+            let sigma = solved.solution.sigma.azimuth;
+            let z = wrap_pi(solved.solution.attitude.azimuth - truth) / sigma;
+            let text = warning_text(&solved);
+            assert!(z.abs() < 3.0, "seed {seed}, counted {counted}: {z}σ");
+            assert!(
+                sigma < 30.0 * ARCMIN,
+                "seed {seed}, counted {counted}: σ {sigma}"
+            );
+            assert!(text.contains("gaps: 1"), "{text}");
+            assert_eq!(
+                text.contains("held one sample's pulses"),
+                !counted,
+                "{text}"
+            );
+            assert!(!text.contains("outliers"), "{text}");
+        }
+    }
+}
+
 /// The sway of `amplitude` ″ of pitch at `harmonic` times the paper platform's rotation
 /// frequency (1/72 Hz).
 fn pitch_sway(amplitude: f64, harmonic: f64) -> String {

@@ -275,8 +275,19 @@ impl Feed {
             }
         }
         self.fed.push(index, row.time, row.encoder);
-        self.phase
-            .add(row.time, row.encoder, row.accel[0], row.gyro[0]);
+        // The phase fits take an increment as a rate's sample: after a gap, as one sampling
+        // interval's (it holds the gap's).
+        let gyro = match previous {
+            Some(t)
+                if self.gyro == GyroOutput::Increment
+                    && interval > 0.0
+                    && row.time - t > GAP_FACTOR * interval =>
+            {
+                row.gyro[0] * interval / (row.time - t)
+            }
+            _ => row.gyro[0],
+        };
+        self.phase.add(row.time, row.encoder, row.accel[0], gyro);
         let fed = self.fed;
         let gap = |e: Error| -> SolveError {
             let e = e.with_index(fed.row(e.index().unwrap_or(0)));

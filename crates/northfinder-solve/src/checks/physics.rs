@@ -817,7 +817,17 @@ impl fmt::Display for Warning {
                     gaps.count,
                     gaps.total,
                     interval * 1e3
-                )
+                )?;
+                if gaps.held > 0 {
+                    write!(
+                        f,
+                        "; after {} of them the gyro's increments held one sample's pulses, \
+                         not the gap's (its pulses in the gap were not logged): the rate after \
+                         each gap is taken across it",
+                        gaps.held
+                    )?;
+                }
+                Ok(())
             }
             Warning::Outliers(o) => {
                 let (line, channel, z) = o.worst.unwrap_or((0, 0, 0.0));

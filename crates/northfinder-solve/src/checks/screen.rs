@@ -84,6 +84,10 @@ pub struct Gaps {
     pub longest: Option<(f64, u64)>,
     /// All the time lost, s.
     pub total: f64,
+    /// The gaps after which an increment record's gyro increments held one sampling
+    /// interval's pulses, not the gap's: its pulses in the gap were not logged
+    /// ([`Screen::across_gap`]).
+    pub held: usize,
 }
 
 /// The readings left out as outliers.
@@ -308,8 +312,23 @@ fn on_lattice(step: f64, x: f64) -> Option<f64> {
 struct Entry {
     index: usize,
     line: u64,
+    /// The row, its gyro increments as one sampling interval's after a gap ([`Entry::across`]).
     row: Row,
     released: bool,
+    /// An increment record's row after a gap: the gap's length in sampling intervals, which
+    /// its increments are multiplied by when it is released; 1 for every other row.
+    across: f64,
+}
+
+impl Entry {
+    /// The row as it is released: its gyro increments over the whole interval it ends.
+    fn restored(&self, channels: usize) -> Row {
+        let mut row = self.row;
+        for g in row.gyro.iter_mut().take(channels) {
+            *g *= self.across;
+        }
+        row
+    }
 }
 
 /// The screen's rows in order: a vector read from `head` on (the rows before it have left), its
@@ -487,7 +506,9 @@ impl Screen {
         row: Row,
         release: &mut impl FnMut(usize, Row) -> Result<(), E>,
     ) -> Result<(), E> {
+        let dt = self.last_time.map(|t| row.time - t);
         self.interval(line, row.time);
+        let (row, across) = self.across_gap(row, dt);
         self.screened.rows += 1;
         self.count_repeats(Some(row.encoder));
         self.wraps.push(row.time, row.encoder);
@@ -498,6 +519,7 @@ impl Screen {
             line,
             row,
             released: false,
+            across,
         });
         if !self.warmed {
             if self.window.len() < WARM_UP {
@@ -695,7 +717,43 @@ impl Screen {
         while self.pending() > 2 {
             self.window.pop_front();
         }
-        release(entry.index, entry.row)
+        release(entry.index, entry.restored(self.channels))
+    }
+
+    /// An increment record's row after a gap of `dt` s, as the window holds it: each gyro
+    /// increment as one sampling interval's, and the gap's length in intervals, `f = dt/Δt`,
+    /// which its release multiplies them by (see the module docs). A pulse counter that counted
+    /// through the gap holds `f` intervals' pulses, ≈ `f` times its predecessor's (then the
+    /// window holds it over `f`, and it is released as it was: the midpoint's rate is the
+    /// gap's mean); one whose pulses in the gap were lost holds one interval's (then it is
+    /// released `f` times larger: the rate after the gap taken across it, as a rate record's
+    /// samples are, counted in [`Gaps::held`]). Judged as it was, either would be a spike
+    /// (repaired to its neighbours' mean, it then put its interval's rate `f` times too low:
+    /// a 2-s gap moved the navigation-grade heading 7.7° and its σ to 509′).
+    fn across_gap(&mut self, mut row: Row, dt: Option<f64>) -> (Row, f64) {
+        let interval = self.screened.interval;
+        let gap = dt.filter(|&dt| self.repair && interval > 0.0 && dt > GAP_FACTOR * interval);
+        let (Some(dt), Some(before)) = (gap, self.window.as_slice().last()) else {
+            return (row, 1.0);
+        };
+        let f = dt / interval;
+        let mut held = false;
+        for (g, &previous) in row
+            .gyro
+            .iter_mut()
+            .zip(&before.row.gyro)
+            .take(self.channels)
+        {
+            if (*g - previous * f).abs() <= (*g - previous).abs() {
+                *g /= f;
+            } else {
+                held = true;
+            }
+        }
+        if held {
+            self.screened.gaps.held += 1;
+        }
+        (row, f)
     }
 
     /// Counts the interval before the row of `line`.
@@ -980,6 +1038,7 @@ mod tests {
             line: 2,
             row: Row::pair(0.0, 0.0, x, -x),
             released: false,
+            across: 1.0,
         };
         for code in 0..n.pow(5) {
             let window: [Entry; 5] =
