@@ -179,6 +179,12 @@ fn the_fields_usual_mistakes() {
             Expect::Refused(&["jumped by -359.95", "degrees", "multiply it by π/180"]),
         ),
         (
+            "gyro rates as a pulse counter's counts a second (1.6″ pulses: 6500 a second)",
+            edit_rows(&one, |_, v| v[2] = (v[2] / (1.6 * ARCSEC)).round()),
+            30.0,
+            Expect::Refused(&["a pulse counter's counts", "implies 1.59", "″ a pulse"]),
+        ),
+        (
             "encoder in a 22-bit encoder's counts (582 a row at 5 °/s and 100 Hz)",
             edit_rows(&one, |_, v| {
                 v[1] = (v[1] / std::f64::consts::TAU * 4_194_304.0).round()

@@ -91,6 +91,9 @@ pub enum Implausible {
         increments: bool,
         /// Whether the column grew by cos β times the encoder's travel: the cumulative angle.
         cumulative: bool,
+        /// Whether the column holds whole numbers (its readings' lattice is 1), far above the
+        /// spin in rad: a pulse counter's counts.
+        counts: bool,
     },
     /// The accelerometer did not see gravity.
     Gravity {
@@ -275,6 +278,7 @@ pub fn check(
             interval: screened.interval,
             increments: gyro == GyroOutput::Increment,
             cumulative: cumulative(setup, screened),
+            counts: screened.gyro_step == 1.0 && ratio.abs() > COUNTS_RATIO,
         });
     }
     if spinning && (ratio - 1.0).abs() > SPIN_WARN {
@@ -508,6 +512,11 @@ impl Sway {
     }
 }
 
+/// A gyro column of whole numbers whose mean is more than this many times the spin it must
+/// see holds counts ([`Implausible::Spin`]): a pulse of 0.1″–10″ reads 2·10⁴–2·10⁶ times the
+/// spin in rad; a column in rad or °/s on a lattice of 1 (°/s in whole degrees) is at most 57×.
+pub const COUNTS_RATIO: f64 = 1000.0;
+
 /// Whether the gyro column grew by cos β times the encoder's travel (within 5%), as a column
 /// of the cumulative angle does.
 fn cumulative(setup: &Setup, screened: &Screened) -> bool {
@@ -578,6 +587,7 @@ impl fmt::Display for Implausible {
                 interval,
                 increments,
                 cumulative,
+                counts,
             } => {
                 write!(
                     f,
@@ -590,6 +600,17 @@ impl fmt::Display for Implausible {
                          angle it has turned: it holds the cumulative angle, not increments \
                          or rates; give each row's reading less the one before, as \
                          `gyro_dtheta_rad`",
+                    );
+                }
+                if counts {
+                    // A count is the angle of a pulse, w: the column reads 1/w times the spin.
+                    return write!(
+                        f,
+                        ": the gyro column holds whole numbers, a pulse counter's counts: give \
+                         it in rad (rad/s), multiplying it by the angle of a pulse; this record's \
+                         spin implies {:.4}″ a pulse ({:.6e} rad)",
+                        (1.0 / ratio.abs()) / northfinder_core::units::ARCSEC,
+                        1.0 / ratio.abs()
                     );
                 }
                 match spin_mistake(ratio, interval, increments) {
