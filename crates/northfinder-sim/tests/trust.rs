@@ -155,6 +155,18 @@ fn the_fields_usual_mistakes() {
             Expect::Refused(&["accelerometer is in g"]),
         ),
         (
+            "accelerometer in mg (its tilt's signal 102 × too: the core refused the tilt first)",
+            edit_rows(&one, |_, v| v[3] /= g * 1e-3),
+            30.0,
+            Expect::Refused(&["accelerometer is in mg", "multiply its column by 0.00980665"]),
+        ),
+        (
+            "accelerometer in a converter's codes of 1 µg",
+            edit_rows(&one, |_, v| v[3] = (v[3] / (g * 1e-6)).round()),
+            30.0,
+            Expect::Refused(&["a converter's codes", "implies 1.00", "µg a code"]),
+        ),
+        (
             "gyro sign flipped",
             edit_rows(&one, |_, v| v[2] = -v[2]),
             30.0,

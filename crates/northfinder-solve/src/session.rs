@@ -406,12 +406,25 @@ impl Solver {
             .finders
             .into_iter()
             .map(NorthFinder::finish)
-            .collect::<Result<Vec<_>, _>>()?;
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| front.refusal(e))?;
         front.assess(self.method, combined(solutions, &self.problem)?)
     }
 }
 
 impl Front {
+    /// The core's refusal of the answer, as the rows explain it: a tilt out of range from an
+    /// accelerometer whose mean is not gravity is that (its unit named).
+    fn refusal(&self, e: Error) -> SolveError {
+        match e {
+            Error::TiltOutOfRange { .. } => {
+                physics::gravity_of_mean(&self.setup, &self.screen.screened())
+                    .map_or(SolveError::Core(e), SolveError::Implausible)
+            }
+            e => SolveError::Core(e),
+        }
+    }
+
     /// A method's combined solution calibrated, and checked against the rows.
     fn assess(&self, method: Method, solution: Solution) -> Result<Assessed, SolveError> {
         let solution = self.setup.calibrated(method, solution)?;

@@ -101,6 +101,9 @@ pub enum Implausible {
         ratio: f64,
         /// The sign of its mean.
         sign: f64,
+        /// Whether the column holds whole numbers (its readings' lattice is 1), far above
+        /// gravity in m/s²: a converter's codes.
+        codes: bool,
     },
     /// The gyro saw far less or far more Earth rate than the latitude implies.
     EarthRate {
@@ -294,6 +297,7 @@ pub fn check(
         return Err(Implausible::Gravity {
             ratio,
             sign: d.accel.mean.signum(),
+            codes: codes(screened, ratio),
         });
     }
     if (ratio - 1.0).abs() > GRAVITY_WARN {
@@ -512,6 +516,32 @@ impl Sway {
     }
 }
 
+/// Standard gravity, m/s² (CGPM 1901), the unit g of an accelerometer's data sheet.
+const STANDARD_GRAVITY: f64 = 9.806_65;
+
+/// Whether an accelerometer column off gravity by `ratio` holds converter codes: whole numbers
+/// (its lattice 1) more than [`COUNTS_RATIO`] times gravity (a code of 0.1–100 µg reads
+/// 10⁴–10⁷ times it; mg, the largest unit in use, 102 times).
+fn codes(screened: &Screened, ratio: f64) -> bool {
+    screened.accel.1 == 1.0 && ratio > COUNTS_RATIO
+}
+
+/// The refusal of a record whose accelerometer's mean, `D/cos β`, is off gravity by more than
+/// [`GRAVITY_REFUSE`] (in g, in mg, codes, flipped, dead), over the `rows` screened: for a
+/// record the core refused first, its tilt out of range (a column in mg or codes is 100 or
+/// 10⁴ times the tilt's signal too), whose gravity check it then never reached. None where the
+/// mean is gravity's.
+pub fn gravity_of_mean(setup: &Setup, screened: &Screened) -> Option<Implausible> {
+    let mean = screened.accel.0 / screened.rows.max(1) as f64;
+    let ratio = (mean / setup.geometry.accel.skew.cos()).abs() / setup.site.gravity();
+    let off = !(ratio.is_finite() && (ratio - 1.0).abs() <= GRAVITY_REFUSE && mean > 0.0);
+    off.then(|| Implausible::Gravity {
+        ratio,
+        sign: mean.signum(),
+        codes: codes(screened, ratio),
+    })
+}
+
 /// A gyro column of whole numbers whose mean is more than this many times the spin it must
 /// see holds counts ([`Implausible::Spin`]): a pulse of 0.1″–10″ reads 2·10⁴–2·10⁶ times the
 /// spin in rad; a column in rad or °/s on a lattice of 1 (°/s in whole degrees) is at most 57×.
@@ -624,13 +654,23 @@ impl fmt::Display for Implausible {
                     ),
                 }
             }
-            Implausible::Gravity { ratio, sign } => {
+            Implausible::Gravity { ratio, sign, codes } => {
                 write!(
                     f,
                     "the accelerometer saw {ratio:.4} × normal gravity (1 within 1%)"
                 )?;
                 let near = |x: f64| (ratio / x - 1.0).abs() < 0.03;
-                if sign < 0.0 && near(1.0) {
+                if codes {
+                    // A code is w m/s²: the column reads 1/w times gravity in m/s².
+                    write!(
+                        f,
+                        ": the accelerometer column holds whole numbers, a converter's codes: \
+                         give it in m/s², multiplying it by the weight of a code; this record's \
+                         gravity implies {:.4} µg a code ({:.6e} m/s²)",
+                        (1.0 / ratio) / (1e-6 * STANDARD_GRAVITY),
+                        1.0 / ratio
+                    )
+                } else if sign < 0.0 && near(1.0) {
                     f.write_str(": its sign is flipped (its mean is negative): negate its column")
                 } else if near(1.0 / 9.80665) {
                     f.write_str(": the accelerometer is in g: multiply its column by 9.80665")

@@ -128,6 +128,9 @@ pub struct Screened {
     pub gyro_ends: Option<(f64, f64)>,
     /// The encoder's travel, every step the short way round, rad.
     pub travel: f64,
+    /// The first accelerometer channel's readings' sum (for their mean), and its lattice's
+    /// step (0 on none).
+    pub accel: (f64, f64),
 }
 
 /// A histogram of |e| on a log₂ scale, four bins an octave from 2⁻¹⁰⁰ to 2¹⁰⁰: quantiles to
@@ -489,8 +492,10 @@ impl Screen {
             .iter()
             .map(|s| s.step.unwrap_or(0.0))
             .fold(0.0, f64::max);
+        let accel_step = self.scales[self.channels].step.unwrap_or(0.0);
         Screened {
             gyro_step,
+            accel: (self.screened.accel.0, accel_step),
             turn: self.wraps.turn(),
             travel: self.wraps.travel(),
             ..self.screened
@@ -512,6 +517,7 @@ impl Screen {
         self.screened.rows += 1;
         self.count_repeats(Some(row.encoder));
         self.wraps.push(row.time, row.encoder);
+        self.screened.accel.0 += row.accel[0];
         let g = row.gyro[0];
         self.screened.gyro_ends = Some(self.screened.gyro_ends.map_or((g, g), |(f, _)| (f, g)));
         self.window.push_back(Entry {
