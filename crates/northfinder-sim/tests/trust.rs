@@ -76,6 +76,18 @@ fn edit_rows(text: &str, mut edit: impl FnMut(usize, &mut [f64; 4])) -> String {
     out
 }
 
+/// A spread of row k's, uniform in [−1, 1), independent from row to row (k through
+/// SplitMix64's finaliser: a clock's scatter).
+fn spread(k: usize) -> f64 {
+    let mut z = (k as u64)
+        .wrapping_add(1)
+        .wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^= z >> 31;
+    2.0 * (z >> 11) as f64 / (1u64 << 53) as f64 - 1.0
+}
+
 /// The rows `from..to` (0-based data rows) left out.
 fn without_rows(text: &str, from: usize, to: usize) -> String {
     text.lines()
@@ -203,6 +215,18 @@ fn the_fields_usual_mistakes() {
             }),
             30.0,
             Expect::Refused(&["more than a whole turn", "counts in a revolution"]),
+        ),
+        (
+            "times from a computer's clock stamping the rows as they arrive (±3 ms at 100 Hz)",
+            edit_rows(&four, |k, v| v[0] += 3e-3 * spread(k)),
+            30.0,
+            Expect::Refused(&["the time column's intervals scatter by 2", "sampler's own times"]),
+        ),
+        (
+            "times stamped ±0.1 ms off the sampler's (the intervals' scatter 0.8%)",
+            edit_rows(&four, |k, v| v[0] += 1e-4 * spread(k)),
+            30.0,
+            Expect::Answered(&["timing: the time column's intervals scatter by 0.8%"]),
         ),
         (
             "time in ms",

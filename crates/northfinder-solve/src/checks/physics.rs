@@ -81,6 +81,9 @@ pub const OUTLIERS_REFUSE: f64 = 0.01;
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[non_exhaustive]
 pub enum Implausible {
+    /// The time column scatters beyond a sampler's clock ([`TIMING_WARN`]), and a check of
+    /// the rates taken from it refused the record.
+    Timing(Timing),
     /// The gyro's mean is not cos β times the spin the encoder shows.
     Spin {
         /// `D_g / (cos β·ω)`.
@@ -157,6 +160,9 @@ pub enum Warning {
     },
     /// A wrapped encoder's readings span more or less than 2π a turn ([`super::wrap`]).
     EncoderTurn(super::Turn),
+    /// The time column's intervals scatter by more than [`TIMING_WARN`] of the sampling
+    /// interval.
+    Timing(Timing),
     /// A line at three times the rotation frequency, in the gyro or the accelerometer, may
     /// come with a bias at the rotation frequency more than [`HEADING_SHARE`] of the heading's
     /// σ: a base swaying at twice the rotation frequency ([`Sway`]).
@@ -269,14 +275,31 @@ pub fn check(
     // A wrong turn corrupts every step across a wrap, and so every check after it. (Judged on
     // a spinning platform only: an index-and-dwell record wraps in a move, whose rate is no
     // line across three steps.)
+    // Times that scatter beyond a sampler's clock make every rate taken from them as noisy
+    // (the encoder's, an increment's over its interval): the checks of rates below would then
+    // refuse the record for what the time column did (a wrap 10⁹ of its σ off 2π, a spin
+    // 1.08 × the gyro's), and are named by it.
+    let timing = screened
+        .timing_scatter()
+        .filter(|&scatter| spinning && scatter > TIMING_WARN)
+        .map(|scatter| Timing {
+            scatter,
+            interval: screened.interval,
+        });
+    let refused = |refusal: Implausible| Err(timing.map_or(refusal, Implausible::Timing));
+    if let Some(timing) = timing {
+        warnings.push(Warning::Timing(timing));
+    }
     if let Some(turn) = screened.turn.filter(|t| spinning && t.off()) {
         if turn.scale.abs() > TURN_REFUSE {
-            return Err(Implausible::EncoderTurn(turn));
+            return refused(Implausible::EncoderTurn(turn));
         }
-        warnings.push(Warning::EncoderTurn(turn));
+        if timing.is_none() {
+            warnings.push(Warning::EncoderTurn(turn));
+        }
     }
     if spinning && !(ratio.is_finite() && (ratio - 1.0).abs() <= SPIN_REFUSE) {
-        return Err(Implausible::Spin {
+        return refused(Implausible::Spin {
             ratio,
             interval: screened.interval,
             increments: gyro == GyroOutput::Increment,
@@ -516,6 +539,39 @@ impl Sway {
     }
 }
 
+/// The rms scatter of the time column's intervals, relative to the sampling interval, above
+/// which it is warned of ([`Warning::Timing`]): 0.5%, 35 times a crystal-clocked sampler's
+/// at 100 Hz (1 µs on each of two stamps, 1.4·10⁻⁴ of 10 ms), 3.5 times at 1 kHz, and a fiftieth
+/// of a computer's clock stamping rows as they arrive (±3 ms at 100 Hz, 24%: the paper record
+/// then looked like an encoder wrapping at 2π·(1 − 1.8·10⁻⁵), the navigation-grade one like a
+/// gyro 1.08 × too fast; ±0.1 ms, 0.8%, put the paper σ at 5 × its own and raised a wrap
+/// warning of 10⁹ σ). Where it is warned of, the wrap's warning, a measure of rates, is not
+/// given.
+pub const TIMING_WARN: f64 = 0.005;
+
+/// The time column's scatter ([`Screened::timing_scatter`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Timing {
+    /// The intervals' rms scatter over the sampling interval.
+    pub scatter: f64,
+    /// The sampling interval, s.
+    pub interval: f64,
+}
+
+impl Timing {
+    /// What the scatter is, in words.
+    fn text(&self) -> String {
+        format!(
+            "the time column's intervals scatter by {:.1}% of the sampling interval ({:.3} ms \
+             rms), far beyond a sampler's clock: its times are likely not the sampler's (a \
+             computer's clock stamping the rows as they arrive?), and every rate taken from \
+             them, the encoder's and the gyro's over its intervals, is as noisy",
+            100.0 * self.scatter,
+            1e3 * self.scatter * self.interval
+        )
+    }
+}
+
 /// Standard gravity, m/s² (CGPM 1901), the unit g of an accelerometer's data sheet.
 const STANDARD_GRAVITY: f64 = 9.806_65;
 
@@ -692,6 +748,12 @@ impl fmt::Display for Implausible {
                 latitude / DEG
             ),
             Implausible::EncoderTurn(turn) => turn_text(f, turn, "the encoder's", ""),
+            Implausible::Timing(t) => write!(
+                f,
+                "{}, more than this record's checks of them can pass: give the sampler's own \
+                 times (its sample count times its interval)",
+                t.text()
+            ),
             Implausible::Outliers { count, rows } => write!(
                 f,
                 "{count} of {rows} rows hold readings that jump out of their neighbours (more \
@@ -767,6 +829,12 @@ const ONCE_PER_REVOLUTION: &str = "; or the platform's once-per-revolution error
 impl fmt::Display for Warning {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
+            Warning::Timing(t) => write!(
+                f,
+                "timing: {}, and the answer's σ with them: give the sampler's own times if it \
+                 has them",
+                t.text()
+            ),
             Warning::SwayAtTwice(sway) => write!(
                 f,
                 "base motion at twice the rotation frequency: {} at three times it ({}), as a \

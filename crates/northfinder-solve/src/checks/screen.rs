@@ -131,6 +131,20 @@ pub struct Screened {
     /// The first accelerometer channel's readings' sum (for their mean), and its lattice's
     /// step (0 on none).
     pub accel: (f64, f64),
+    /// Σ (r − [r])² over the intervals, r = Δt/interval and [r] the nearest whole number
+    /// (at least 1: a gap of lost samples is whole intervals), and their count
+    /// ([`Screened::timing_scatter`]).
+    pub timing: (f64, usize),
+}
+
+impl Screened {
+    /// The rms of the intervals' distance from whole sampling intervals, relative to one:
+    /// 1.4·10⁻⁴ for a crystal-clocked sampler's 1 µs at 100 Hz; None before an interval is
+    /// judged.
+    pub fn timing_scatter(&self) -> Option<f64> {
+        let (squares, count) = self.timing;
+        (count > 0).then(|| (squares / count as f64).sqrt())
+    }
 }
 
 /// A histogram of |e| on a log₂ scale, four bins an octave from 2⁻¹⁰⁰ to 2¹⁰⁰: quantiles to
@@ -792,6 +806,11 @@ impl Screen {
     /// Counts an interval of `dt` before the row of `line` if it is a gap.
     fn gap(&mut self, line: u64, dt: f64) {
         let interval = self.screened.interval;
+        // Against the nearest whole number of intervals: a gap of lost samples is one.
+        let r = dt / interval;
+        let t = &mut self.screened.timing;
+        t.0 += (r - r.round().max(1.0)).powi(2);
+        t.1 += 1;
         if dt > GAP_FACTOR * interval {
             let lost = dt - interval;
             let g = &mut self.screened.gaps;
