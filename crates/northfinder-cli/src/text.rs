@@ -50,25 +50,29 @@ pub struct Progress(Option<ProgressBar>);
 impl Progress {
     /// A bar for `total` trials, or none (see the type).
     pub fn new(total: u64, json: bool) -> Self {
-        if json || !std::io::stderr().is_terminal() {
-            return Self(None);
-        }
-        let style = ProgressStyle::with_template(
+        Self::drawn(
+            total,
+            json,
             "{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} trials, ETA {eta}",
         )
-        .unwrap_or_else(|_| ProgressStyle::default_bar());
-        Self(Some(ProgressBar::new(total).with_style(style)))
     }
 
     /// A bar for reading a file of `total` bytes, or none (see the type).
     pub fn bytes(total: u64, json: bool) -> Self {
+        Self::drawn(
+            total,
+            json,
+            "{spinner} [{elapsed_precise}] {wide_bar} {bytes}/{total_bytes} read, ETA {eta}",
+        )
+    }
+
+    /// A bar of `total` drawn by `template`, or none (see the type).
+    fn drawn(total: u64, json: bool, template: &str) -> Self {
         if json || !std::io::stderr().is_terminal() {
             return Self(None);
         }
-        let style = ProgressStyle::with_template(
-            "{spinner} [{elapsed_precise}] {wide_bar} {bytes}/{total_bytes} read, ETA {eta}",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar());
+        let style =
+            ProgressStyle::with_template(template).unwrap_or_else(|_| ProgressStyle::default_bar());
         Self(Some(ProgressBar::new(total).with_style(style)))
     }
 
