@@ -229,6 +229,19 @@ fn the_fields_usual_mistakes() {
             Expect::Answered(&["timing: the time column's intervals scatter by 0.8%"]),
         ),
         (
+            "a row written twice (a logger's serial buffer)",
+            {
+                let lines: Vec<&str> = one.lines().collect();
+                let mut twice = lines[..3001].join("\n");
+                twice.push('\n');
+                twice.push_str(&lines[3000..].join("\n"));
+                twice.push('\n');
+                twice
+            },
+            30.0,
+            Expect::Answered(&["duplicates: 1 row(s) repeated the row before them"]),
+        ),
+        (
             "time in ms",
             edit_rows(&one, |_, v| v[0] *= 1000.0),
             30.0,

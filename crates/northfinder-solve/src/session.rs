@@ -141,6 +141,9 @@ struct Front {
     screen: Screen,
     feed: Feed,
     rows: usize,
+    /// The last row pushed, and how many rows repeated the row before them to the bit.
+    last: Option<Row>,
+    duplicates: usize,
 }
 
 /// What takes the rows the screen lets through to the solvers: the accelerometer's phase, the
@@ -195,6 +198,8 @@ impl Front {
                 fed: Fed::default(),
             },
             rows: 0,
+            last: None,
+            duplicates: 0,
         })
     }
 
@@ -210,6 +215,13 @@ impl Front {
     ) -> Result<(), SolveError> {
         let index = self.rows;
         self.rows += 1;
+        // A row repeated to the bit, its time too (a logger writing a row twice), is left out
+        // and counted: a row at the same time with other readings is refused by the core.
+        if self.last == Some(row) {
+            self.duplicates += 1;
+            return Ok(());
+        }
+        self.last = Some(row);
         let (feed, screen) = (&mut self.feed, &mut self.screen);
         if self.rest.through(row.encoder) {
             return screened(screen, feed, solvers, alone, (index, line, row));
@@ -457,6 +469,7 @@ impl Front {
             Screened {
                 resting: self.rest.resting(),
                 outliers,
+                duplicates: self.duplicates,
                 ..self.screen.screened()
             },
             phases,

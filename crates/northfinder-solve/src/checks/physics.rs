@@ -163,6 +163,11 @@ pub enum Warning {
     /// The time column's intervals scatter by more than [`TIMING_WARN`] of the sampling
     /// interval.
     Timing(Timing),
+    /// Rows that repeated the row before them to the bit were left out.
+    Duplicates {
+        /// How many.
+        rows: usize,
+    },
     /// A line at three times the rotation frequency, in the gyro or the accelerometer, may
     /// come with a bias at the rotation frequency more than [`HEADING_SHARE`] of the heading's
     /// σ: a base swaying at twice the rotation frequency ([`Sway`]).
@@ -409,6 +414,11 @@ pub fn check(
     }
     if o.count > 0 {
         warnings.push(Warning::Outliers(*o));
+    }
+    if screened.duplicates > 0 {
+        warnings.push(Warning::Duplicates {
+            rows: screened.duplicates,
+        });
     }
     Ok(warnings)
 }
@@ -829,6 +839,11 @@ const ONCE_PER_REVOLUTION: &str = "; or the platform's once-per-revolution error
 impl fmt::Display for Warning {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
+            Warning::Duplicates { rows } => write!(
+                f,
+                "duplicates: {rows} row(s) repeated the row before them to the bit, their time \
+                 too (a logger writing a row twice?): left out"
+            ),
             Warning::Timing(t) => write!(
                 f,
                 "timing: {}, and the answer's σ with them: give the sampler's own times if it \

@@ -6,7 +6,14 @@
 //! gap, whose length is the time it lost (the interval less one sampling interval). Gaps are
 //! only counted here: the lock-in weighs samples as points, so a gap costs the information of
 //! the samples it lost and nothing more (a gap so long that the encoder moves more than the
-//! core's step limit is refused by the core, and named a gap by the session).
+//! core's step limit is refused by the core, and named a gap by the session). In an increment
+//! record the row after a gap covers the whole gap: a counter that counted through it holds
+//! the gap's pulses, one that lost them one sample's. That row is judged as one interval's
+//! (divided by the gap's intervals, or as it is) and released as the gap's (as it is, or
+//! multiplied by them: the rate after the gap taken across it, as a rate record's samples
+//! are), so that neither is a spike. The intervals' distance from whole sampling intervals
+//! is summed too ([`Screened::timing_scatter`]): times stamped by another clock than the
+//! sampler's.
 //!
 //! **Spikes.** Each reading x_k of each sensor channel is judged by its deviation from the median
 //! of the five around it, `x_k − median(x_{k−2}, …, x_{k+2})`: a once-per-revolution signal, a
@@ -86,7 +93,7 @@ pub struct Gaps {
     pub total: f64,
     /// The gaps after which an increment record's gyro increments held one sampling
     /// interval's pulses, not the gap's: its pulses in the gap were not logged
-    /// ([`Screen::across_gap`]).
+    /// (the screen takes the rate after the gap across it; see the module docs).
     pub held: usize,
 }
 
@@ -131,7 +138,10 @@ pub struct Screened {
     /// The first accelerometer channel's readings' sum (for their mean), and its lattice's
     /// step (0 on none).
     pub accel: (f64, f64),
-    /// Σ (r − [r])² over the intervals, r = Δt/interval and [r] the nearest whole number
+    /// The rows left out before the screen for repeating the row before them to the bit
+    /// (a logger writing a row twice).
+    pub duplicates: usize,
+    /// Σ (r − n)² over the intervals, r = Δt/interval and n the whole number nearest it
     /// (at least 1: a gap of lost samples is whole intervals), and their count
     /// ([`Screened::timing_scatter`]).
     pub timing: (f64, usize),

@@ -28,6 +28,8 @@ pub struct Reader<R> {
     /// A line read up to the source's end, without its line feed yet.
     pending: Vec<u8>,
     previous_time: Option<f64>,
+    /// The last data row read.
+    previous: Option<Row>,
     rows: usize,
     /// Bytes read from the source.
     bytes: u64,
@@ -58,6 +60,7 @@ impl<R: BufRead> Reader<R> {
             line: 0,
             pending: Vec::new(),
             previous_time: None,
+            previous: None,
             rows: 0,
             bytes: 0,
             unterminated: None,
@@ -182,7 +185,11 @@ impl<R: BufRead> Reader<R> {
             return Ok(None);
         };
         let row = columns.parse_row(&fields, &self.name, line)?;
-        if let Some(previous) = self.previous_time {
+        // A row repeated to the bit (a logger writing it twice) goes through: the session
+        // leaves it out, and says so.
+        let repeated = self.previous == Some(row);
+        self.previous = Some(row);
+        if let Some(previous) = self.previous_time.filter(|_| !repeated) {
             if row.time <= previous {
                 return Err(RecordError::TimeNotIncreasing {
                     file: self.name.clone(),

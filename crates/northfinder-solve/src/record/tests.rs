@@ -280,9 +280,11 @@ fn not_finite() {
 
 #[test]
 fn time_not_increasing() {
+    // The time repeated with other readings (a row repeated to the bit is no error: the
+    // session leaves it out, `a_row_repeated_to_the_bit_is_read`).
     for t in ["0.5", "1"] {
         let text =
-            format!("time_s,encoder_rad,gyro_rad_s,accel_m_s2\n0,1,2,3\n1,1,2,3\n{t},1,2,3\n");
+            format!("time_s,encoder_rad,gyro_rad_s,accel_m_s2\n0,1,2,3\n1,1,2,3\n{t},1,2,4\n");
         let (e, msg) = err_str(&text);
         assert!(
             matches!(e, RecordError::TimeNotIncreasing { line: 4, previous, .. }
@@ -529,4 +531,12 @@ fn reads_paper_noiseless_vector() {
             5.858712962243237e+00
         )
     );
+}
+
+#[test]
+fn a_row_repeated_to_the_bit_is_read() {
+    let text = "time_s,encoder_rad,gyro_rad_s,accel_m_s2\n0,1,2,3\n1,1,2,3\n1,1,2,3\n2,1,2,3\n";
+    let record = Record::read(text.as_bytes(), "test.csv").unwrap();
+    assert_eq!(record.rows.len(), 4);
+    assert_eq!(record.rows[1], record.rows[2]);
 }
