@@ -760,13 +760,23 @@ impl Screen {
     /// samples are, counted in [`Gaps::held`]). Judged as it was, either would be a spike
     /// (repaired to its neighbours' mean, it then put its interval's rate `f` times too low:
     /// a 2-s gap moved the navigation-grade heading 7.7° and its σ to 509′).
-    fn across_gap(&mut self, mut row: Row, dt: Option<f64>) -> (Row, f64) {
+    #[inline]
+    fn across_gap(&mut self, row: Row, dt: Option<f64>) -> (Row, f64) {
         let interval = self.screened.interval;
-        let gap = dt.filter(|&dt| self.repair && interval > 0.0 && dt > GAP_FACTOR * interval);
-        let (Some(dt), Some(before)) = (gap, self.window.as_slice().last()) else {
+        match dt {
+            Some(dt) if self.repair && interval > 0.0 && dt > GAP_FACTOR * interval => {
+                self.across(row, dt / interval)
+            }
+            _ => (row, 1.0),
+        }
+    }
+
+    /// [`Screen::across_gap`]'s row after a gap of `f` intervals.
+    #[cold]
+    fn across(&mut self, mut row: Row, f: f64) -> (Row, f64) {
+        let Some(before) = self.window.as_slice().last() else {
             return (row, 1.0);
         };
-        let f = dt / interval;
         let mut held = false;
         for (g, &previous) in row
             .gyro
@@ -816,10 +826,12 @@ impl Screen {
     /// Counts an interval of `dt` before the row of `line` if it is a gap.
     fn gap(&mut self, line: u64, dt: f64) {
         let interval = self.screened.interval;
-        // Against the nearest whole number of intervals: a gap of lost samples is one.
+        // Against the nearest whole number of intervals (at least one): a gap of lost samples
+        // is one. Below 1.5 that is 1, without a rounding call.
         let r = dt / interval;
+        let whole = if r < 1.5 { 1.0 } else { r.round() };
         let t = &mut self.screened.timing;
-        t.0 += (r - r.round().max(1.0)).powi(2);
+        t.0 += (r - whole).powi(2);
         t.1 += 1;
         if dt > GAP_FACTOR * interval {
             let lost = dt - interval;
