@@ -274,45 +274,33 @@ impl Feed {
         solvers: &mut [Solver],
         alone: bool,
     ) -> Result<(), SolveError> {
-        let (previous, interval) = (self.fed.time, self.interval);
-        if let Some(t) =
-            previous.filter(|&t| interval > 0.0 && row.time - t > GAP_FACTOR * interval)
-        {
-            if let Some(step) = self.fed.turn_across(row.time - t) {
-                return Err(SolveError::GapTooLong {
-                    index,
-                    time: row.time - t,
-                    step,
-                });
+        let interval = self.interval;
+        // The time since the row before, where it is a gap.
+        let gap_time = self
+            .fed
+            .time
+            .map(|t| row.time - t)
+            .filter(|&dt| interval > 0.0 && dt > GAP_FACTOR * interval);
+        if let Some(time) = gap_time {
+            if let Some(step) = self.fed.turn_across(time) {
+                return Err(SolveError::GapTooLong { index, time, step });
             }
         }
         self.fed.push(index, row.time, row.encoder);
         // The phase fits take an increment as a rate's sample: after a gap, as one sampling
         // interval's (it holds the gap's).
-        let gyro = match previous {
-            Some(t)
-                if self.gyro == GyroOutput::Increment
-                    && interval > 0.0
-                    && row.time - t > GAP_FACTOR * interval =>
-            {
-                row.gyro[0] * interval / (row.time - t)
-            }
+        let gyro = match gap_time {
+            Some(time) if self.gyro == GyroOutput::Increment => row.gyro[0] * interval / time,
             _ => row.gyro[0],
         };
         self.phase.add(row.time, row.encoder, row.accel[0], gyro);
         let fed = self.fed;
         let gap = |e: Error| -> SolveError {
             let e = e.with_index(fed.row(e.index().unwrap_or(0)));
-            match (e, previous) {
+            match (e, gap_time) {
                 // A step too large after a gap in the time column: rows are missing.
-                (Error::EncoderStepTooLarge { index, step }, Some(t))
-                    if interval > 0.0 && row.time - t > GAP_FACTOR * interval =>
-                {
-                    SolveError::GapTooLong {
-                        index,
-                        time: row.time - t,
-                        step,
-                    }
+                (Error::EncoderStepTooLarge { index, step }, Some(time)) => {
+                    SolveError::GapTooLong { index, time, step }
                 }
                 // A step no encoder in radians makes: the column's unit is another.
                 (Error::EncoderStepTooLarge { index, .. }, _) if not_radians(fed.step.0) => {
