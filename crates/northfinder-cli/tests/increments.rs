@@ -148,6 +148,25 @@ fn increment_record_errors_name_the_file_line() {
         step_encoder(l, 3001, 0.05); // the spin is clockwise: 2.9° back
     });
     solve_fails(&path, &["dtheta-back.csv", "line 3001", "turned back"]);
+    // One reading 2.9° back and the next on the turn again: a read-out's glitch, put back on
+    // the turn and named; the answer that of the record without it (this record's platform
+    // turns steadily and its encoder is noise-free: the turn's reading is the true one).
+    let path = edited(dir.path(), "dtheta-glitch.csv", &base, |l| {
+        let back = field(l, 3000, 1) + 0.05;
+        set_field(l, 3001, 1, &back.to_string());
+    });
+    let json = |r: Run| serde_json::from_str::<Value>(&r.stdout).unwrap();
+    let (clean, glitch) = (
+        json(solve_south_record(&dtheta_csv, true)),
+        json(solve_south_record(&path, true)),
+    );
+    let warned = glitch["warnings"].as_array().unwrap().iter().any(|w| {
+        let w = w.as_str().unwrap();
+        w.contains("encoder: 1 reading(s) off the platform's turn") && w.contains("line 3001")
+    });
+    assert!(warned, "{glitch}");
+    let moved = angle_diff_deg(num(&glitch, "azimuth_deg"), num(&clean, "azimuth_deg"));
+    assert!(moved.abs() < 1e-9, "{moved}°");
     let path = edited(dir.path(), "dtheta-stall.csv", &base, |l| {
         stall_encoder(l, 501, 1001)
     });

@@ -242,6 +242,26 @@ fn the_fields_usual_mistakes() {
             Expect::Answered(&["duplicates: 1 row(s) repeated the row before them"]),
         ),
         (
+            "the encoder read as 0 in one row (a read-out's dropout: a 150° step and back)",
+            edit_rows(&one, |k, v| {
+                if k == 3000 {
+                    v[1] = 0.0
+                }
+            }),
+            30.0,
+            Expect::Answered(&["encoder: 1 reading(s) off the platform's turn", "line 3002"]),
+        ),
+        (
+            "the encoder read as 0 in two rows in a row, and 0.01 rad off in another",
+            edit_rows(&four, |k, v| match k {
+                10_000 | 10_001 => v[1] = 0.0,
+                20_000 => v[1] += 0.01,
+                _ => {}
+            }),
+            30.0,
+            Expect::Answered(&["encoder: 3 reading(s) off the platform's turn", "worst at line 1000"]),
+        ),
+        (
             "time in ms",
             edit_rows(&one, |_, v| v[0] *= 1000.0),
             30.0,

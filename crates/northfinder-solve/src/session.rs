@@ -805,13 +805,34 @@ mod tests {
                 );
             }
         }
+        // A step of 57° from row 600 on; the same in one reading only, back on the turn in the
+        // next, is a read-out's glitch, put back on the turn by the screen.
         let mut s = samples(1000);
-        s[600].encoder = s[599].encoder + 1.0;
+        let shift = s[599].encoder + 1.0 - s[600].encoder;
+        for row in &mut s[600..] {
+            row.encoder += shift;
+        }
+        let mut glitch = samples(1000);
+        glitch[600].encoder = glitch[599].encoder + 1.0;
         for output in GyroOutput::ALL {
             let e = run(s.clone(), output).unwrap_err();
             assert!(
                 matches!(e, Error::EncoderStepTooLarge { index: 600, .. }),
                 "{output:?}: {e:?}"
+            );
+            // (Both too short to solve: the same refusal, its count of revolutions from a fit of
+            // a seventh of a turn, which a reading's last bit moves.)
+            let clean = run(samples(1000), output).unwrap_err();
+            let put_back = run(glitch.clone(), output).unwrap_err();
+            assert!(
+                matches!(
+                    (clean, put_back),
+                    (
+                        Error::TooFewRevolutions { .. },
+                        Error::TooFewRevolutions { .. }
+                    )
+                ),
+                "{output:?}: {put_back:?}"
             );
         }
     }

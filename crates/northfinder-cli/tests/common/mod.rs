@@ -250,10 +250,19 @@ pub fn field(lines: &[String], line: usize, col: usize) -> f64 {
         .unwrap()
 }
 
-/// Sets the encoder (column 1) of 1-based file line `line` to the line before's plus `delta`.
+/// Turns the encoder (column 1) by `delta` from 1-based file line `line − 1` to `line`, and
+/// every reading after it with it: the platform stepping by `delta` there and turning on from
+/// where it stepped to (a single reading off and back is a read-out's glitch, which the screen
+/// puts back on the turn).
 pub fn step_encoder(lines: &mut [String], line: usize, delta: f64) {
-    let previous = field(lines, line - 1, 1);
-    set_field(lines, line, 1, &(previous + delta).to_string());
+    let shift = field(lines, line - 1, 1) + delta - field(lines, line, 1);
+    for l in line..=lines.len() {
+        if lines[l - 1].is_empty() {
+            continue;
+        }
+        let moved = field(lines, l, 1) + shift;
+        set_field(lines, l, 1, &moved.to_string());
+    }
 }
 
 /// Sets the encoder (column 1) of the `count` 1-based file lines from `line` on to that of line

@@ -26,7 +26,7 @@ use northfinder_core::units::{ARCSEC, DEG, MICRO_G};
 use northfinder_core::Solution;
 
 use super::phase::{Slip, HEADING_SHARE, SCALE_WARN, SIGMAS};
-use super::screen::{Gaps, Outliers, Screened};
+use super::screen::{EncoderSpikes, Gaps, Outliers, Screened};
 use crate::record::GyroOutput;
 use crate::setup::Setup;
 
@@ -125,6 +125,13 @@ pub enum Implausible {
         /// Rows in all.
         rows: usize,
     },
+    /// Too many of the encoder's readings are off the platform's turn.
+    EncoderSpikes {
+        /// Readings replaced.
+        count: usize,
+        /// Rows in all.
+        rows: usize,
+    },
 }
 
 /// What an answer that stands is warned of.
@@ -140,6 +147,9 @@ pub enum Warning {
     },
     /// Rows were left out as outliers.
     Outliers(Outliers),
+    /// Encoder readings off the platform's turn were replaced by the turn's
+    /// ([`super::screen`]).
+    EncoderSpikes(EncoderSpikes),
     /// The gyro's mean is off the spin by more than [`SPIN_WARN`].
     Spin {
         /// `D_g / (cos β·ω)`.
@@ -268,6 +278,13 @@ pub fn check(
     if o.count as f64 > OUTLIERS_REFUSE * screened.rows.max(1) as f64 {
         return Err(Implausible::Outliers {
             count: o.count,
+            rows: screened.rows,
+        });
+    }
+    let spikes = screened.encoder;
+    if spikes.count as f64 > OUTLIERS_REFUSE * screened.rows.max(1) as f64 {
+        return Err(Implausible::EncoderSpikes {
+            count: spikes.count,
             rows: screened.rows,
         });
     }
@@ -414,6 +431,9 @@ pub fn check(
     }
     if o.count > 0 {
         warnings.push(Warning::Outliers(*o));
+    }
+    if spikes.count > 0 {
+        warnings.push(Warning::EncoderSpikes(spikes));
     }
     if screened.duplicates > 0 {
         warnings.push(Warning::Duplicates {
@@ -771,6 +791,13 @@ impl fmt::Display for Implausible {
                  their names say",
                 OUTLIERS_REFUSE * 100.0
             ),
+            Implausible::EncoderSpikes { count, rows } => write!(
+                f,
+                "{count} of {rows} of the encoder's readings are off the platform's turn and \
+                     back on it within two rows (more than {:.0}% of the rows): the encoder's \
+                     read-out is faulty, or its column is not the platform's angle in rad",
+                OUTLIERS_REFUSE * 100.0
+            ),
         }
     }
 }
@@ -972,6 +999,18 @@ impl fmt::Display for Warning {
                     )?;
                 }
                 Ok(())
+            }
+            Warning::EncoderSpikes(s) => {
+                let (line, size, z) = s.worst.unwrap_or((0, 0.0, 0.0));
+                write!(
+                    f,
+                    "encoder: {} reading(s) off the platform's turn and back on it within two \
+                     rows (a read-out's glitch; the worst at line {line}, {:.4}° off, {z:.3e} × \
+                     the encoder's scatter), each replaced by the turn the rows before it show: \
+                     check the encoder's read-out",
+                    s.count,
+                    size.to_degrees()
+                )
             }
             Warning::Outliers(o) => {
                 let (line, channel, z) = o.worst.unwrap_or((0, 0, 0.0));

@@ -49,6 +49,23 @@
 //! (where they share one: a spike off it leaves the lattice to the readings accepted), then
 //! that of the readings accepted.
 //!
+//! **The encoder.** A platform turns at a steady rate, so an encoder reading is judged by its
+//! distance from the turn of the two rows before it (released, so judged good),
+//! `a_k = (x_k − x_{k−1}) − ρ·(t_k − t_{k−1})` with `ρ = (x_{k−1} − x_{k−2})/(t_{k−1} − t_{k−2})`,
+//! every difference the short way round. A reading is off the turn when `|a_k|` exceeds
+//! `SPIKE · σ̂` of the encoder's `|a|` (as above: its noise and count, the sampling jitter),
+//! [`STEPS`] times the least nonzero `|a|` seen (a coarse encoder's count, whose `|a|` is 0 in
+//! most rows and one count where it changes), and [`FLOOR`] of the reading, **and** the turn
+//! resumes within two rows: one of `x_{k+1}`, `x_{k+2}` is back on the line through `x_{k−1}` at
+//! rate ρ, within the same bound. That tells a bad reading (a dropout to 0, a flipped bit, a
+//! read error: the next reading back on the platform's turn) from a change of the turn itself (a
+//! gap in the time column, a move of an index-and-dwell record, a column in degrees wrapping at
+//! 360, whose readings never come back to the line, and which the core and the session name for
+//! what they are). Such a reading is replaced by the line's, `x_{k−1} + ρ·(t_k − t_{k−1})`, in
+//! rates and increments alike (the row's sensor readings are the sensors', and kept), and
+//! counted ([`Screened::encoder`]). Left in, one reading of the navigation-grade record 0.01 rad
+//! off tripled its σ, and one read as 0 refused the record as a 110° step.
+//!
 //! A row with an
 //! outlier in any channel is left out (a gap of one sample, which costs only that sample), or,
 //! in an increment record, whose next increment's interval starts where it ends, its readings
@@ -107,6 +124,17 @@ pub struct Outliers {
     pub worst: Option<(u64, usize, f64)>,
 }
 
+/// The encoder's readings off the platform's turn, replaced by the turn's (see the module
+/// docs).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct EncoderSpikes {
+    /// Readings replaced.
+    pub count: usize,
+    /// The worst: its line, its distance from the turn (rad), and that over the encoder's
+    /// scatter σ̂ (∞ when it reads no scatter).
+    pub worst: Option<(u64, f64, f64)>,
+}
+
 /// What the screen saw of a record.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Screened {
@@ -145,6 +173,8 @@ pub struct Screened {
     /// (at least 1: a gap of lost samples is whole intervals), and their count
     /// ([`Screened::timing_scatter`]).
     pub timing: (f64, usize),
+    /// The encoder's readings replaced as off the platform's turn.
+    pub encoder: EncoderSpikes,
 }
 
 impl Screened {
@@ -448,8 +478,11 @@ pub struct Screen {
     last_time: Option<f64>,
     /// The last encoder reading, and how many rows in a row have read it.
     run: Option<(f64, usize)>,
-    /// The encoder's wraps.
+    /// The encoder's wraps, of the rows released.
     wraps: super::Wraps,
+    /// The |a| of the encoder's readings (see the module docs), and the least nonzero one.
+    encoder: Scale,
+    encoder_count: Option<f64>,
     /// The first [`LISTED`] outliers: time, line, channel and z.
     listed: Vec<(f64, u64, usize, f64)>,
     screened: Screened,
@@ -479,6 +512,8 @@ impl Screen {
             last_time: None,
             run: None,
             wraps: super::Wraps::default(),
+            encoder: Scale::new(),
+            encoder_count: None,
             listed: Vec::new(),
             screened: Screened::default(),
         }
@@ -540,7 +575,6 @@ impl Screen {
         let (row, across) = self.across_gap(row, dt);
         self.screened.rows += 1;
         self.count_repeats(Some(row.encoder));
-        self.wraps.push(row.time, row.encoder);
         self.screened.accel.0 += row.accel[0];
         let g = row.gyro[0];
         self.screened.gyro_ends = Some(self.screened.gyro_ends.map_or((g, g), |(f, _)| (f, g)));
@@ -639,7 +673,53 @@ impl Screen {
             self.scales[k].add(e.abs());
             *mean = m;
         }
+        if let Some((a, _)) = turn_off(window, p) {
+            let a = a.abs();
+            self.encoder.add(a);
+            if a > 0.0 && self.encoder_count.is_none_or(|q| a < q) {
+                self.encoder_count = Some(a);
+            }
+        }
         means
+    }
+
+    /// Judges the encoder's reading at position p (a row to be released) against the
+    /// platform's turn, and replaces it by the turn's if it is off it (see the module docs).
+    fn judge_encoder(&mut self, p: usize) {
+        let window = self.window.as_slice();
+        let Some((a, rate)) = turn_off(window, p) else {
+            return;
+        };
+        let here = window[p].row;
+        let sigma = self.encoder.sigma();
+        let bound = (SPIKE * sigma)
+            .max(STEPS * self.encoder_count.unwrap_or(0.0))
+            .max(FLOOR * here.encoder.abs());
+        // A NaN is not off (the core refuses it by name).
+        if a.is_nan() || a.abs() <= bound {
+            return;
+        }
+        let before = window[p - 1].row;
+        let line = |q: usize| {
+            let r = window[q].row;
+            northfinder_core::angle::short(r.encoder - before.encoder)
+                - rate * (r.time - before.time)
+        };
+        let resumes = (p + 1..window.len().min(p + 3)).any(|q| line(q).abs() <= bound);
+        if !resumes {
+            return;
+        }
+        self.window[p].row.encoder = before.encoder + rate * (here.time - before.time);
+        let spikes = &mut self.screened.encoder;
+        spikes.count += 1;
+        let z = if sigma > 0.0 {
+            a.abs() / sigma
+        } else {
+            f64::INFINITY
+        };
+        if spikes.worst.is_none_or(|(_, size, _)| a.abs() > size) {
+            spikes.worst = Some((self.window[p].line, a.abs(), z));
+        }
     }
 
     /// Each channel's lattice from the warm-up's readings, where they share a step (a spike
@@ -742,7 +822,9 @@ impl Screen {
                 self.scales[k].accept(here);
             }
         }
+        self.judge_encoder(p);
         let entry = self.window[p];
+        self.wraps.push(entry.row.time, entry.row.encoder);
         self.window.release(p);
         while self.pending() > 2 {
             self.window.pop_front();
@@ -860,6 +942,24 @@ fn reading(row: &Row, channels: usize, k: usize) -> f64 {
     } else {
         row.accel[k - channels]
     }
+}
+
+/// The encoder's reading at window position p against the turn of the two rows before it,
+/// `a = (x_p − x_{p−1}) − ρ·(t_p − t_{p−1})`, and that turn's rate
+/// `ρ = (x_{p−1} − x_{p−2})/(t_{p−1} − t_{p−2})` (rad/s), every difference the short way round;
+/// None for the first two rows, or where an interval is not positive.
+fn turn_off(window: &[Entry], p: usize) -> Option<(f64, f64)> {
+    use northfinder_core::angle::short;
+    if p < 2 || p >= window.len() {
+        return None;
+    }
+    let [x0, x1, x2] = [p - 2, p - 1, p].map(|q| window[q].row);
+    let (dt1, dt2) = (x1.time - x0.time, x2.time - x1.time);
+    if !(dt1 > 0.0 && dt2 > 0.0) {
+        return None;
+    }
+    let rate = short(x1.encoder - x0.encoder) / dt1;
+    Some((short(x2.encoder - x1.encoder) - rate * dt2, rate))
 }
 
 /// One sensor channel's readings in the screen's window, by window position.
@@ -1232,5 +1332,89 @@ mod tests {
         assert_eq!((o.count, o.worst.map(|w| w.0)), (1, Some(1502)));
         let o = outliers(Some((40, 0.0)));
         assert_eq!((o.count, o.worst.map(|w| w.0)), (1, Some(42)));
+    }
+
+    /// The encoder's released readings and its spikes, for rows `k` in `rows` at 100 Hz whose
+    /// reading `angle(k)` is wrapped to [0, 2π) and counted by an encoder of `bits` (an
+    /// increment record's screen when `repair`).
+    fn encoder_screen(
+        rows: impl Iterator<Item = usize>,
+        angle: impl Fn(usize) -> f64,
+        bits: u32,
+        repair: bool,
+    ) -> (Vec<(usize, f64)>, EncoderSpikes) {
+        let q = core::f64::consts::TAU / f64::from(1u32 << bits);
+        let mut screen = Screen::new(1, repair);
+        let mut out = Vec::new();
+        let mut release = |k: usize, r: Row| {
+            out.push((k, r.encoder));
+            Ok::<(), ()>(())
+        };
+        for k in rows {
+            let read = q * (angle(k).rem_euclid(core::f64::consts::TAU) / q).floor();
+            let row = Row::pair(k as f64 * 0.01, read, 0.05, 5.86);
+            screen.push(k, k as u64 + 2, row, &mut release).unwrap();
+        }
+        screen.finish(&mut release).unwrap();
+        (out, screen.screened().encoder)
+    }
+
+    /// Hand-derived: a platform turning at ±5 °/s read by a 22-bit encoder; a reading replaced
+    /// is put back on the turn within two counts, and only a reading (or two) off the turn and
+    /// back on it is one: a gap, a change of rate, a coarse count changing or flickering at
+    /// rest, a column of degrees wrapping at 360 are not.
+    #[test]
+    fn an_encoders_glitch_is_put_back_on_the_turn_and_nothing_else_is() {
+        let q = core::f64::consts::TAU / 4_194_304.0;
+        for (sign, repair) in [(1.0, true), (-1.0, false)] {
+            let turn = |k: usize| sign * 5f64.to_radians() * k as f64 * 0.01 + 0.3;
+            let (clean, none) = encoder_screen(0..3000, turn, 22, repair);
+            assert_eq!((none.count, clean.len()), (0, 3000));
+            let glitch = |k: usize| match k {
+                1500 | 2000 | 2001 => 0.0,
+                2500 => turn(k) + 1e-3,
+                _ => turn(k),
+            };
+            let (out, spikes) = encoder_screen(0..3000, glitch, 22, repair);
+            assert_eq!(spikes.count, 4, "{spikes:?}");
+            // The worst is one of the zeros (lines 1502, 2002, 2003), over a radian off.
+            let (line, size, _) = spikes.worst.unwrap();
+            assert!(
+                [1502, 2002, 2003].contains(&line) && size > 1.0,
+                "{spikes:?}"
+            );
+            for (k, read) in out {
+                let off = northfinder_core::angle::short(read - turn(k));
+                assert!(off.abs() <= 2.0 * q, "row {k}: {off:e} rad off");
+            }
+            // A gap of three seconds; the spin doubling in a row; a slower spin read by a
+            // 13-bit encoder (1.14 counts a row); at rest, a 16-bit count flickering up one
+            // count for a row every 50 rows.
+            let gap = encoder_screen((0..1000).chain(1300..3000), turn, 22, repair).1;
+            let faster = |k: usize| turn(k) + if k > 1500 { turn(k) - turn(1500) } else { 0.0 };
+            let change = encoder_screen(0..3000, faster, 22, repair).1;
+            let coarse = encoder_screen(0..3000, turn, 13, repair).1;
+            let c = core::f64::consts::TAU / 65_536.0;
+            let flicker = |k: usize| 0.3 + if k % 50 == 7 { 1.5 * c } else { 0.5 * c };
+            let rest = encoder_screen(0..3000, flicker, 16, repair).1;
+            for (what, s) in [
+                ("gap", gap),
+                ("rate", change),
+                ("13-bit", coarse),
+                ("rest", rest),
+            ] {
+                assert_eq!(s.count, 0, "{what}: {s:?}");
+            }
+        }
+        // Degrees wrapping at 360 (read with no count): the fall at each wrap stays in.
+        let mut screen = Screen::new(1, true);
+        let mut release = |_: usize, _: Row| Ok::<(), ()>(());
+        for k in 0..20_000 {
+            let degrees = (0.05 * k as f64).rem_euclid(360.0);
+            let row = Row::pair(k as f64 * 0.01, degrees, 0.05, 5.86);
+            screen.push(k, k as u64 + 2, row, &mut release).unwrap();
+        }
+        screen.finish(&mut release).unwrap();
+        assert_eq!(screen.screened().encoder.count, 0);
     }
 }
