@@ -262,6 +262,36 @@ fn the_fields_usual_mistakes() {
             Expect::Answered(&["encoder: 3 reading(s) off the platform's turn", "worst at line 1000"]),
         ),
         (
+            "the gyro read as 0 for 20 rows (a sensor's dropout)",
+            edit_rows(&one, |k, v| {
+                if (3000..3020).contains(&k) {
+                    v[2] = 0.0
+                }
+            }),
+            30.0,
+            Expect::Answered(&["stuck: 20 row(s) in 1 run(s)", "line 3002, channel 0"]),
+        ),
+        (
+            "the accelerometer read as -9999 (a logger's fill value) for 5 rows, twice",
+            edit_rows(&four, |k, v| {
+                if (1000..1005).contains(&k) || (9000..9005).contains(&k) {
+                    v[3] = -9999.0
+                }
+            }),
+            30.0,
+            Expect::Answered(&["stuck: 10 row(s) in 2 run(s)", "reading -9999"]),
+        ),
+        (
+            "an increment gyro read as 0 for 200 rows (2 s)",
+            edit_rows(&csv_with(42, &["gyro.output=\"increments\""]), |k, v| {
+                if (3000..3200).contains(&k) {
+                    v[2] = 0.0
+                }
+            }),
+            30.0,
+            Expect::Answered(&["stuck: 200 row(s) in 1 run(s)"]),
+        ),
+        (
             "time in ms",
             edit_rows(&one, |_, v| v[0] *= 1000.0),
             30.0,

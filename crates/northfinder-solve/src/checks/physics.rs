@@ -26,7 +26,7 @@ use northfinder_core::units::{ARCSEC, DEG, MICRO_G};
 use northfinder_core::Solution;
 
 use super::phase::{Slip, HEADING_SHARE, SCALE_WARN, SIGMAS};
-use super::screen::{EncoderSpikes, Gaps, Outliers, Screened};
+use super::screen::{EncoderSpikes, Gaps, Outliers, Screened, Stuck};
 use crate::record::GyroOutput;
 use crate::setup::Setup;
 
@@ -77,6 +77,10 @@ pub const BESIDE_WARN: f64 = 3.0;
 /// The fraction of rows left out as outliers beyond which a record is refused.
 pub const OUTLIERS_REFUSE: f64 = 0.01;
 
+/// The fraction of rows with a sensor reading stuck ([`super::screen`]) beyond which a record
+/// is refused: a sensor out for that long is a faulty sensor or logger, not a glitch.
+pub const STUCK_REFUSE: f64 = 0.05;
+
 /// Why a record was refused: it cannot be what its header says.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[non_exhaustive]
@@ -125,6 +129,13 @@ pub enum Implausible {
         /// Rows in all.
         rows: usize,
     },
+    /// Too many rows hold a sensor reading stuck at one value.
+    Stuck {
+        /// The stuck readings.
+        stuck: Stuck,
+        /// Rows in all.
+        rows: usize,
+    },
     /// Too many of the encoder's readings are off the platform's turn.
     EncoderSpikes {
         /// Readings replaced.
@@ -147,6 +158,9 @@ pub enum Warning {
     },
     /// Rows were left out as outliers.
     Outliers(Outliers),
+    /// Rows with a sensor reading stuck at one value were left out or repaired
+    /// ([`super::screen`]).
+    Stuck(Stuck),
     /// Encoder readings off the platform's turn were replaced by the turn's
     /// ([`super::screen`]).
     EncoderSpikes(EncoderSpikes),
@@ -278,6 +292,13 @@ pub fn check(
     if o.count as f64 > OUTLIERS_REFUSE * screened.rows.max(1) as f64 {
         return Err(Implausible::Outliers {
             count: o.count,
+            rows: screened.rows,
+        });
+    }
+    let stuck = screened.stuck;
+    if stuck.rows as f64 > STUCK_REFUSE * screened.rows.max(1) as f64 {
+        return Err(Implausible::Stuck {
+            stuck,
             rows: screened.rows,
         });
     }
@@ -434,6 +455,9 @@ pub fn check(
     }
     if spikes.count > 0 {
         warnings.push(Warning::EncoderSpikes(spikes));
+    }
+    if stuck.rows > 0 {
+        warnings.push(Warning::Stuck(stuck));
     }
     if screened.duplicates > 0 {
         warnings.push(Warning::Duplicates {
@@ -791,6 +815,15 @@ impl fmt::Display for Implausible {
                  their names say",
                 OUTLIERS_REFUSE * 100.0
             ),
+            Implausible::Stuck { stuck, rows } => write!(
+                f,
+                "{} of {rows} rows hold a sensor reading stuck at one value far from the \
+                 sensor's (more than {:.0}% of the rows; {}): the sensor or its logger is \
+                 faulty",
+                stuck.rows,
+                STUCK_REFUSE * 100.0,
+                stuck_first(stuck)
+            ),
             Implausible::EncoderSpikes { count, rows } => write!(
                 f,
                 "{count} of {rows} of the encoder's readings are off the platform's turn and \
@@ -862,6 +895,16 @@ const ONCE_PER_REVOLUTION: &str = "; or the platform's once-per-revolution error
      calibrated (an encoder's eccentricity, a rate ripple: `northfinder calibrate`), or the \
      base yaws at the rotation frequency (no window tells that from the Earth's signal): \
      these move the heading too";
+
+/// Where the first run of stuck readings began, in words.
+fn stuck_first(s: Stuck) -> String {
+    match s.first {
+        Some((line, channel, value)) => {
+            format!("the first at line {line}, channel {channel}, reading {value}")
+        }
+        None => String::from("none"),
+    }
+}
 
 impl fmt::Display for Warning {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -1000,6 +1043,16 @@ impl fmt::Display for Warning {
                 }
                 Ok(())
             }
+            Warning::Stuck(s) => write!(
+                f,
+                "stuck: {} row(s) in {} run(s) held a sensor reading stuck at one value far \
+                 from the sensor's, the platform turning on ({}: a sensor's or logger's \
+                 dropout): left out, as a gap (in an increment record the rows' pulses taken \
+                 at the rate after them); check the sensor and the logger",
+                s.rows,
+                s.runs,
+                stuck_first(s)
+            ),
             Warning::EncoderSpikes(s) => {
                 let (line, size, z) = s.worst.unwrap_or((0, 0.0, 0.0));
                 write!(

@@ -66,6 +66,22 @@
 //! counted ([`Screened::encoder`]). Left in, one reading of the navigation-grade record 0.01 rad
 //! off tripled its σ, and one read as 0 refused the record as a 110° step.
 //!
+//! **Stuck readings.** A sensor that drops out often reads one value row after row (0, a
+//! converter's full scale, a logger's fill value), and a run of three or more defeats the
+//! median of five. A reading is stuck when it repeats to the bit the row after it (or is the
+//! run's value, the run begun), lies more than the spike's bound (`SPIKE · σ̂`, [`STEPS`]
+//! steps on a lattice) and more than half the channel's level (the mean |reading| of those
+//! accepted) from the channel's last accepted reading, and the platform turns on as it did
+//! (the encoder's step within half of the step before it): a spinning gyro reads
+//! cos β·α̇ and a pendulous accelerometer cos β·g, neither anywhere near 0, while a quantized
+//! channel repeating its value, a signal crossing zero and a platform stopping at the end of a
+//! move (whose gyro then reads 0 pulses) are none of these. A stuck row is left out, a gap of
+//! one sample, and counted ([`Screened::stuck`]); in an increment record the row after a run
+//! of them is then the row after a gap (as above: its increments as one interval's, or the
+//! run's). Left in, a pendulous gyro's dropout to 0 for three rows moved
+//! the paper's heading 39° (σ 37°, warned of as base motion), and twenty refused the record as
+//! 5.5 × the Earth rate.
+//!
 //! A row with an
 //! outlier in any channel is left out (a gap of one sample, which costs only that sample), or,
 //! in an increment record, whose next increment's interval starts where it ends, its readings
@@ -135,6 +151,18 @@ pub struct EncoderSpikes {
     pub worst: Option<(u64, f64, f64)>,
 }
 
+/// The sensor readings stuck at one value, far from the channel's (see the module docs).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Stuck {
+    /// Rows left out or repaired.
+    pub rows: usize,
+    /// Runs of them (a run: consecutive stuck rows of one value in one channel).
+    pub runs: usize,
+    /// The first run's first line, its channel (0-based: gyros first, then accelerometers)
+    /// and its value.
+    pub first: Option<(u64, usize, f64)>,
+}
+
 /// What the screen saw of a record.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Screened {
@@ -175,6 +203,8 @@ pub struct Screened {
     pub timing: (f64, usize),
     /// The encoder's readings replaced as off the platform's turn.
     pub encoder: EncoderSpikes,
+    /// The sensor readings stuck at one value.
+    pub stuck: Stuck,
 }
 
 impl Screened {
@@ -483,6 +513,12 @@ pub struct Screen {
     /// The |a| of the encoder's readings (see the module docs), and the least nonzero one.
     encoder: Scale,
     encoder_count: Option<f64>,
+    /// Each channel's accepted readings, for its stuck ones.
+    good: [Accepted; COLUMNS],
+    /// Whether stuck rows of an increment record were left out before the next row judged,
+    /// and the gyro increments of theirs that were not stuck.
+    after_stuck: bool,
+    carry: [f64; 3],
     /// The first [`LISTED`] outliers: time, line, channel and z.
     listed: Vec<(f64, u64, usize, f64)>,
     screened: Screened,
@@ -514,6 +550,9 @@ impl Screen {
             wraps: super::Wraps::default(),
             encoder: Scale::new(),
             encoder_count: None,
+            good: [Accepted::default(); COLUMNS],
+            after_stuck: false,
+            carry: [0.0; 3],
             listed: Vec::new(),
             screened: Screened::default(),
         }
@@ -683,6 +722,102 @@ impl Screen {
         means
     }
 
+    /// Whether a sensor reading of the row at position p is stuck (see the module docs); the
+    /// channels' runs begun or ended.
+    fn judge_stuck(&mut self, p: usize) -> bool {
+        let window = self.window.as_slice();
+        // The platform turning on as it did: a stop (the end of a move) lets a gyro read 0.
+        let turning = || {
+            turn_off(window, p).is_some_and(|(a, rate)| {
+                let step = rate * (window[p].row.time - window[p - 1].row.time);
+                step != 0.0 && a.abs() < 0.5 * step.abs()
+            })
+        };
+        let mut stuck = false;
+        for k in 0..2 * self.channels {
+            let column = Column {
+                window,
+                channels: self.channels,
+                k,
+            };
+            let here = column.at(p).to_bits();
+            let good = self.good[k];
+            let repeats = good.run == Some(here)
+                || (p + 1 < window.len() && column.at(p + 1).to_bits() == here);
+            let Some(last) = good.last.filter(|_| repeats) else {
+                continue;
+            };
+            let far = (column.at(p) - last).abs();
+            let scale = &mut self.scales[k];
+            // One step of a lattice it shares with the readings accepted is quantization (a
+            // slow spin-up's gyro reading 1 pulse in a few rows among zeros).
+            let bound = (SPIKE * scale.sigma()).max(STEPS * scale.step_with(column.at(p)));
+            if far > bound && far > 0.5 * good.level() && turning() {
+                if good.run != Some(here) {
+                    let s = &mut self.screened.stuck;
+                    s.runs += 1;
+                    if s.first.is_none() {
+                        s.first = Some((window[p].line, k, column.at(p)));
+                    }
+                }
+                self.good[k].run = Some(here);
+                stuck = true;
+            }
+        }
+        stuck
+    }
+
+    /// A stuck row at position p: left out, as a gap of one sample. (An increment record's
+    /// next row, whose interval then starts at the row before the stuck ones, is taken as the
+    /// row after a gap: [`Screen::across_stuck`]. Filled instead, the run would carry its
+    /// fill's error into the angle: 200 rows of the navigation-grade gyro's increments filled
+    /// with their recent mean put 9″ into the platform's turn, 0.6° into the heading.)
+    #[cold]
+    fn leave_stuck<E>(
+        &mut self,
+        p: usize,
+        _release: &mut impl FnMut(usize, Row) -> Result<(), E>,
+    ) -> Result<(), E> {
+        self.screened.stuck.rows += 1;
+        if self.repair {
+            // The gyro's increments of a row left out for another channel's reading are the
+            // platform's turn: the next row takes them (as a counter that counted through).
+            let entry = self.window[p];
+            for (j, carry) in self.carry.iter_mut().enumerate().take(self.channels) {
+                let g = entry.row.gyro[j];
+                if self.good[j].run != Some(g.to_bits()) {
+                    *carry += g * entry.across;
+                }
+            }
+            self.after_stuck = true;
+        }
+        self.window.remove(p);
+        Ok(())
+    }
+
+    /// An increment record's row at position p after stuck rows left out: taken as the row
+    /// after a gap of as many intervals ([`Screen::across_gap`]), its increments as one
+    /// interval's, multiplied back when it is released.
+    #[cold]
+    fn across_stuck(&mut self, p: usize) {
+        let interval = self.screened.interval;
+        if p == 0 || interval <= 0.0 {
+            return;
+        }
+        let before = self.window[p - 1].row;
+        let entry = &mut self.window[p];
+        let f = (entry.row.time - before.time) / interval;
+        let carry = core::mem::take(&mut self.carry);
+        if f > GAP_FACTOR {
+            let mut row = entry.row;
+            for (g, carry) in row.gyro.iter_mut().zip(carry) {
+                *g = *g * entry.across + carry;
+            }
+            one_interval(&mut row, &before, f, self.channels);
+            (entry.row, entry.across) = (row, f);
+        }
+    }
+
     /// Judges the encoder's reading at position p (a row to be released) against the
     /// platform's turn, and replaces it by the turn's if it is off it (see the module docs).
     fn judge_encoder(&mut self, p: usize) {
@@ -747,6 +882,13 @@ impl Screen {
         means: Option<[f64; COLUMNS]>,
         release: &mut impl FnMut(usize, Row) -> Result<(), E>,
     ) -> Result<(), E> {
+        self.judge_encoder(p);
+        if self.judge_stuck(p) {
+            return self.leave_stuck(p, release);
+        }
+        if core::mem::take(&mut self.after_stuck) {
+            self.across_stuck(p);
+        }
         let mut worst: Option<(usize, f64)> = None;
         let window = self.window.as_slice();
         for k in 0..2 * self.channels {
@@ -820,9 +962,19 @@ impl Screen {
             for k in 0..2 * self.channels {
                 let here = reading(&self.window[p].row, self.channels, k);
                 self.scales[k].accept(here);
+                self.good[k].accept(here);
             }
         }
-        self.judge_encoder(p);
+        self.release_at(p, release)
+    }
+
+    /// Lets the row at position p (the first waiting) through, counting its encoder's wraps;
+    /// then the window keeps at most two released rows.
+    fn release_at<E>(
+        &mut self,
+        p: usize,
+        release: &mut impl FnMut(usize, Row) -> Result<(), E>,
+    ) -> Result<(), E> {
         let entry = self.window[p];
         self.wraps.push(entry.row.time, entry.row.encoder);
         self.window.release(p);
@@ -859,20 +1011,7 @@ impl Screen {
         let Some(before) = self.window.as_slice().last() else {
             return (row, 1.0);
         };
-        let mut held = false;
-        for (g, &previous) in row
-            .gyro
-            .iter_mut()
-            .zip(&before.row.gyro)
-            .take(self.channels)
-        {
-            if (*g - previous * f).abs() <= (*g - previous).abs() {
-                *g /= f;
-            } else {
-                held = true;
-            }
-        }
-        if held {
+        if one_interval(&mut row, &before.row, f, self.channels) {
             self.screened.gaps.held += 1;
         }
         (row, f)
@@ -935,12 +1074,55 @@ impl Screen {
     }
 }
 
+/// An increment record's row after `f` sampling intervals without a row (a gap, or stuck rows
+/// left out), its gyro increments as one interval's: each divided by `f` where it is nearer `f`
+/// times the row before's than that row's (a counter that counted through), else as it is
+/// (one whose pulses there were lost: true is returned).
+fn one_interval(row: &mut Row, before: &Row, f: f64, channels: usize) -> bool {
+    let mut held = false;
+    for (g, &previous) in row.gyro.iter_mut().zip(&before.gyro).take(channels) {
+        if (*g - previous * f).abs() <= (*g - previous).abs() {
+            *g /= f;
+        } else {
+            held = true;
+        }
+    }
+    held
+}
+
 /// Channel k's reading of a row of `channels` channels: gyros first, then accelerometers.
 fn reading(row: &Row, channels: usize, k: usize) -> f64 {
     if k < channels {
         row.gyro[k]
     } else {
         row.accel[k - channels]
+    }
+}
+
+/// A channel's accepted readings, as its stuck ones are judged and repaired by (see the module
+/// docs).
+#[derive(Clone, Copy, Debug, Default)]
+struct Accepted {
+    /// The last.
+    last: Option<f64>,
+    /// Σ|reading| and their count.
+    sum: f64,
+    count: u64,
+    /// The bits of the value of the stuck run the channel is in (None: in none).
+    run: Option<u64>,
+}
+
+impl Accepted {
+    fn accept(&mut self, x: f64) {
+        self.last = Some(x);
+        self.sum += x.abs();
+        self.count += 1;
+        self.run = None;
+    }
+
+    /// The mean |reading| accepted.
+    fn level(&self) -> f64 {
+        self.sum / self.count.max(1) as f64
     }
 }
 
@@ -1332,6 +1514,105 @@ mod tests {
         assert_eq!((o.count, o.worst.map(|w| w.0)), (1, Some(1502)));
         let o = outliers(Some((40, 0.0)));
         assert_eq!((o.count, o.worst.map(|w| w.0)), (1, Some(42)));
+    }
+
+    /// The rows released and the stuck readings, for 3000 rows at 100 Hz of a platform turning
+    /// `turn(k)` rad, a gyro reading `gyro(k)` and an accelerometer `accel(k)` (an increment
+    /// record's screen when `repair`).
+    fn stuck_screen(
+        turn: impl Fn(usize) -> f64,
+        gyro: impl Fn(usize) -> f64,
+        accel: impl Fn(usize) -> f64,
+        repair: bool,
+    ) -> (Vec<(usize, Row)>, Stuck) {
+        let mut screen = Screen::new(1, repair);
+        let mut out = Vec::new();
+        let mut release = |k: usize, r: Row| {
+            out.push((k, r));
+            Ok::<(), ()>(())
+        };
+        for k in 0..3000 {
+            let row = Row::pair(k as f64 * 0.01, turn(k), gyro(k), accel(k));
+            screen.push(k, k as u64 + 2, row, &mut release).unwrap();
+        }
+        screen.finish(&mut release).unwrap();
+        (out, screen.screened().stuck)
+    }
+
+    /// Hand-derived: a spinning gyro and a pendulous accelerometer, each with a noise of its
+    /// own (a hash of the row), reading 0 or a logger's fill value for runs of 3, 20 and 200
+    /// rows: each run is left out and counted, and in an increment record the row after it
+    /// carries the run's pulses (counted through) or is taken across it (lost); nothing else
+    /// is stuck: a quantized channel repeating its value, a signal crossing zero, a move's end
+    /// (the platform stopping, its gyro then reading 0 pulses).
+    #[test]
+    fn a_stuck_sensor_is_left_out_and_nothing_else_is() {
+        let noise = |k: usize| {
+            let mut z = (k as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+            z = (z ^ (z >> 31)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            (z >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let turn = |k: usize| 8.7e-4 * k as f64;
+        let gyro = |k: usize| (0.05 + 1e-5 * noise(k)) * 0.01;
+        let accel = |k: usize| 5.86 + 1e-4 * noise(k + 7777);
+        let runs = |k: usize| {
+            (500..503).contains(&k) || (1000..1020).contains(&k) || (2000..2200).contains(&k)
+        };
+        for repair in [false, true] {
+            for (fill, channel) in [(0.0, 0), (-9999.0, 1), (0.0, 1)] {
+                let g = |k: usize| {
+                    if channel == 0 && runs(k) {
+                        fill
+                    } else {
+                        gyro(k)
+                    }
+                };
+                let a = |k: usize| {
+                    if channel == 1 && runs(k) {
+                        fill
+                    } else {
+                        accel(k)
+                    }
+                };
+                let (out, stuck) = stuck_screen(turn, g, a, repair);
+                assert_eq!(
+                    (stuck.rows, stuck.runs),
+                    (223, 3),
+                    "{fill} {channel} {repair}"
+                );
+                assert_eq!(stuck.first, Some((502, channel, fill)));
+                assert_eq!(out.len(), 3000 - 223);
+                for (k, row) in out {
+                    assert!(!runs(k), "row {k} released");
+                    // The rows after the runs in an increment record: the run's pulses lost
+                    // (the gyro read 0), taken at the rate after it; or counted (the
+                    // accelerometer's dropout): its rows' increments and the row's own.
+                    let start = [500, 1000, 2000];
+                    let after = [503, 1020, 2200].iter().position(|&r| r == k);
+                    let want = match (after, repair, channel) {
+                        (Some(i), true, 0) => gyro(k) * (k - start[i] + 1) as f64,
+                        (Some(i), true, _) => (start[i]..=k).map(gyro).sum(),
+                        _ => gyro(k),
+                    };
+                    assert!((row.gyro[0] / want - 1.0).abs() < 1e-12, "row {k}: {row:?}");
+                }
+            }
+            // None stuck: an increment gyro of whole pulses repeating 52 or 53 of them; a
+            // sine crossing zero read by a 1-µg converter; a gyro reading 0 pulses once the
+            // platform has stopped at row 1500.
+            let q = 1e-5;
+            let pulses = |k: usize| if k % 7 == 3 { 53.0 } else { 52.0 } * q;
+            let crossing = |k: usize| 1e-5 * (0.17 * (k as f64 * 8.7e-4).sin() / 1e-5).round();
+            let stops = |k: usize| 8.7e-4 * k.min(1500) as f64;
+            let after_stop = |k: usize| if k <= 1500 { gyro(k) } else { 0.0 };
+            for (what, stuck) in [
+                ("pulses", stuck_screen(turn, pulses, accel, repair).1),
+                ("crossing", stuck_screen(turn, gyro, crossing, repair).1),
+                ("stop", stuck_screen(stops, after_stop, accel, repair).1),
+            ] {
+                assert_eq!(stuck.rows, 0, "{what}: {stuck:?}");
+            }
+        }
     }
 
     /// The encoder's released readings and its spikes, for rows `k` in `rows` at 100 Hz whose
