@@ -643,8 +643,8 @@ impl Screen {
         // The row two back now has both neighbours each side.
         let p = self.window.len() - 3;
         if p >= self.pending() {
-            let means = self.learn(p);
-            self.judge(p, Some(means), release)?;
+            let learnt = self.learn(p);
+            self.judge(p, Some(learnt), release)?;
         }
         Ok(())
     }
@@ -697,9 +697,9 @@ impl Screen {
         }
     }
 
-    /// Adds the |e| of the row at position p to the scales; gives each channel's mean of the
-    /// row's neighbours, which [`Screen::judge`] takes too.
-    fn learn(&mut self, p: usize) -> [f64; COLUMNS] {
+    /// Adds the |e| of the row at position p to the scales (and its encoder's |a|); gives what
+    /// [`Screen::judge`] takes too.
+    fn learn(&mut self, p: usize) -> Learnt {
         let (window, channels) = (self.window.as_slice(), self.channels);
         let mut means = [0.0; COLUMNS];
         for (k, mean) in means.iter_mut().enumerate().take(2 * channels) {
@@ -712,23 +712,25 @@ impl Screen {
             self.scales[k].add(e.abs());
             *mean = m;
         }
-        if let Some((a, _)) = turn_off(window, p) {
+        let turn = turn_off(window, p);
+        if let Some((a, _)) = turn {
             let a = a.abs();
             self.encoder.add(a);
             if a > 0.0 && self.encoder_count.is_none_or(|q| a < q) {
                 self.encoder_count = Some(a);
             }
         }
-        means
+        Learnt { means, turn }
     }
 
     /// Whether a sensor reading of the row at position p is stuck (see the module docs); the
     /// channels' runs begun or ended.
-    fn judge_stuck(&mut self, p: usize) -> bool {
+    /// `turn` is the encoder's distance from the turn and its rate ([`turn_off`]).
+    fn judge_stuck(&mut self, p: usize, turn: Option<(f64, f64)>) -> bool {
         let window = self.window.as_slice();
         // The platform turning on as it did: a stop (the end of a move) lets a gyro read 0.
         let turning = || {
-            turn_off(window, p).is_some_and(|(a, rate)| {
+            turn.is_some_and(|(a, rate)| {
                 let step = rate * (window[p].row.time - window[p - 1].row.time);
                 step != 0.0 && a.abs() < 0.5 * step.abs()
             })
@@ -740,24 +742,32 @@ impl Screen {
                 channels: self.channels,
                 k,
             };
-            let here = column.at(p).to_bits();
             let good = self.good[k];
-            let repeats = good.run == Some(here)
-                || (p + 1 < window.len() && column.at(p + 1).to_bits() == here);
-            let Some(last) = good.last.filter(|_| repeats) else {
+            let (x, Some(last)) = (column.at(p), good.last) else {
                 continue;
             };
-            let far = (column.at(p) - last).abs();
+            // The cheap tests first: more than half the channel's level (its mean |reading|)
+            // from its last reading (a NaN is not), then repeated.
+            let far = (x - last).abs();
+            if far.is_nan() || far * good.count as f64 <= 0.5 * good.sum {
+                continue;
+            }
+            let here = x.to_bits();
+            let repeats = good.run == Some(here)
+                || (p + 1 < window.len() && column.at(p + 1).to_bits() == here);
+            if !repeats {
+                continue;
+            }
             let scale = &mut self.scales[k];
             // One step of a lattice it shares with the readings accepted is quantization (a
             // slow spin-up's gyro reading 1 pulse in a few rows among zeros).
-            let bound = (SPIKE * scale.sigma()).max(STEPS * scale.step_with(column.at(p)));
-            if far > bound && far > 0.5 * good.level() && turning() {
+            let bound = (SPIKE * scale.sigma()).max(STEPS * scale.step_with(x));
+            if far > bound && turning() {
                 if good.run != Some(here) {
                     let s = &mut self.screened.stuck;
                     s.runs += 1;
                     if s.first.is_none() {
-                        s.first = Some((window[p].line, k, column.at(p)));
+                        s.first = Some((window[p].line, k, x));
                     }
                 }
                 self.good[k].run = Some(here);
@@ -820,11 +830,11 @@ impl Screen {
 
     /// Judges the encoder's reading at position p (a row to be released) against the
     /// platform's turn, and replaces it by the turn's if it is off it (see the module docs).
-    fn judge_encoder(&mut self, p: usize) {
+    /// `turn` is its distance from the turn and the turn's rate ([`turn_off`]); they are
+    /// given back as they stand after the judgement (0 from the turn if it was replaced).
+    fn judge_encoder(&mut self, p: usize, turn: Option<(f64, f64)>) -> Option<(f64, f64)> {
         let window = self.window.as_slice();
-        let Some((a, rate)) = turn_off(window, p) else {
-            return;
-        };
+        let (a, rate) = turn?;
         let here = window[p].row;
         let sigma = self.encoder.sigma();
         let bound = (SPIKE * sigma)
@@ -832,7 +842,7 @@ impl Screen {
             .max(FLOOR * here.encoder.abs());
         // A NaN is not off (the core refuses it by name).
         if a.is_nan() || a.abs() <= bound {
-            return;
+            return turn;
         }
         let before = window[p - 1].row;
         let line = |q: usize| {
@@ -842,7 +852,7 @@ impl Screen {
         };
         let resumes = (p + 1..window.len().min(p + 3)).any(|q| line(q).abs() <= bound);
         if !resumes {
-            return;
+            return turn;
         }
         self.window[p].row.encoder = before.encoder + rate * (here.time - before.time);
         let spikes = &mut self.screened.encoder;
@@ -855,6 +865,7 @@ impl Screen {
         if spikes.worst.is_none_or(|(_, size, _)| a.abs() > size) {
             spikes.worst = Some((self.window[p].line, a.abs(), z));
         }
+        Some((0.0, rate))
     }
 
     /// Each channel's lattice from the warm-up's readings, where they share a step (a spike
@@ -874,16 +885,20 @@ impl Screen {
 
     /// Judges the row at position p (the first waiting): an outlier leaves the window, a good
     /// row is released; then the window keeps at most two released rows.
-    /// `means` are the row's neighbours' means as [`Screen::learn`] gave them (None: taken
-    /// here).
+    /// `learnt` is what [`Screen::learn`] gave of the row (None: taken here; the warm-up's
+    /// rows are learnt before any is judged).
     fn judge<E>(
         &mut self,
         p: usize,
-        means: Option<[f64; COLUMNS]>,
+        learnt: Option<Learnt>,
         release: &mut impl FnMut(usize, Row) -> Result<(), E>,
     ) -> Result<(), E> {
-        self.judge_encoder(p);
-        if self.judge_stuck(p) {
+        let turn = match learnt {
+            Some(l) => l.turn,
+            None => turn_off(self.window.as_slice(), p),
+        };
+        let turn = self.judge_encoder(p, turn);
+        if self.judge_stuck(p, turn) {
             return self.leave_stuck(p, release);
         }
         if core::mem::take(&mut self.after_stuck) {
@@ -897,8 +912,8 @@ impl Screen {
                 channels: self.channels,
                 k,
             };
-            let mean = match means {
-                Some(means) => means[k],
+            let mean = match learnt {
+                Some(l) => l.means[k],
                 None => column.deviation(p).1,
             };
             // A noise-free record's deviations are round-off and curvature: the scale is kept
@@ -1099,6 +1114,15 @@ fn reading(row: &Row, channels: usize, k: usize) -> f64 {
     }
 }
 
+/// What [`Screen::learn`] takes of a row that [`Screen::judge`] takes too: each channel's mean
+/// of the row's neighbours, and the encoder's distance from the turn with the turn's rate
+/// ([`turn_off`]).
+#[derive(Clone, Copy, Debug)]
+struct Learnt {
+    means: [f64; COLUMNS],
+    turn: Option<(f64, f64)>,
+}
+
 /// A channel's accepted readings, as its stuck ones are judged and repaired by (see the module
 /// docs).
 #[derive(Clone, Copy, Debug, Default)]
@@ -1118,11 +1142,6 @@ impl Accepted {
         self.sum += x.abs();
         self.count += 1;
         self.run = None;
-    }
-
-    /// The mean |reading| accepted.
-    fn level(&self) -> f64 {
-        self.sum / self.count.max(1) as f64
     }
 }
 
