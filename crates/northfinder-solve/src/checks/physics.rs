@@ -1067,9 +1067,14 @@ impl fmt::Display for Warning {
             }
             Warning::Outliers(o) => {
                 let (line, channel, z) = o.worst.unwrap_or((0, 0, 0.0));
+                let done = if o.repaired {
+                    "replaced by their neighbours' mean"
+                } else {
+                    "left out"
+                };
                 write!(
                     f,
-                    "outliers: {} row(s) left out whose readings jump out of their neighbours \
+                    "outliers: {} row(s) whose readings jump out of their neighbours, {done} \
                      (the worst at line {line}, channel {channel}, {z:.3e} × the readings' \
                      scatter); check the logger",
                     o.count

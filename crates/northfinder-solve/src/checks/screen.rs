@@ -130,14 +130,17 @@ pub struct Gaps {
     pub held: usize,
 }
 
-/// The readings left out as outliers.
+/// The rows whose readings were outliers, left out or repaired.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Outliers {
-    /// Rows left out.
+    /// Rows left out or repaired.
     pub count: usize,
     /// The worst: its line, the channel (0-based: gyros first, then accelerometers) and
     /// |e|/σ̂.
     pub worst: Option<(u64, usize, f64)>,
+    /// Whether the rows were repaired (their readings their neighbours' mean: an increment
+    /// record's) rather than left out.
+    pub repaired: bool,
 }
 
 /// The encoder's readings off the platform's turn, replaced by the turn's (see the module
@@ -570,13 +573,19 @@ impl Screen {
         self.listed
             .iter()
             .filter(|&&(time, ..)| (from..=to).contains(&time))
-            .fold(Outliers::default(), |mut o, &(_, line, k, z)| {
-                o.count += 1;
-                if o.worst.is_none_or(|(_, _, w)| z > w) {
-                    o.worst = Some((line, k, z));
-                }
-                o
-            })
+            .fold(
+                Outliers {
+                    repaired: self.repair,
+                    ..Outliers::default()
+                },
+                |mut o, &(_, line, k, z)| {
+                    o.count += 1;
+                    if o.worst.is_none_or(|(_, _, w)| z > w) {
+                        o.worst = Some((line, k, z));
+                    }
+                    o
+                },
+            )
     }
 
     /// The record's sampling interval as settled so far (s; 0 before [`WARM_UP`] rows).
@@ -951,6 +960,7 @@ impl Screen {
         if let Some((k, z)) = worst {
             let o = &mut self.screened.outliers;
             o.count += 1;
+            o.repaired = self.repair;
             if o.worst.is_none_or(|(_, _, w)| z > w) {
                 o.worst = Some((entry.line, k, z));
             }
