@@ -792,11 +792,7 @@ impl Screen {
     /// fill's error into the angle: 200 rows of the navigation-grade gyro's increments filled
     /// with their recent mean put 9″ into the platform's turn, 0.6° into the heading.)
     #[cold]
-    fn leave_stuck<E>(
-        &mut self,
-        p: usize,
-        _release: &mut impl FnMut(usize, Row) -> Result<(), E>,
-    ) -> Result<(), E> {
+    fn leave_stuck(&mut self, p: usize) {
         self.screened.stuck.rows += 1;
         if self.repair {
             // The gyro's increments of a row left out for another channel's reading are the
@@ -811,7 +807,6 @@ impl Screen {
             self.after_stuck = true;
         }
         self.window.remove(p);
-        Ok(())
     }
 
     /// An increment record's row at position p after stuck rows left out: taken as the row
@@ -908,7 +903,8 @@ impl Screen {
         };
         let turn = self.judge_encoder(p, turn);
         if self.judge_stuck(p, turn) {
-            return self.leave_stuck(p, release);
+            self.leave_stuck(p);
+            return Ok(());
         }
         if core::mem::take(&mut self.after_stuck) {
             self.across_stuck(p);
