@@ -158,7 +158,7 @@ pub enum Warning {
     },
     /// Rows were left out as outliers.
     Outliers(Outliers),
-    /// Rows with a sensor reading stuck at one value were left out or repaired
+    /// Rows with a sensor reading stuck at one value were left out, as a gap
     /// ([`super::screen`]).
     Stuck(Stuck),
     /// Encoder readings off the platform's turn were replaced by the turn's
@@ -289,21 +289,23 @@ pub fn check(
     let mut warnings = Vec::new();
     let d = &solution.demodulation;
     let o = &screened.outliers;
-    if o.count as f64 > OUTLIERS_REFUSE * screened.rows.max(1) as f64 {
+    let beyond =
+        |count: usize, fraction: f64| count as f64 > fraction * screened.rows.max(1) as f64;
+    if beyond(o.count, OUTLIERS_REFUSE) {
         return Err(Implausible::Outliers {
             count: o.count,
             rows: screened.rows,
         });
     }
     let stuck = screened.stuck;
-    if stuck.rows as f64 > STUCK_REFUSE * screened.rows.max(1) as f64 {
+    if beyond(stuck.rows, STUCK_REFUSE) {
         return Err(Implausible::Stuck {
             stuck,
             rows: screened.rows,
         });
     }
     let spikes = screened.encoder;
-    if spikes.count as f64 > OUTLIERS_REFUSE * screened.rows.max(1) as f64 {
+    if beyond(spikes.count, OUTLIERS_REFUSE) {
         return Err(Implausible::EncoderSpikes {
             count: spikes.count,
             rows: screened.rows,

@@ -157,7 +157,7 @@ pub struct EncoderSpikes {
 /// The sensor readings stuck at one value, far from the channel's (see the module docs).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Stuck {
-    /// Rows left out or repaired.
+    /// Rows left out.
     pub rows: usize,
     /// Runs of them (a run: consecutive stuck rows of one value in one channel).
     pub runs: usize,
