@@ -298,6 +298,37 @@ fn the_fields_usual_mistakes() {
             Expect::Refused(&["milliseconds"]),
         ),
         (
+            "an increment record of which one row in 10 was logged",
+            {
+                let all = csv_with(42, &["gyro.output=\"increments\""]);
+                let mut lines = all.lines();
+                let header = lines.next().unwrap();
+                core::iter::once(header)
+                    .chain(lines.step_by(10))
+                    .map(|l| format!("{l}\n"))
+                    .collect()
+            },
+            30.0,
+            Expect::Refused(&[
+                "0.1000 × cos β·α̇",
+                "1/10 of the angle turned in its interval",
+                "keeps one row in 10",
+            ]),
+        ),
+        (
+            // Increments and encoder steps scale alike: the spin passes, the Earth rate reads
+            // 1000 × slow.
+            "an increment record's time in ms",
+            edit_rows(&csv_with(42, &["gyro.output=\"increments\""]), |_, v| {
+                v[0] *= 1000.0
+            }),
+            30.0,
+            Expect::Refused(&[
+                "× the horizontal Earth rate",
+                "samples every 10.000 s (if its times are in milliseconds, divide them by 1000)",
+            ]),
+        ),
+        (
             "one gyro sample 1e300 (four revolutions)",
             edit_rows(&four, |k, v| {
                 if k == 10_000 {

@@ -118,6 +118,8 @@ pub enum Implausible {
         ratio: f64,
         /// The latitude given, rad.
         latitude: f64,
+        /// The record's sampling interval, s (0 if unknown).
+        interval: f64,
     },
     /// A wrapped encoder's readings span more than [`TURN_REFUSE`] off 2π a turn
     /// ([`super::wrap`]).
@@ -376,7 +378,11 @@ pub fn check(
     let ratio = solution.earth_rate_ratio;
     let latitude = setup.site.latitude;
     if !(EARTH_RATE_MIN..=EARTH_RATE_MAX).contains(&ratio) {
-        return Err(Implausible::EarthRate { ratio, latitude });
+        return Err(Implausible::EarthRate {
+            ratio,
+            latitude,
+            interval: screened.interval,
+        });
     }
     let sigma = solution.sigma.azimuth;
     let off =
@@ -659,6 +665,11 @@ pub fn gravity_of_mean(setup: &Setup, screened: &Screened) -> Option<Implausible
 /// spin in rad; a column in rad or °/s on a lattice of 1 (°/s in whole degrees) is at most 57×.
 pub const COUNTS_RATIO: f64 = 1000.0;
 
+/// A sampling interval at which the Earth-rate refusal names the time column, s: a north
+/// finder samples faster than once a second (the paper's at 100 Hz), and a column of
+/// milliseconds reads 1000 × slower.
+pub const SLOW_INTERVAL: f64 = 1.0;
+
 /// Whether the gyro column grew by cos β times the encoder's travel (within 5%), as a column
 /// of the cumulative angle does.
 fn cumulative(setup: &Setup, screened: &Screened) -> bool {
@@ -701,6 +712,19 @@ fn spin_mistake(ratio: f64, interval: f64, increments: bool) -> Option<String> {
             "the time column is in microseconds: divide it by 10⁶".to_owned(),
         ),
     ];
+    // An increment record of which the logger kept one row in k, the others' pulses lost:
+    // each row's increment is one sample's, over k samples' interval.
+    let kept = (1.0 / ratio).round();
+    if increments && (2.0..=20.0).contains(&kept) {
+        candidates.push((
+            1.0 / kept,
+            format!(
+                "each row's increment is 1/{kept:.0} of the angle turned in its interval, as \
+                 when a logger keeps one row in {kept:.0} of the gyro's and drops the others' \
+                 pulses: log every row, or sum the increments of the rows between"
+            ),
+        ));
+    }
     if interval > 0.0 {
         if increments {
             candidates.push((
@@ -796,13 +820,29 @@ impl fmt::Display for Implausible {
                     )
                 }
             }
-            Implausible::EarthRate { ratio, latitude } => write!(
-                f,
-                "the gyro saw {ratio:.3} × the horizontal Earth rate latitude {:.3}° implies \
-                 (at most {EARTH_RATE_MIN}–{EARTH_RATE_MAX} can be a heading): check the latitude, \
-                 the skew, the gyro's scale and units",
-                latitude / DEG
-            ),
+            Implausible::EarthRate {
+                ratio,
+                latitude,
+                interval,
+            } => {
+                write!(
+                    f,
+                    "the gyro saw {ratio:.3} × the horizontal Earth rate latitude {:.3}° implies \
+                     (at most {EARTH_RATE_MIN}–{EARTH_RATE_MAX} can be a heading): check the \
+                     latitude, the skew, the gyro's scale and units",
+                    latitude / DEG
+                )?;
+                // An increment record's time in ms passes the spin check (increments and
+                // encoder steps scale alike) and shows here: the Earth's rate read 1000 × slow.
+                if interval >= SLOW_INTERVAL {
+                    write!(
+                        f,
+                        ", and the time column's: this record samples every {interval:.3} s \
+                         (if its times are in milliseconds, divide them by 1000)"
+                    )?;
+                }
+                Ok(())
+            }
             Implausible::EncoderTurn(turn) => turn_text(f, turn, "the encoder's", ""),
             Implausible::Timing(t) => write!(
                 f,

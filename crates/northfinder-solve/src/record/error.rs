@@ -35,7 +35,7 @@ pub enum RecordError {
     /// A required column is not in the header.
     #[error(
         "record `{file}` has no column `{column}`{}",
-        missing_text(alternative, found)
+        missing_text(column, alternative, found)
     )]
     MissingColumn {
         /// The file.
@@ -156,7 +156,7 @@ fn list_columns(found: &[String]) -> String {
     }
 }
 
-fn missing_text(alternative: &Option<String>, found: &[String]) -> String {
+fn missing_text(column: &str, alternative: &Option<String>, found: &[String]) -> String {
     let text = match alternative {
         Some(a) => format!(
             " or `{a}` (either is accepted; columns found: {})",
@@ -164,7 +164,48 @@ fn missing_text(alternative: &Option<String>, found: &[String]) -> String {
         ),
         None => format!(" (columns found: {})", list_columns(found)),
     };
-    text + &separator_hint(found)
+    let wanted: Vec<&str> = core::iter::once(column)
+        .chain(alternative.as_deref())
+        .collect();
+    text + &separator_hint(found) + &header_hint(found) + &unit_hint(&wanted, found)
+}
+
+/// What a first line of numbers says: the file has no header line (a logger that writes none).
+fn header_hint(found: &[String]) -> String {
+    if found.is_empty() || found.iter().any(|n| n.parse::<f64>().is_err()) {
+        return String::new();
+    }
+    format!(
+        ": its first line holds numbers, not names: a record's first line is a header naming \
+         its columns, e.g. `{}`",
+        super::COLUMNS.join(",")
+    )
+}
+
+/// What a column named like the missing one in other units or letters says (`time_ms` for
+/// `time_s`, `Time_s`): the names are exact, each in its unit. `wanted` is the missing column
+/// and its alternative; names are compared by their stem, the part before the first `_`.
+fn unit_hint(wanted: &[&str], found: &[String]) -> String {
+    let stem = |name: &str| name.split('_').next().unwrap_or("").to_ascii_lowercase();
+    let Some(like) = found
+        .iter()
+        .find(|n| wanted.iter().any(|w| stem(n) == stem(w)))
+    else {
+        return String::new();
+    };
+    let named = wanted
+        .iter()
+        .map(|w| format!("`{w}`"))
+        .collect::<Vec<_>>()
+        .join(" or ");
+    if wanted.iter().any(|w| w.eq_ignore_ascii_case(like)) {
+        return format!(": `{like}` is not {named}: names are matched exactly, letter case too");
+    }
+    format!(
+        ": `{like}` is not {named}: a record's columns are named exactly, each in its unit \
+         (time in s, the encoder in rad, the gyro in rad/s or its increments in rad, the \
+         accelerometer in m/s²): convert the column to the unit and rename it"
+    )
 }
 
 /// What a header of one column split by another separator than the comma says: the file's

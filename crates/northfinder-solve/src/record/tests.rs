@@ -220,11 +220,82 @@ fn another_separator_is_named() {
 
 #[test]
 fn column_names_are_exact() {
-    let (e, _) = err_str("Time_s,encoder_rad,gyro_rad_s,accel_m_s2\n0,1,2,3\n");
+    let (e, msg) = err_str("Time_s,encoder_rad,gyro_rad_s,accel_m_s2\n0,1,2,3\n");
     assert!(
         matches!(&e, RecordError::MissingColumn { column, .. } if column == "time_s"),
         "{e:?}"
     );
+    assert!(
+        msg.ends_with(": `Time_s` is not `time_s`: names are matched exactly, letter case too"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn a_column_in_other_units_is_named_with_the_unit_it_must_have() {
+    // A logger's own names: milliseconds, degrees a second. Each is refused (no silent
+    // conversion), naming the column found and the unit the record needs.
+    for (text, column, like) in [
+        (
+            "time_ms,encoder_rad,gyro_rad_s,accel_m_s2\n0,1,2,3\n",
+            "time_s",
+            "time_ms",
+        ),
+        (
+            "time_s,encoder_deg,gyro_rad_s,accel_m_s2\n0,1,2,3\n",
+            "encoder_rad",
+            "encoder_deg",
+        ),
+        (
+            "time_s,encoder_rad,gyro_deg_s,accel_m_s2\n0,1,2,3\n",
+            "gyro_rad_s",
+            "gyro_deg_s",
+        ),
+        (
+            "time_s,encoder_rad,gyro_rad_s,accel_g\n0,1,2,3\n",
+            "accel_m_s2",
+            "accel_g",
+        ),
+    ] {
+        let (e, msg) = err_str(text);
+        assert!(
+            matches!(&e, RecordError::MissingColumn { column: c, .. } if c == column),
+            "{e:?}"
+        );
+        assert!(
+            msg.contains(&format!(": `{like}` is not `{column}`")),
+            "{msg}"
+        );
+        assert!(
+            msg.contains("convert the column to the unit and rename it"),
+            "{msg}"
+        );
+    }
+    // The gyro's two names are both offered.
+    let (_, msg) = err_str("time_s,encoder_rad,gyro_deg_s,accel_m_s2\n0,1,2,3\n");
+    assert!(
+        msg.contains("`gyro_deg_s` is not `gyro_rad_s` or `gyro_dtheta_rad`"),
+        "{msg}"
+    );
+    // A column of another stem gets no such hint.
+    let (_, msg) = err_str("t,encoder_rad,gyro_rad_s,accel_m_s2\n0,1,2,3\n");
+    assert!(!msg.contains("is not"), "{msg}");
+}
+
+#[test]
+fn a_first_line_of_numbers_is_named_as_no_header() {
+    let (e, msg) = err_str("0.0,0.1,0.05,5.8\n0.01,0.2,0.05,5.8\n");
+    assert!(matches!(&e, RecordError::MissingColumn { .. }), "{e:?}");
+    assert!(
+        msg.ends_with(
+            ": its first line holds numbers, not names: a record's first line is a header \
+             naming its columns, e.g. `time_s,encoder_rad,gyro_rad_s,accel_m_s2`"
+        ),
+        "{msg}"
+    );
+    // A header of names, one of them numeric-looking, is not taken for data.
+    let (_, msg) = err_str("time,1,gyro_rad_s,accel_m_s2\n0,1,2,3\n");
+    assert!(!msg.contains("holds numbers"), "{msg}");
 }
 
 #[test]
