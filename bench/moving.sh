@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The moving-vehicle table: the navigation-grade scenario with (a) its own sway, (b) 10″ of
 # sway, (c) narrowband random sway (the scenario's own, as resonances of ζ = 0.1), (d) broadband
-# vibration, and on a still base, at 1, 2, 4
+# vibration, (e) a slow rocking near twice the rotation frequency (2″ rms of pitch, flat from
+# 0.02 to 0.04 Hz), and on a still base, at 1, 2, 4
 # and 8 revolutions: Monte Carlo σ against the still base's, mean reported σ over the Monte Carlo
 # σ, the fraction within ±2σ, and the budget's σ against the Monte Carlo's, each with its
 # standard error. Usage: bench/moving.sh [trials] [method] (200, optimal).
@@ -18,6 +19,7 @@ declare -A case=(
     [b]='base.motion=[{axis="pitch",amplitude_arcsec=10.0,frequency_hz=0.47},{axis="roll",amplitude_arcsec=10.0,frequency_hz=0.73},{axis="yaw",amplitude_arcsec=1.0,frequency_hz=0.29},{axis="pitch",amplitude_arcsec=0.2,frequency_hz=24.3},{axis="roll",amplitude_arcsec=0.2,frequency_hz=31.7}]'
     [c]='base.motion=[];base.sway=[{axis="pitch",rms_arcsec=2.0,frequency_hz=0.47,damping=0.1},{axis="roll",rms_arcsec=2.0,frequency_hz=0.73,damping=0.1}]'
     [d]='base.motion=[];base.vibration=[{axis="pitch",rms_arcsec=1.0,low_hz=5.0,high_hz=45.0},{axis="roll",rms_arcsec=1.0,low_hz=5.0,high_hz=45.0}]'
+    [e]='base.motion=[];base.vibration=[{axis="pitch",rms_arcsec=2.0,low_hz=0.02,high_hz=0.04}]'
 )
 run() { # case duration -> json
     local sets=() IFS=';'
@@ -27,7 +29,7 @@ run() { # case duration -> json
 }
 out=$(mktemp -d)
 for d in 72 144 288 576; do
-    for c in still a b c d; do run "$c" "$d" >"$out/$c-$d.json"; done
+    for c in still a b c d e; do run "$c" "$d" >"$out/$c-$d.json"; done
 done
 python3 - "$out" "$trials" <<'PY'
 import json, math, sys
@@ -37,7 +39,7 @@ print("|---|---|---|---|---|---|---|---|")
 for d in (72, 144, 288, 576):
     still = json.load(open(f"{out}/still-{d}.json"))
     s0 = still["azimuth_error_arcmin"]["std"]
-    for c in ("still", "a", "b", "c", "d"):
+    for c in ("still", "a", "b", "c", "d", "e"):
         j = json.load(open(f"{out}/{c}-{d}.json"))
         s = j["azimuth_error_arcmin"]["std"]
         rep = j["azimuth_reported_sigma_arcmin"] / s

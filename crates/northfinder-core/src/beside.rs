@@ -419,6 +419,39 @@ impl Solved {
         q
     }
 
+    /// The white-equivalent σ the heading sees, per sample: [`Solved::white_equivalent`], or,
+    /// where harmonic 3 stands out of the others beyond chance (its white-equivalent variance
+    /// `q₃/2` more than [`NEAR_F`] times theirs, `σ_o²` of [`Solved::line`]), `√(q₃/2)` if that
+    /// is the larger:
+    ///
+    /// ```text
+    /// σ_h = σ_b                       if (q₃/2)/σ_o² ≤ F
+    /// σ_h = max(σ_b, √(q₃/2))         otherwise
+    /// ```
+    ///
+    /// A base moving at about twice the rotation frequency, a tone or a band, puts one motion at
+    /// 3ω and at ω in equal parts (a tilt `A·sin(2ωt)` of a sensor turning at ω is halves of A at
+    /// both): what harmonic 3 holds is then what the signal's frequency holds, and the average
+    /// over twelve coefficients would dilute it six times (a band of pitch sway from 0.02 to
+    /// 0.04 Hz on the navigation-grade instrument: 75% of headings within 2σ). Harmonics 2, 4…7
+    /// share no motion with the signal's frequency. On white noise `(q₃/2)/σ_o²` is F(2, 10),
+    /// above [`NEAR_F`] on 2.5% of records, which raises the mean σ by 2.3%. The gate is a
+    /// trade (the rocking band, 144 s, 200 trials): at 1% it put 89.5% of its headings within
+    /// 2σ, at 2.5% 95%, at 5% 96%; the navigation-grade scenario's own mean σ rose 0.2–0.7%,
+    /// 1.5–2.2% and 2.3–3.2%. None as for [`Solved::white_equivalent`].
+    pub fn heading_level(&self, theta: &Terms, known: &[f64; FREE]) -> Option<f64> {
+        let all = self.white_equivalent(theta, known)?;
+        let Some(split) = self.split(theta, known, 3) else {
+            return Some(all);
+        };
+        let own = split.own_power / 2.0;
+        if own > NEAR_F * split.others && own.is_finite() {
+            Some(all.max(libm::sqrt(own)))
+        } else {
+            Some(all)
+        }
+    }
+
     /// The line at `k` times the rotation frequency (2 ≤ k ≤ [`TOP`]) in a channel whose fit is
     /// `theta` (`known` taken out, as in [`Solved::white_equivalent`]), against the noise the
     /// other harmonics show: its amplitude `√(c_k² + s_k²)`, and the σ of each of its
@@ -436,6 +469,17 @@ impl Solved {
     /// makes, is a motion's: a sway at 2 times the rotation frequency puts one as strong at 3
     /// times and at 1 (the signal's). None if not determined or `k` is out of range.
     pub fn line(&self, theta: &Terms, known: &[f64; FREE], k: usize) -> Option<Line> {
+        let split = self.split(theta, known, k)?;
+        let sigma = libm::sqrt(split.others * split.own_variance);
+        (split.amplitude.is_finite() && sigma.is_finite()).then_some(Line {
+            amplitude: split.amplitude,
+            sigma,
+        })
+    }
+
+    /// Harmonic k against the others ([`Solved::line`]); None if not determined or `k` is out
+    /// of 2…[`TOP`].
+    fn split(&self, theta: &Terms, known: &[f64; FREE], k: usize) -> Option<Split> {
         if !(2..=TOP).contains(&k) {
             return None;
         }
@@ -460,13 +504,41 @@ impl Solved {
                 q += free[others[i]] * inverse[i][j] * free[others[j]];
             }
         }
-        let variance = q.max(0.0) / (FREE - 2) as f64;
-        let own = (self.covariance[h + c][h + c] + self.covariance[h + s][h + s]) / 2.0;
-        let sigma = libm::sqrt(variance * own);
-        let amplitude = libm::hypot(free[c], free[s]);
-        (amplitude.is_finite() && sigma.is_finite()).then_some(Line { amplitude, sigma })
+        // Its own pair's power, `θ_kᵀ·(C_kk)⁻¹·θ_k`, by the 2×2 block's inverse.
+        let (cc, cs, ss) = (
+            self.covariance[h + c][h + c],
+            self.covariance[h + c][h + s],
+            self.covariance[h + s][h + s],
+        );
+        let det = cc * ss - cs * cs;
+        let (x, y) = (free[c], free[s]);
+        let own_power = (ss * x * x - 2.0 * cs * x * y + cc * y * y) / det;
+        Some(Split {
+            amplitude: libm::hypot(x, y),
+            own_variance: (cc + ss) / 2.0,
+            own_power: if det > 0.0 { own_power } else { f64::NAN },
+            others: q.max(0.0) / (FREE - 2) as f64,
+        })
     }
 }
+
+/// Harmonic k of a channel's side fit against the others ([`Solved::split`]).
+struct Split {
+    /// `√(c_k² + s_k²)`.
+    amplitude: f64,
+    /// `(C_cc + C_ss)/2`: each coefficient's variance over the white noise's.
+    own_variance: f64,
+    /// `θ_kᵀ·(C_kk)⁻¹·θ_k`: the pair's power over the white noise's variance (2 degrees of
+    /// freedom); NaN if its block is singular.
+    own_power: f64,
+    /// `σ_o²`: the other ten coefficients' white-equivalent variance.
+    others: f64,
+}
+
+/// The F ratio beyond which harmonic 3 sets the heading's noise level
+/// ([`Solved::heading_level`]): the upper 2.5% point of F(2, 10), whose tail is
+/// `(1 + 2f/10)^(−5)` exactly, so `f = 5·(40^(1/5) − 1) = 5.4564`.
+pub const NEAR_F: f64 = 5.456_396;
 
 /// The harmonic coefficients of a fit, `known` taken out.
 fn free(theta: &Terms, known: &[f64; FREE]) -> [f64; FREE] {
@@ -611,24 +683,7 @@ mod tests {
     fn a_line_stands_against_the_other_harmonics() {
         let n = 7200;
         let eps = 1e-3;
-        let (mut gram, mut values) = (Gram::default(), [0.0; TERMS]);
-        for k in 0..n {
-            let x = core::f64::consts::TAU * (k as f64 + 0.5) / n as f64;
-            let mut t = basis(libm::cos(x), libm::sin(x), 0.0);
-            t[3] = x;
-            let others: f64 = [2.0, 4.0, 5.0, 6.0, 7.0]
-                .iter()
-                .map(|&h| eps * libm::cos(h * x + 0.3 * h))
-                .sum();
-            let y = 4.0 + 0.3 * libm::cos(x) + 0.02 * libm::cos(3.0 * x - 0.6) + others;
-            gram.add(&t, 1.0);
-            add_values(&mut values, &t, y);
-        }
-        let a = gram.full();
-        // Without the trend, which the harmonics' sines lean on: whole revolutions make the
-        // harmonics orthogonal to everything else.
-        let solved = Solved::without_trend(&a, &a).unwrap();
-        let theta = solved.theta(&values);
+        let (solved, theta) = tones(n, 0.02, eps);
         let line = solved.line(&theta, &[0.0; FREE], 3).unwrap();
         assert!((line.amplitude - 0.02).abs() < 1e-12, "{line:?}");
         let expected = eps / core::f64::consts::SQRT_2;
@@ -645,6 +700,60 @@ mod tests {
         assert!((fifth.sigma / others - 1.0).abs() < 1e-9, "{fifth:?}");
         assert!(solved.line(&theta, &[0.0; FREE], 1).is_none());
         assert!(solved.line(&theta, &[0.0; FREE], 8).is_none());
+    }
+
+    /// The fit of n uniform samples over one revolution of `4 + 0.3·cos x + third·cos(3x − 0.6)`
+    /// and tones of amplitude `eps` at harmonics 2, 4, 5, 6, 7, without the trend (which the
+    /// harmonics' sines lean on: whole revolutions make the harmonics orthogonal to everything
+    /// else); and its θ.
+    fn tones(n: usize, third: f64, eps: f64) -> (Solved, Terms) {
+        let (mut gram, mut values) = (Gram::default(), [0.0; TERMS]);
+        for k in 0..n {
+            let x = core::f64::consts::TAU * (k as f64 + 0.5) / n as f64;
+            let mut t = basis(libm::cos(x), libm::sin(x), 0.0);
+            t[3] = x;
+            let others: f64 = [2.0, 4.0, 5.0, 6.0, 7.0]
+                .iter()
+                .map(|&h| eps * libm::cos(h * x + 0.3 * h))
+                .sum();
+            let y = 4.0 + 0.3 * libm::cos(x) + third * libm::cos(3.0 * x - 0.6) + others;
+            gram.add(&t, 1.0);
+            add_values(&mut values, &t, y);
+        }
+        let a = gram.full();
+        let solved = Solved::without_trend(&a, &a).unwrap();
+        let theta = solved.theta(&values);
+        (solved, theta)
+    }
+
+    /// Harmonic 3 sets the heading's level where it stands out, by hand (as in
+    /// [`a_line_stands_against_the_other_harmonics`]: `C = (2/n)·1` on whole revolutions, so a
+    /// tone of amplitude a at a harmonic has `q = (n/2)·a²`): a tone 0.02 against ε = 10⁻³ at
+    /// the others has `(q₃/2)/σ_o² = 0.02²/ε² = 400`, beyond [`NEAR_F`]: the level is
+    /// `√(q₃/2) = √(n/4)·0.02`, above the twelve's average `√((n/2)·(0.02² + 5ε²)/12)`. At 2ε
+    /// the ratio is 4, within chance: the twelve's average, unchanged.
+    #[test]
+    fn harmonic_three_sets_the_level_where_it_stands_out() {
+        let n = 7200;
+        let eps = 1e-3;
+        let level = |third: f64| {
+            let (solved, theta) = tones(n, third, eps);
+            let all = solved.white_equivalent(&theta, &[0.0; FREE]).unwrap();
+            (solved.heading_level(&theta, &[0.0; FREE]).unwrap(), all)
+        };
+        let half = 0.5 * n as f64;
+        let (strong, all) = level(0.02);
+        let expected = libm::sqrt(half / 2.0) * 0.02;
+        assert!(
+            (strong / expected - 1.0).abs() < 1e-9,
+            "{strong} vs {expected}"
+        );
+        let average = libm::sqrt(half * (0.02 * 0.02 + 5.0 * eps * eps) / 12.0);
+        assert!((all / average - 1.0).abs() < 1e-9, "{all} vs {average}");
+        let (weak, all) = level(2.0 * eps);
+        assert_eq!(weak, all);
+        let average = libm::sqrt(half * (4.0 * eps * eps + 5.0 * eps * eps) / 12.0);
+        assert!((weak / average - 1.0).abs() < 1e-9, "{weak} vs {average}");
     }
 
     /// A record holding only the model and a known tone at harmonic 3: σ_b² is the tone's power

@@ -833,8 +833,8 @@ impl Run {
         };
         let levels = Levels {
             side: (
-                fits.and_then(|(s, g, _)| s.white_equivalent(&g, ripple)),
-                fits.and_then(|(s, _, a)| s.white_equivalent(&a, &[0.0; FREE])),
+                fits.and_then(|(s, g, _)| s.heading_level(&g, ripple)),
+                fits.and_then(|(s, _, a)| s.heading_level(&a, &[0.0; FREE])),
             ),
             white: (white(d.gyro_d2), white(d.accel_d2)),
             square: self.gyro.reference == Reference::Square,

@@ -39,3 +39,29 @@ fn the_optimal_method_keeps_its_sigma_on_a_swaying_vehicle() {
     let f = m.azimuth_within_2sigma;
     assert!((0.913..=0.996).contains(&f), "within 2σ: {f}");
 }
+
+/// A base rocking slowly near twice the rotation frequency (2″ rms of pitch, flat from 0.02 to
+/// 0.04 Hz, 2ω = 0.0278 Hz; 144 s): a sensor turning at ω sees each of its components at
+/// f − ω, where the signal is, and at f + ω, around harmonic 3, in equal parts. Averaged over
+/// the twelve harmonic coefficients the σ put 79% of 200 headings within 2σ; with harmonic 3
+/// setting the level where it stands out ([`northfinder_core::beside::Solved::heading_level`])
+/// the fraction of 400 trials (fixed seed) must be the binomial's around 0.9545, SE
+/// √(0.9545·0.0455/400) = 1.04%: within 4 SE, [0.913, 0.996].
+#[test]
+fn a_base_rocking_at_twice_the_rotation_frequency_keeps_its_sigma_honest() {
+    let rocking = common::scenario(
+        "navigation-grade",
+        &[
+            "sampling.duration_s=144.0",
+            "base.vibration=[{axis=\"pitch\",rms_arcsec=2.0,low_hz=0.02,high_hz=0.04}]",
+        ],
+    );
+    let m = run(&rocking, Method::Optimal, 400, 13).unwrap();
+    let f = m.azimuth_within_2sigma;
+    println!(
+        "σ {:.3e}, reported/σ {:.3}, within 2σ {f:.3}",
+        m.azimuth.std,
+        m.azimuth_reported_sigma / m.azimuth.std
+    );
+    assert!((0.913..=0.996).contains(&f), "within 2σ: {f}");
+}

@@ -18,8 +18,10 @@ use common::{noise_free_paper, paper};
 /// rightly call unsteady): the optimal method removes it, in all octants and both spin
 /// directions; its own σ is small beside the white-noise record's 7.8·10⁻⁵ rad (0.27′): the side
 /// fit takes the ripple's second-order harmonics (≈ cos β·ω·r₁·r₂ at 3×, cos β·ω·r²/2 at 2×,
-/// which the encoder fit's first-order rate does not predict) for noise, ≤ 1.45·10⁻⁵ rad
-/// measured, under 2·10⁻⁵ rad: at most 3% of the noisy record's σ in quadrature. Its removal is the encoder fit's first-order rate
+/// which the encoder fit's first-order rate does not predict) for noise: either ripple alone
+/// ≤ 1.45·10⁻⁵ rad measured, under 2·10⁻⁵ rad, at most 3% of the noisy record's σ in
+/// quadrature; both, whose line at 3× then sets the level as a base rocking at 2× would
+/// (2.2·10⁻⁵ rad measured), under 3·10⁻⁵ rad, 7%. Its removal is the encoder fit's first-order rate
 /// `α̇ ≈ ω·(1 + b·cos − a·sin)`: exact to 1e-5° for either ripple alone (measured ≈ 3e-6°), and
 /// with both, off by their cross term, second order: a rate error of at most ≈ cos β·ω·r₁·r₂
 /// against the Earth-rate signal Ω cos φ·sin β, so the bound is 1e-5° plus that ratio (2.2e-3°
@@ -55,7 +57,14 @@ fn noise_free_ripple_is_removed() {
                     err.abs() < bound,
                     "r {r1} {r2}, A {azimuth}, ω {rate}: error {err:e}° (bound {bound:e}°)"
                 );
-                assert!(s.sigma.azimuth < 2e-5, "σ {}", s.sigma.azimuth);
+                // Both ripples make a line at 3× (their cross term), which the σ counts as
+                // it would a base rocking at 2× ([`northfinder_core::beside::Solved::heading_level`]).
+                let sigma_bound = if r1 * r2 > 0.0 { 3e-5 } else { 2e-5 };
+                assert!(
+                    s.sigma.azimuth < sigma_bound,
+                    "r {r1} {r2}, A {azimuth}, ω {rate}: σ {}",
+                    s.sigma.azimuth
+                );
                 if r1 > 0.0 {
                     // The 1× ripple is what enters the heading (2× alone makes no 1× signal).
                     assert!(perr.abs() > 0.3, "the paper method should suffer: {perr}°");

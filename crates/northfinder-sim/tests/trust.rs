@@ -959,10 +959,13 @@ proptest::proptest! {
 }
 
 /// The noise beside the rotation frequency is calibrated: on the paper instrument (white noise,
-/// one revolution) the square of the σ's ratio to what the white noise gives is
-/// 1.1157²·χ²₁₂/12 (twelve harmonic coefficients, the coverage factor), of mean 1.2447 and
-/// standard deviation 1.2447·√(2/12) = 0.508, so the mean over 40 records lies within
-/// 1.2447 ± 4·0.508/√40 = 1.2447 ± 0.321. With 5″ rms of roll sway at 0.6 Hz (ζ = 0.1, whose
+/// one revolution) the square of the σ's ratio to what the white noise gives is 1.1157²·L (the
+/// coverage factor), L the level [`northfinder_core::beside::Solved::heading_level`] sets:
+/// χ²₁₂/12 over the twelve harmonic coefficients, or harmonic 3's χ²₂/2 where that is more than
+/// 5.4564 times the other ten's χ²₁₀/10 and the larger. E[L] = 1.0648 and sd(L) = 0.6224 (4·10⁵
+/// draws of twelve squared normals in Python, SE 0.001: `random.seed(1)`); so the ratio² has
+/// mean 1.2447·1.0648 = 1.3254 and sd 1.2447·0.6224 = 0.7747, and the mean over 40 records lies
+/// within 1.3254 ± 4·0.7747/√40 = 1.3254 ± 0.490. With 5″ rms of roll sway at 0.6 Hz (ζ = 0.1, whose
 /// floor below the resonance reaches the rotation frequency itself, where no window rejects it)
 /// every record's ratio is beyond the warning's 3.
 #[test]
@@ -977,7 +980,7 @@ fn the_noise_beside_the_rotation_frequency_is_calibrated() {
         .sum::<f64>()
         / n as f64;
     println!("beside ratio², mean over {n} white-noise records: {mean_square:.3}");
-    assert!((mean_square - 1.2447).abs() < 0.321, "{mean_square}");
+    assert!((mean_square - 1.3254).abs() < 0.490, "{mean_square}");
     let sway = "base.sway=[{axis=\"roll\",rms_arcsec=5.0,frequency_hz=0.6,damping=0.1}]";
     for seed in 1..=5 {
         let r = ratio(&csv_with(seed, &[sway]));

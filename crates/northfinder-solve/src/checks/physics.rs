@@ -70,8 +70,12 @@ pub const PULSE_WARN: f64 = 2.0 * ARCSEC;
 /// the lock-in's window beyond what its taper rejects, a rippling platform). The σ counts it
 /// (it is the noise beside the rotation frequency, [`northfinder_core::beside`]), so the
 /// warning says why the σ is large and what would shrink it. On white noise the ratio's square
-/// is `1.1157²·χ²₁₂/12` (the σ's coverage factor, 12 degrees of freedom): P(χ²₁₂ > 86.7) ≈
-/// 10⁻¹³.
+/// is `1.1157²·L` (the σ's coverage factor), L the level
+/// [`northfinder_core::beside::Solved::heading_level`] sets: `χ²₁₂/12` (P(χ²₁₂ > 86.7) ≈
+/// 10⁻¹³), or harmonic 3's `χ²₂/2` where it stands out, above 7.23 with P ≈ e^{−7.23}·0.79 =
+/// 6·10⁻⁴ (less where the other window, which the σ's choice may keep, does not stand out):
+/// warned on none of 4000 paper-scenario and 2000 navigation-grade 144-s records (`montecarlo
+/// --json`, `base_motion_warned_fraction`).
 pub const BESIDE_WARN: f64 = 3.0;
 
 /// The fraction of rows left out as outliers beyond which a record is refused.
@@ -541,8 +545,11 @@ pub fn beside_ratio(solution: &Solution) -> Option<f64> {
 /// heading error is `tan φ` times its tilt, which rarely reaches half the heading's σ): a
 /// warning on 0, 1 and 0 of those 2000 records, and on 1 of the 4000. At 5 the gyro's z's were
 /// above it on 0.24% of the 144-s records. What the threshold leaves: a sway's line below it,
-/// whose bias the σ then half counts (1″ of pitch at twice the rotation frequency on the
-/// navigation-grade instrument: warned in 21% of 200 trials, and 66% of all 200 within 2σ).
+/// which the σ counts where it stands out of the other harmonics beyond chance
+/// ([`northfinder_core::beside::Solved::heading_level`]; 1″ of pitch at twice the rotation
+/// frequency on the navigation-grade instrument, 144 s: warned in 20% of 200 trials, and 94%
+/// of all 200 within 2σ, 66% when the σ averaged the line over the twelve coefficients; 0.5″:
+/// 84%, its line mostly within chance).
 pub const LINE_SIGMAS: f64 = 6.0;
 
 /// What the lines at three times the rotation frequency say of a base swaying at twice it
