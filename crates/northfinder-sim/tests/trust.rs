@@ -269,7 +269,7 @@ fn the_fields_usual_mistakes() {
                 }
             }),
             30.0,
-            Expect::Answered(&["stuck: 20 row(s) in 1 run(s)", "line 3002, channel 0"]),
+            Expect::Answered(&["stuck: 20 row(s) in 1 run(s)", "line 3002, the gyro, reading 0"]),
         ),
         (
             "the accelerometer read as -9999 (a logger's fill value) for 5 rows, twice",
@@ -279,7 +279,7 @@ fn the_fields_usual_mistakes() {
                 }
             }),
             30.0,
-            Expect::Answered(&["stuck: 10 row(s) in 2 run(s)", "reading -9999"]),
+            Expect::Answered(&["stuck: 10 row(s) in 2 run(s)", "the accelerometer, reading -9999"]),
         ),
         (
             "an increment gyro read as 0 for 200 rows (2 s)",

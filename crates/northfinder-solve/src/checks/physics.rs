@@ -949,7 +949,7 @@ const ONCE_PER_REVOLUTION: &str = "; or the platform's once-per-revolution error
 fn stuck_first(s: Stuck) -> String {
     match s.first {
         Some((line, channel, value)) => {
-            format!("the first at line {line}, channel {channel}, reading {value}")
+            format!("the first at line {line}, {channel}, reading {value}")
         }
         None => String::from("none"),
     }
@@ -1115,7 +1115,7 @@ impl fmt::Display for Warning {
                 )
             }
             Warning::Outliers(o) => {
-                let (line, channel, z) = o.worst.unwrap_or((0, 0, 0.0));
+                let (line, channel, z) = o.worst.unwrap_or_default();
                 let done = if o.repaired {
                     "replaced by their neighbours' mean"
                 } else {
@@ -1124,7 +1124,7 @@ impl fmt::Display for Warning {
                 write!(
                     f,
                     "outliers: {} row(s) whose readings jump out of their neighbours, {done} \
-                     (the worst at line {line}, channel {channel}, {z:.3e} × the readings' \
+                     (the worst at line {line}, {channel}, {z:.3e} × the readings' \
                      scatter); check the logger",
                     o.count
                 )

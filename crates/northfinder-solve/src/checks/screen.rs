@@ -135,9 +135,8 @@ pub struct Gaps {
 pub struct Outliers {
     /// Rows left out or repaired.
     pub count: usize,
-    /// The worst: its line, the channel (0-based: gyros first, then accelerometers) and
-    /// |e|/σ̂.
-    pub worst: Option<(u64, usize, f64)>,
+    /// The worst: its line, its sensor and |e|/σ̂.
+    pub worst: Option<(u64, Sensor, f64)>,
     /// Whether the rows were repaired (their readings their neighbours' mean: an increment
     /// record's) rather than left out.
     pub repaired: bool,
@@ -161,9 +160,33 @@ pub struct Stuck {
     pub rows: usize,
     /// Runs of them (a run: consecutive stuck rows of one value in one channel).
     pub runs: usize,
-    /// The first run's first line, its channel (0-based: gyros first, then accelerometers)
-    /// and its value.
-    pub first: Option<(u64, usize, f64)>,
+    /// The first run's first line, its sensor and its value.
+    pub first: Option<(u64, Sensor, f64)>,
+}
+
+/// One of a record's sensor columns, as a message names it: `the gyro` or `the accelerometer`
+/// of a pair, `gyro 2` or `accelerometer 3` of a triad.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Sensor {
+    /// The channel, 0-based: the gyros first, then the accelerometers.
+    pub index: usize,
+    /// The gyro–accelerometer channels of the record (1 for a pair, 3 for a triad).
+    pub channels: usize,
+}
+
+impl core::fmt::Display for Sensor {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        let (kind, k) = if self.index < self.channels {
+            ("gyro", self.index)
+        } else {
+            ("accelerometer", self.index - self.channels)
+        };
+        if self.channels > 1 {
+            write!(f, "{kind} {}", k + 1)
+        } else {
+            write!(f, "the {kind}")
+        }
+    }
 }
 
 /// What the screen saw of a record.
@@ -538,6 +561,14 @@ pub const LISTED: usize = 4096;
 pub const REST_ROWS: usize = 256;
 
 impl Screen {
+    /// Channel `index`'s sensor (gyros first, then accelerometers).
+    fn sensor(&self, index: usize) -> Sensor {
+        Sensor {
+            index,
+            channels: self.channels,
+        }
+    }
+
     /// A screen for rows of `channels` gyro–accelerometer channels, whose outlier rows are
     /// repaired (`repair`: increments) or left out (rates).
     pub fn new(channels: usize, repair: bool) -> Self {
@@ -581,7 +612,7 @@ impl Screen {
                 |mut o, &(_, line, k, z)| {
                     o.count += 1;
                     if o.worst.is_none_or(|(_, _, w)| z > w) {
-                        o.worst = Some((line, k, z));
+                        o.worst = Some((line, self.sensor(k), z));
                     }
                     o
                 },
@@ -773,10 +804,11 @@ impl Screen {
             let bound = (SPIKE * scale.sigma()).max(STEPS * scale.step_with(x));
             if far > bound && turning() {
                 if good.run != Some(here) {
+                    let sensor = self.sensor(k);
                     let s = &mut self.screened.stuck;
                     s.runs += 1;
                     if s.first.is_none() {
-                        s.first = Some((window[p].line, k, x));
+                        s.first = Some((window[p].line, sensor, x));
                     }
                 }
                 self.good[k].run = Some(here);
@@ -954,11 +986,12 @@ impl Screen {
         }
         let entry = self.window[p];
         if let Some((k, z)) = worst {
+            let sensor = self.sensor(k);
             let o = &mut self.screened.outliers;
             o.count += 1;
             o.repaired = self.repair;
             if o.worst.is_none_or(|(_, _, w)| z > w) {
-                o.worst = Some((entry.line, k, z));
+                o.worst = Some((entry.line, sensor, z));
             }
             if self.listed.len() < LISTED {
                 self.listed.push((entry.row.time, entry.line, k, z));
@@ -1332,6 +1365,17 @@ mod tests {
     }
     use super::*;
 
+    /// A sensor is named as the record's columns are: the pair's gyro and accelerometer, a
+    /// triad's by number from 1.
+    #[test]
+    fn a_sensor_is_named_by_its_column() {
+        let name = |index, channels| Sensor { index, channels }.to_string();
+        assert_eq!(name(0, 1), "the gyro");
+        assert_eq!(name(1, 1), "the accelerometer");
+        assert_eq!(name(1, 3), "gyro 2");
+        assert_eq!(name(5, 3), "accelerometer 3");
+    }
+
     /// The bin from the float's bits is the formula's, for values at and beside every quarter
     /// octave's edge (±1 and ±4 ulps, ±10⁻⁹), at powers of two, across the bins' range and past
     /// it, for subnormals, infinity and NaN, and for 10⁵ values spread over 400 octaves.
@@ -1605,7 +1649,11 @@ mod tests {
                     (223, 3),
                     "{fill} {channel} {repair}"
                 );
-                assert_eq!(stuck.first, Some((502, channel, fill)));
+                let sensor = Sensor {
+                    index: channel,
+                    channels: 1,
+                };
+                assert_eq!(stuck.first, Some((502, sensor, fill)));
                 assert_eq!(out.len(), 3000 - 223);
                 for (k, row) in out {
                     assert!(!runs(k), "row {k} released");
