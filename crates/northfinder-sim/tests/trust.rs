@@ -292,6 +292,22 @@ fn the_fields_usual_mistakes() {
             Expect::Answered(&["stuck: 200 row(s) in 1 run(s)"]),
         ),
         (
+            // An uncalibrated accelerometer's bias: the heading as it was, the bias measured.
+            "an accelerometer with a 10-mg bias",
+            edit_rows(&one, |_, v| v[3] += 0.01 * g),
+            30.0,
+            Expect::Answered(&["gravity: the accelerometer saw 1.017", "A bias leaves the heading"]),
+        ),
+        (
+            // Its scale 5% off: the tilt 5% off, the heading by up to tan 30°·5%·2.63° = 4.6′
+            // (the tilt as solved, 5% over the paper's 2.5°; 4.3–4.4′ measured, 15 of its σ):
+            // warned with that bound.
+            "an accelerometer's scale 5% off",
+            edit_rows(&one, |_, v| v[3] *= 1.05),
+            30.0,
+            Expect::Warned(&["gravity: the accelerometer saw 1.050", "heading by up to 4.56"]),
+        ),
+        (
             "time in ms",
             edit_rows(&one, |_, v| v[0] *= 1000.0),
             30.0,

@@ -22,7 +22,7 @@
 
 use core::fmt;
 
-use northfinder_core::units::{ARCSEC, DEG, MICRO_G};
+use northfinder_core::units::{ARCMIN, ARCSEC, DEG, MICRO_G};
 use northfinder_core::Solution;
 
 use super::phase::{Slip, HEADING_SHARE, SCALE_WARN, SIGMAS};
@@ -34,10 +34,17 @@ use crate::setup::Setup;
 pub const SPIN_REFUSE: f64 = 0.05;
 /// … and warned of.
 pub const SPIN_WARN: f64 = 0.01;
-/// The gravity ratio off 1 beyond which a record is refused (10 000 µg).
-pub const GRAVITY_REFUSE: f64 = 0.01;
-/// … and warned of (2000 µg).
+/// The gravity ratio off 1 beyond which a record is refused: 10% (at the skew's cos β = 0.577,
+/// an accelerometer's bias of 57 mg). The units a logger may use are far beyond it (g: 0.102,
+/// mg: 102, ft/s²: 3.28); within it an accelerometer's own bias and scale, which an
+/// uncalibrated one has by a few mg (1% was refused before: a 10-mg bias, which leaves the
+/// heading as it is, was refused as "check the units").
+pub const GRAVITY_REFUSE: f64 = 0.1;
+/// … and warned of (2000 µg), with the heading error a scale or skew of that share would make
+/// through the tilt ([`Warning::Gravity`]).
 pub const GRAVITY_WARN: f64 = 0.002;
+/// The gravity ratio below which the accelerometer reads none: a dead channel.
+pub const GRAVITY_DEAD: f64 = 0.01;
 /// The Earth-rate ratio below which (or above [`EARTH_RATE_MAX`]) a heading is refused.
 pub const EARTH_RATE_MIN: f64 = 0.5;
 /// See [`EARTH_RATE_MIN`].
@@ -179,6 +186,10 @@ pub enum Warning {
     Gravity {
         /// `|f|/g`.
         ratio: f64,
+        /// The heading error, rad, were it the accelerometer's scale or skew that is off by
+        /// `ratio − 1`: the tilt off by that share, which the heading takes `tan φ` times,
+        /// `tan φ·|ratio − 1|·tilt` (a bias leaves both as they are).
+        heading: f64,
     },
     /// The accelerometer's signal slips in phase against the encoder's angle
     /// ([`super::phase`]), by more than [`HEADING_SHARE`] of the heading's σ.
@@ -375,7 +386,10 @@ pub fn check(
         });
     }
     if (ratio - 1.0).abs() > GRAVITY_WARN {
-        warnings.push(Warning::Gravity { ratio });
+        let a = &solution.attitude;
+        let tilt = a.pitch.hypot(a.roll);
+        let heading = setup.site.latitude.tan().abs() * (ratio - 1.0).abs() * tilt;
+        warnings.push(Warning::Gravity { ratio, heading });
     }
     // The Earth rate: its ratio's σ is the heading's (a relative error of the horizontal rate
     // vector's length has the same noise as its angle).
@@ -800,7 +814,8 @@ impl fmt::Display for Implausible {
             Implausible::Gravity { ratio, sign, codes } => {
                 write!(
                     f,
-                    "the accelerometer saw {ratio:.4} × normal gravity (1 within 1%)"
+                    "the accelerometer saw {ratio:.4} × normal gravity (1 within {:.0}%)",
+                    GRAVITY_REFUSE * 100.0
                 )?;
                 let near = |x: f64| (ratio / x - 1.0).abs() < 0.03;
                 if codes {
@@ -819,7 +834,7 @@ impl fmt::Display for Implausible {
                     f.write_str(": the accelerometer is in g: multiply its column by 9.80665")
                 } else if near(1000.0 / 9.80665) {
                     f.write_str(": the accelerometer is in mg: multiply its column by 0.00980665")
-                } else if ratio < GRAVITY_REFUSE {
+                } else if ratio < GRAVITY_DEAD {
                     f.write_str(": it reads no gravity (a dead channel, or a column of zeros?)")
                 } else {
                     f.write_str(
@@ -1151,12 +1166,15 @@ impl fmt::Display for Warning {
                 "spin: the gyro's mean is {ratio:.4} × cos β·α̇ (expected 1 within 1%): a scale \
                  factor, skew or drift of that size? the drift estimate carries it"
             ),
-            Warning::Gravity { ratio } => write!(
+            Warning::Gravity { ratio, heading } => write!(
                 f,
                 "gravity: the accelerometer saw {ratio:.5} × normal gravity (≈ {:+.0} µg): a \
-                 scale factor, skew or bias of that size? check the height (--height-m) and \
-                 the units",
-                (ratio - 1.0) * 9.80665 / MICRO_G
+                 scale factor, skew or bias of that size? A bias leaves the heading as it is; \
+                 a scale factor or skew off by that share moves the tilt by it, and the \
+                 heading by up to {:.3}′ (tan φ × the tilt's share): check the height \
+                 (--height-m), the skew and the units, or calibrate the accelerometer",
+                (ratio - 1.0) * 9.80665 / MICRO_G,
+                heading / ARCMIN
             ),
             Warning::Hemisphere {
                 ratio,
@@ -1370,7 +1388,7 @@ mod tests {
         refused(assessed(0.0, 1.0, 1.0, 1e-9), "reads no spin");
     }
 
-    /// |f|/g: within 0.2% silent, to 1% warned, beyond refused; g and mg named.
+    /// |f|/g: within 0.2% silent, to 10% warned, beyond refused; g and mg named.
     #[test]
     fn gravity_thresholds() {
         assert_eq!(assessed(1.0, 1.0019, 1.0, 1e-9).unwrap(), vec![]);
@@ -1378,7 +1396,11 @@ mod tests {
             assessed(1.0, 1.005, 1.0, 1e-9).unwrap()[..],
             [Warning::Gravity { .. }]
         ));
-        refused(assessed(1.0, 1.0101, 1.0, 1e-9), "1.0101");
+        assert!(matches!(
+            assessed(1.0, 1.099, 1.0, 1e-9).unwrap()[..],
+            [Warning::Gravity { .. }]
+        ));
+        refused(assessed(1.0, 1.101, 1.0, 1e-9), "1.1010");
         refused(assessed(1.0, 1.0 / 9.80665, 1.0, 1e-9), "in g");
         refused(assessed(1.0, 1000.0 / 9.80665, 1.0, 1e-9), "in mg");
         refused(assessed(1.0, -1.0, 1.0, 1e-9), "sign is flipped");
