@@ -292,6 +292,20 @@ fn the_fields_usual_mistakes() {
             Expect::Answered(&["stuck: 200 row(s) in 1 run(s)"]),
         ),
         (
+            // 1000 × the spin, as a time column in ms would read it, but at 100 Hz.
+            "gyro in mrad/s",
+            edit_rows(&one, |_, v| v[2] *= 1000.0),
+            30.0,
+            Expect::Refused(&["the gyro is in mrad/s", "divide its column by 1000"]),
+        ),
+        (
+            // 100 × gravity, 2% from mg's 101.97.
+            "accelerometer in cm/s²",
+            edit_rows(&one, |_, v| v[3] *= 100.0),
+            30.0,
+            Expect::Refused(&["in cm/s² (gal): multiply its column by 0.01"]),
+        ),
+        (
             // An uncalibrated accelerometer's bias: the heading as it was, the bias measured.
             "an accelerometer with a 10-mg bias",
             edit_rows(&one, |_, v| v[3] += 0.01 * g),

@@ -700,6 +700,38 @@ fn cumulative(setup: &Setup, screened: &Screened) -> bool {
     })
 }
 
+/// The unit an accelerometer's column is in, if its gravity ratio is one's (within 3%, the
+/// nearest: mg reads 101.97 and cm/s² 100, 2% apart).
+fn gravity_unit(ratio: f64) -> Option<&'static str> {
+    [
+        (
+            1.0 / STANDARD_GRAVITY,
+            "the accelerometer is in g: multiply its column by 9.80665",
+        ),
+        (
+            1000.0 / STANDARD_GRAVITY,
+            "the accelerometer is in mg: multiply its column by 0.00980665",
+        ),
+        (
+            100.0,
+            "the accelerometer is in cm/s² (gal): multiply its column by 0.01",
+        ),
+        (
+            1000.0,
+            "the accelerometer is in mm/s²: multiply its column by 0.001",
+        ),
+        (
+            1.0 / 0.3048,
+            "the accelerometer is in ft/s²: multiply its column by 0.3048",
+        ),
+    ]
+    .into_iter()
+    .map(|(x, unit)| ((ratio / x - 1.0).abs(), unit))
+    .filter(|(off, _)| *off < 0.03)
+    .min_by(|a, b| a.0.total_cmp(&b.0))
+    .map(|(_, unit)| unit)
+}
+
 /// The common mistake a spin ratio points at, if any (within 3%).
 fn spin_mistake(ratio: f64, interval: f64, increments: bool) -> Option<String> {
     let near = |x: f64| x != 0.0 && (ratio / x - 1.0).abs() < 0.03;
@@ -724,14 +756,31 @@ fn spin_mistake(ratio: f64, interval: f64, increments: bool) -> Option<String> {
             DEG,
             "the encoder is in degrees: multiply its column by π/180".to_owned(),
         ),
-        (
-            1000.0,
-            "the time column is in milliseconds: divide it by 1000".to_owned(),
-        ),
-        (
-            1e6,
-            "the time column is in microseconds: divide it by 10⁶".to_owned(),
-        ),
+        // A time column in ms or µs reads the spin 10³ or 10⁶ times slow, and its samples as
+        // far apart; a gyro in mrad/s or µrad/s reads 10³ or 10⁶ times fast at a sampler's
+        // interval.
+        if interval >= SLOW_INTERVAL {
+            (
+                1000.0,
+                "the time column is in milliseconds: divide it by 1000".to_owned(),
+            )
+        } else {
+            (
+                1000.0,
+                "the gyro is in mrad/s (mrad an increment): divide its column by 1000".to_owned(),
+            )
+        },
+        if interval >= 1000.0 * SLOW_INTERVAL {
+            (
+                1e6,
+                "the time column is in microseconds: divide it by 10⁶".to_owned(),
+            )
+        } else {
+            (
+                1e6,
+                "the gyro is in µrad/s (µrad an increment): divide its column by 10⁶".to_owned(),
+            )
+        },
     ];
     // An increment record of which the logger kept one row in k, the others' pulses lost:
     // each row's increment is one sample's, over k samples' interval.
@@ -830,10 +879,8 @@ impl fmt::Display for Implausible {
                     )
                 } else if sign < 0.0 && near(1.0) {
                     f.write_str(": its sign is flipped (its mean is negative): negate its column")
-                } else if near(1.0 / 9.80665) {
-                    f.write_str(": the accelerometer is in g: multiply its column by 9.80665")
-                } else if near(1000.0 / 9.80665) {
-                    f.write_str(": the accelerometer is in mg: multiply its column by 0.00980665")
+                } else if let Some(unit) = gravity_unit(ratio) {
+                    write!(f, ": {unit}")
                 } else if ratio < GRAVITY_DEAD {
                     f.write_str(": it reads no gravity (a dead channel, or a column of zeros?)")
                 } else {
@@ -1376,7 +1423,9 @@ mod tests {
             assessed(0.01, 1.0, 1.0, 1e-9),
             "angle increments, not rates",
         );
-        refused(assessed(1000.0, 1.0, 1.0, 1e-9), "milliseconds");
+        // At a sampler's interval a ratio of 1000 is the gyro's unit (a time column in ms
+        // would read the samples 10 s apart: `trust.rs`'s "time in ms").
+        refused(assessed(1000.0, 1.0, 1.0, 1e-9), "the gyro is in mrad/s");
         refused(
             assessed(180.0 / std::f64::consts::PI, 1.0, 1.0, 1e-9),
             "°/s",
