@@ -292,6 +292,24 @@ fn the_fields_usual_mistakes() {
             Expect::Answered(&["stuck: 200 row(s) in 1 run(s)"]),
         ),
         (
+            "encoder in turns, one revolution (no wrap inside)",
+            edit_rows(&one, |_, v| v[1] = (v[1] / std::f64::consts::TAU).rem_euclid(1.0)),
+            30.0,
+            Expect::Refused(&["within [0, 1]", "if the column holds turns", "multiply it by 2π"]),
+        ),
+        (
+            "encoder in turns, four revolutions",
+            edit_rows(&four, |_, v| v[1] = (v[1] / std::f64::consts::TAU).rem_euclid(1.0)),
+            30.0,
+            Expect::Refused(&["as a column of turns", "wraps at 1", "multiply it by 2π"]),
+        ),
+        (
+            "encoder in gradians",
+            edit_rows(&one, |_, v| v[1] *= 200.0 / core::f64::consts::PI),
+            30.0,
+            Expect::Refused(&["the encoder is in gradians (400 a turn)"]),
+        ),
+        (
             // 1000 × the spin, as a time column in ms would read it, but at 100 Hz.
             "gyro in mrad/s",
             edit_rows(&one, |_, v| v[2] *= 1000.0),

@@ -30,12 +30,15 @@ pub enum SolveError {
         step: f64,
     },
     /// The encoder's reading changed in one row by more than a turn in radians can (or fell by
-    /// about 360, as a column of degrees does at its wrap): the column is not in radians.
+    /// about 360, as a column of degrees does at its wrap, or by about 1, as a column of turns
+    /// does): the column is not in radians.
     EncoderUnits {
         /// The row, 0-based.
         index: usize,
         /// The column's change across it, in the column's unit.
         step: f64,
+        /// Whether it is a column of turns wrapping at 1.
+        turns: bool,
     },
     /// The record cannot be what its header says ([`crate::checks::physics`]).
     Implausible(Implausible),
@@ -145,6 +148,14 @@ impl fmt::Display for SolveError {
                 "the encoder's reading jumped by {step:+.4} in one row, as a column of degrees \
                  does where it wraps at 360 (a turn is 2π rad): the column must be in radians; \
                  multiply it by π/180"
+            ),
+            SolveError::EncoderUnits {
+                step, turns: true, ..
+            } => write!(
+                f,
+                "the encoder's reading changed by {step:+.6} in one row, as a column of turns (a \
+                 fraction of a revolution) does where it wraps at 1 (a turn is 2π rad): the \
+                 column must be in radians; multiply it by 2π"
             ),
             SolveError::EncoderUnits { step, .. } => write!(
                 f,

@@ -261,8 +261,18 @@ fn screened(
 /// radians cannot make: more than a turn and the largest step
 /// ([`northfinder_core::finder::MAX_STEP`]). A 22-bit encoder's counts step by 582 a row at
 /// 5 °/s and 100 Hz; a column of degrees falls by about 360 where it wraps.
-fn not_radians(d: f64) -> bool {
+fn not_radians(d: f64, reading: f64) -> bool {
     d.abs() > core::f64::consts::TAU + northfinder_core::finder::MAX_STEP
+        || turns_wrap(reading - d, reading)
+}
+
+/// Whether an encoder's readings `from` and `to` in consecutive rows are a column of turns
+/// wrapping at 1: from within a step of 1 to within a step of 0, or back (a step of at most
+/// [`northfinder_core::finder::MAX_STEP`] is an eighth of a turn).
+pub(crate) fn turns_wrap(from: f64, to: f64) -> bool {
+    let step = northfinder_core::finder::MAX_STEP / core::f64::consts::TAU;
+    let (low, high) = (0.0..=step, 1.0 - step..=1.0);
+    (high.contains(&from) && low.contains(&to)) || (low.contains(&from) && high.contains(&to))
 }
 
 impl Feed {
@@ -303,10 +313,13 @@ impl Feed {
                     SolveError::GapTooLong { index, time, step }
                 }
                 // A step no encoder in radians makes: the column's unit is another.
-                (Error::EncoderStepTooLarge { index, .. }, _) if not_radians(fed.step.0) => {
+                (Error::EncoderStepTooLarge { index, .. }, _)
+                    if not_radians(fed.step.0, fed.encoder) =>
+                {
                     SolveError::EncoderUnits {
                         index,
                         step: fed.step.0,
+                        turns: turns_wrap(fed.encoder - fed.step.0, fed.encoder),
                     }
                 }
                 (e, _) => SolveError::Core(e),
@@ -414,13 +427,17 @@ impl Solver {
 
 impl Front {
     /// The core's refusal of the answer, as the rows explain it: a tilt out of range from an
-    /// accelerometer whose mean is not gravity is that (its unit named).
+    /// accelerometer whose mean is not gravity is that (its unit named); too few revolutions
+    /// from an encoder whose readings all lie in [0, 1] and travel a turn or more is an encoder
+    /// in turns.
     fn refusal(&self, e: Error) -> SolveError {
         match e {
             Error::TiltOutOfRange { .. } => {
                 physics::gravity_of_mean(&self.setup, &self.screen.screened())
                     .map_or(SolveError::Core(e), SolveError::Implausible)
             }
+            Error::TooFewRevolutions { .. } => physics::encoder_in_turns(&self.screen.screened())
+                .map_or(SolveError::Core(e), SolveError::Implausible),
             e => SolveError::Core(e),
         }
     }

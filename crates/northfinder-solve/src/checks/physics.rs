@@ -132,6 +132,12 @@ pub enum Implausible {
         /// The record's sampling interval, s (0 if unknown).
         interval: f64,
     },
+    /// Too few revolutions from an encoder whose readings all lie within [0, 1] and travel
+    /// about a turn or more: a column of turns? ([`encoder_in_turns`]).
+    EncoderInTurns {
+        /// The travel, in the column's unit.
+        turns: f64,
+    },
     /// A wrapped encoder's readings span more than [`TURN_REFUSE`] off 2π a turn
     /// ([`super::wrap`]).
     EncoderTurn(super::Turn),
@@ -681,6 +687,20 @@ pub fn gravity_of_mean(setup: &Setup, screened: &Screened) -> Option<Implausible
     })
 }
 
+/// The refusal of a record too short for the core whose encoder may hold turns, not radians:
+/// its readings all within [0, 1] (a column of turns wraps at 1), their travel nine tenths of
+/// one or more (read as radians, a sixth of a revolution; a record of one revolution in turns
+/// travels one less a step). None otherwise.
+pub fn encoder_in_turns(screened: &Screened) -> Option<Implausible> {
+    let (lo, hi) = screened.encoder_range?;
+    let slack = 1e-9;
+    (lo >= -slack && hi <= 1.0 + slack && screened.travel >= 0.9).then_some(
+        Implausible::EncoderInTurns {
+            turns: screened.travel,
+        },
+    )
+}
+
 /// A gyro column of whole numbers whose mean is more than this many times the spin it must
 /// see holds counts ([`Implausible::Spin`]): a pulse of 0.1″–10″ reads 2·10⁴–2·10⁶ times the
 /// spin in rad; a column in rad or °/s on a lattice of 1 (°/s in whole degrees) is at most 57×.
@@ -755,6 +775,10 @@ fn spin_mistake(ratio: f64, interval: f64, increments: bool) -> Option<String> {
         (
             DEG,
             "the encoder is in degrees: multiply its column by π/180".to_owned(),
+        ),
+        (
+            core::f64::consts::PI / 200.0,
+            "the encoder is in gradians (400 a turn): multiply its column by π/200".to_owned(),
         ),
         // A time column in ms or µs reads the spin 10³ or 10⁶ times slow, and its samples as
         // far apart; a gyro in mrad/s or µrad/s reads 10³ or 10⁶ times fast at a sampler's
@@ -913,6 +937,14 @@ impl fmt::Display for Implausible {
                 Ok(())
             }
             Implausible::EncoderTurn(turn) => turn_text(f, turn, "the encoder's", ""),
+            Implausible::EncoderInTurns { turns } => write!(
+                f,
+                "the record holds {:.4} revolutions of the platform, its encoder's readings \
+                 all within [0, 1] and travelling {turns:.4}: if the column holds turns (a \
+                 fraction of a revolution, wrapping at 1), multiply it by 2π; in radians at \
+                 least one whole revolution is needed",
+                turns / core::f64::consts::TAU
+            ),
             Implausible::Timing(t) => write!(
                 f,
                 "{}, more than this record's checks of them can pass: give the sampler's own \

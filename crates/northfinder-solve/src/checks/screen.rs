@@ -217,6 +217,9 @@ pub struct Screened {
     pub gyro_ends: Option<(f64, f64)>,
     /// The encoder's travel, every step the short way round, rad.
     pub travel: f64,
+    /// The encoder's smallest and largest readings (None before a row): a column of turns,
+    /// wrapped at 1, lies within [0, 1].
+    pub encoder_range: Option<(f64, f64)>,
     /// The first accelerometer channel's readings' sum (for their mean), and its lattice's
     /// step (0 on none).
     pub accel: (f64, f64),
@@ -657,6 +660,12 @@ impl Screen {
         self.screened.accel.0 += row.accel[0];
         let g = row.gyro[0];
         self.screened.gyro_ends = Some(self.screened.gyro_ends.map_or((g, g), |(f, _)| (f, g)));
+        let e = row.encoder;
+        self.screened.encoder_range = Some(
+            self.screened
+                .encoder_range
+                .map_or((e, e), |(lo, hi)| (lo.min(e), hi.max(e))),
+        );
         self.window.push_back(Entry {
             index,
             line,
