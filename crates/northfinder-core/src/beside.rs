@@ -28,8 +28,11 @@
 //! frequency (on white noise it is σ²·χ²₁₂/12 exactly for w = 1). The lock-in's own noise
 //! formula carries it to I and Q: a σ that sees the noise where the heading does, not the
 //! sample-to-sample scatter (which a vibration or a pulse counter makes tens of times larger
-//! than the noise at the rotation frequency). Basis order (1, cos, sin, τ, cos 2, sin 2, …,
-//! cos 7, sin 7), all of α + δ: the encoder fit's ([`crate::finder::EncoderFit`]).
+//! than the noise at the rotation frequency). Where harmonic 3 stands out of the others beyond
+//! chance its own power sets the level instead, if larger ([`Solved::heading_level`]): a base
+//! moving near twice the rotation frequency puts as much at the signal's frequency as there.
+//! Basis order (1, cos, sin, τ, cos 2, sin 2, …, cos 7, sin 7), all of α + δ: the encoder fit's
+//! ([`crate::finder::EncoderFit`]).
 
 use crate::lockin::invert;
 
@@ -433,12 +436,12 @@ impl Solved {
     /// 3ω and at ω in equal parts (a tilt `A·sin(2ωt)` of a sensor turning at ω is halves of A at
     /// both): what harmonic 3 holds is then what the signal's frequency holds, and the average
     /// over twelve coefficients would dilute it six times (a band of pitch sway from 0.02 to
-    /// 0.04 Hz on the navigation-grade instrument: 75% of headings within 2σ). Harmonics 2, 4…7
-    /// share no motion with the signal's frequency. On white noise `(q₃/2)/σ_o²` is F(2, 10),
-    /// above [`NEAR_F`] on 2.5% of records, which raises the mean σ by 2.3%. The gate is a
-    /// trade (the rocking band, 144 s, 200 trials): at 1% it put 89.5% of its headings within
-    /// 2σ, at 2.5% 95%, at 5% 96%; the navigation-grade scenario's own mean σ rose 0.2–0.7%,
-    /// 1.5–2.2% and 2.3–3.2%. None as for [`Solved::white_equivalent`].
+    /// 0.04 Hz on the navigation-grade instrument, 144 s: 79% of 200 headings within 2σ).
+    /// Harmonics 2, 4…7 share no motion with the signal's frequency. On white noise
+    /// `(q₃/2)/σ_o²` is F(2, 10), above [`NEAR_F`] on 2.5% of records, which raises the mean σ
+    /// by 2.3%. The gate is a trade (the rocking band, 144 s, 200 trials): at 1% it put 89.5%
+    /// of its headings within 2σ, at 2.5% 95%, at 5% 96%; the navigation-grade scenario's own
+    /// mean σ rose 0.2–0.7%, 1.5–2.2% and 2.3–3.2%. None as for [`Solved::white_equivalent`].
     pub fn heading_level(&self, theta: &Terms, known: &[f64; FREE]) -> Option<f64> {
         let all = self.white_equivalent(theta, known)?;
         let Some(split) = self.split(theta, known, 3) else {
