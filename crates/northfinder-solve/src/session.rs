@@ -260,7 +260,8 @@ fn screened(
 /// Whether an encoder's change in one row, `d` in the column's unit, is one that a column in
 /// radians cannot make: more than a turn and the largest step
 /// ([`northfinder_core::finder::MAX_STEP`]). A 22-bit encoder's counts step by 582 a row at
-/// 5 °/s and 100 Hz; a column of degrees falls by about 360 where it wraps.
+/// 5 °/s and 100 Hz; a column of degrees falls by about 360 where it wraps; a column of
+/// turns, arriving at `reading`, by about 1 ([`turns_wrap`]).
 fn not_radians(d: f64, reading: f64) -> bool {
     d.abs() > core::f64::consts::TAU + northfinder_core::finder::MAX_STEP
         || turns_wrap(reading - d, reading)
@@ -269,7 +270,7 @@ fn not_radians(d: f64, reading: f64) -> bool {
 /// Whether an encoder's readings `from` and `to` in consecutive rows are a column of turns
 /// wrapping at 1: from within a step of 1 to within a step of 0, or back (a step of at most
 /// [`northfinder_core::finder::MAX_STEP`] is an eighth of a turn).
-pub(crate) fn turns_wrap(from: f64, to: f64) -> bool {
+fn turns_wrap(from: f64, to: f64) -> bool {
     let step = northfinder_core::finder::MAX_STEP / core::f64::consts::TAU;
     let (low, high) = (0.0..=step, 1.0 - step..=1.0);
     (high.contains(&from) && low.contains(&to)) || (low.contains(&from) && high.contains(&to))
