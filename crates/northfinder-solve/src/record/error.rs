@@ -83,6 +83,22 @@ pub enum RecordError {
         /// The offending text, trimmed (cut short when long).
         value: String,
     },
+    /// The first line under the header holds no number at all: a second header line (a line
+    /// of units, say).
+    #[error(
+        "record `{file}`, line {line}: no column of this line holds a number (`{fields}`): a \
+         second header line (of units?) — a record has one header line naming its columns, each \
+         in its unit (time in s, the encoder in rad, …), and rows of numbers under it: delete \
+         this line, or start it with `#` (a comment)"
+    )]
+    SecondHeader {
+        /// The file.
+        file: String,
+        /// The line of the file.
+        line: u64,
+        /// Its first fields, trimmed, joined by "`, `".
+        fields: String,
+    },
     /// A value is NaN or infinite (or overflows to infinity).
     #[error("record `{file}`, line {line}, column `{column}`: `{value}` is not finite")]
     NotFinite {

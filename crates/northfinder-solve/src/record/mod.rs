@@ -2,8 +2,9 @@
 //!
 //! # Format
 //!
-//! A record is a CSV file with one sample a row. The first non-blank line is a header, which is
-//! required; it must name these four columns, the gyro's as one of two alternatives:
+//! A record is a CSV file with one sample a row. The first line that is neither blank nor a
+//! comment (below) is a header, which is required; it must name these four columns, the gyro's
+//! as one of two alternatives:
 //!
 //! ```text
 //! time_s,encoder_rad,gyro_rad_s,accel_m_s2
@@ -42,7 +43,11 @@
 //!   accepted). [`Layout::gyro`] tells which one the file had.
 //! - Every row has as many fields as the header. Fields may carry surrounding whitespace, which
 //!   is trimmed before parsing, and surrounding double quotes. Blank lines (empty or whitespace
-//!   only), trailing ones included, are skipped.
+//!   only), trailing ones included, are skipped, and so are comments: lines whose first
+//!   character other than whitespace is `#`, anywhere in the file (a logger's settings above
+//!   the header); before the header, a comment that names the record's columns is the header
+//!   (`# time_s,encoder_rad,…`, as some loggers write it). A first line under the header that holds no number at all (a line of units)
+//!   is an error of its own, which says so.
 //! - Every value must parse as an `f64` and be finite (no `NaN`, no `inf`, no overflow to
 //!   infinity).
 //! - `time_s` must be strictly increasing from row to row. `encoder_rad` is *not* checked here

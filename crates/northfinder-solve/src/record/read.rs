@@ -157,15 +157,30 @@ impl<R: BufRead> Reader<R> {
     }
 
     /// One line (its bytes, line feed included or not): the header, a data row, or nothing (a
-    /// blank line).
+    /// blank line, or a comment: a line whose first character other than whitespace is `#`,
+    /// as loggers write their settings above the header; before the header, a comment that
+    /// names the record's columns is the header).
     fn line(&mut self, bytes: &[u8]) -> Result<Option<(u64, Row)>, RecordError> {
         self.line += 1;
         let line = self.line;
         let bytes = bytes.strip_suffix(b"\n").unwrap_or(bytes);
         let bytes = bytes.strip_suffix(b"\r").unwrap_or(bytes);
-        if bytes.iter().all(u8::is_ascii_whitespace) {
+        // A byte-order mark opens the file, whatever its first line is.
+        let bytes = match line {
+            1 => bytes.strip_prefix("\u{feff}".as_bytes()).unwrap_or(bytes),
+            _ => bytes,
+        };
+        let text = bytes.trim_ascii_start();
+        if text.is_empty() {
             return Ok(None);
         }
+        let (bytes, comment) = match text.strip_prefix(b"#") {
+            // Before the header, a comment that names the record's columns is its header
+            // (`# time_s,encoder_rad,…`, as some loggers write it); any other is skipped.
+            Some(rest) if self.columns.is_none() => (rest, true),
+            Some(_) => return Ok(None),
+            None => (bytes, false),
+        };
         let mut fields = Vec::new();
         for (k, field) in bytes.split(|&b| b == b',').enumerate() {
             fields.push(
@@ -177,14 +192,31 @@ impl<R: BufRead> Reader<R> {
             );
         }
         let Some(columns) = &self.columns else {
-            self.columns = Some(Columns::from_header(
-                fields.iter().copied(),
-                &self.name,
-                line,
-            )?);
+            let header = Columns::from_header(fields.iter().copied(), &self.name, line);
+            self.columns = match (header, comment) {
+                (Ok(columns), _) => Some(columns),
+                (Err(_), true) => None,
+                (Err(e), false) => return Err(e),
+            };
             return Ok(None);
         };
-        let row = columns.parse_row(&fields, &self.name, line)?;
+        let row = columns
+            .parse_row(&fields, &self.name, line)
+            .map_err(|e| match e {
+                RecordError::NotANumber { .. } if self.rows == 0 && no_numbers(&fields) => {
+                    RecordError::SecondHeader {
+                        file: self.name.clone(),
+                        line,
+                        fields: fields
+                            .iter()
+                            .take(4)
+                            .map(|f| f.trim())
+                            .collect::<Vec<_>>()
+                            .join("`, `"),
+                    }
+                }
+                e => e,
+            })?;
         // A row repeated to the bit (a logger writing it twice) goes through: the session
         // leaves it out, and says so.
         let repeated = self.previous == Some(row);
@@ -203,6 +235,19 @@ impl<R: BufRead> Reader<R> {
         self.rows += 1;
         Ok(Some((line, row)))
     }
+}
+
+/// Whether no field of a line is a number: a second header line (of units, say), where the
+/// first data row should be.
+fn no_numbers(fields: &[&str]) -> bool {
+    fields.iter().all(|f| {
+        let f = f.trim();
+        let f = f
+            .strip_prefix('"')
+            .and_then(|t| t.strip_suffix('"'))
+            .unwrap_or(f);
+        f.parse::<f64>().is_err()
+    })
 }
 
 /// The file lines of the last rows read: a row error names one of the last few rows read (the

@@ -147,6 +147,60 @@ fn blank_and_crlf_lines_are_accepted() {
 }
 
 #[test]
+fn comments_are_skipped_and_counted_as_lines() {
+    // A logger's settings above the header, and a note among the rows.
+    let text = "# logger v2.1, started 2026-12-21T10:00:00Z\n  # site: roof\n\
+                time_s,encoder_rad,gyro_rad_s,accel_m_s2\n0,1,2,3\n# paused\n1,2,3,4\n2,3,x,5\n";
+    let (e, msg) = err_str(text);
+    assert!(
+        matches!(e, RecordError::NotANumber { line: 7, .. }),
+        "{e:?}"
+    );
+    assert!(msg.contains("line 7"), "{msg}");
+    let r = read_str(&text.replace("2,3,x,5\n", "")).unwrap();
+    assert_eq!(
+        samples(&r),
+        vec![sample(0.0, 1.0, 2.0, 3.0), sample(1.0, 2.0, 3.0, 4.0)]
+    );
+}
+
+#[test]
+fn a_commented_header_is_the_header() {
+    let r = read_str("\u{feff}# run 7\n# time_s, encoder_rad, gyro_rad_s, accel_m_s2\n0,1,2,3\n")
+        .unwrap();
+    assert_eq!(samples(&r), vec![sample(0.0, 1.0, 2.0, 3.0)]);
+    // Once the header is read, a comment naming columns is only a comment.
+    let r = read_str(
+        "time_s,encoder_rad,gyro_rad_s,accel_m_s2\n0,1,2,3\n#time_s,encoder_rad,gyro_rad_s,accel_m_s2\n",
+    )
+    .unwrap();
+    assert_eq!(r.len(), 1);
+}
+
+#[test]
+fn a_line_of_units_under_the_header_is_named() {
+    let (e, msg) = err_str("time_s,encoder_rad,gyro_rad_s,accel_m_s2\ns,rad,rad/s,m/s2\n0,1,2,3\n");
+    assert!(
+        matches!(e, RecordError::SecondHeader { line: 2, .. }),
+        "{e:?}"
+    );
+    assert!(msg.contains("(`s`, `rad`, `rad/s`, `m/s2`)"), "{msg}");
+    assert!(msg.contains("second header line"), "{msg}");
+    // A row with one field that is not a number is that field's error, not a second header.
+    let (e, _) = err_str("time_s,encoder_rad,gyro_rad_s,accel_m_s2\n0,1,x,3\n");
+    assert!(
+        matches!(e, RecordError::NotANumber { line: 2, .. }),
+        "{e:?}"
+    );
+    // Nor is a row of words further down.
+    let (e, _) = err_str("time_s,encoder_rad,gyro_rad_s,accel_m_s2\n0,1,2,3\na,b,c,d\n");
+    assert!(
+        matches!(e, RecordError::NotANumber { line: 3, .. }),
+        "{e:?}"
+    );
+}
+
+#[test]
 fn byte_order_mark_is_ignored() {
     let r = read_str("\u{feff}time_s,encoder_rad,gyro_rad_s,accel_m_s2\n0,1,2,3\n").unwrap();
     assert_eq!(samples(&r), vec![sample(0.0, 1.0, 2.0, 3.0)]);
