@@ -22,7 +22,7 @@
 
 use core::fmt;
 
-use northfinder_core::units::{ARCMIN, ARCSEC, DEG, MICRO_G};
+use northfinder_core::units::{ARCMIN, ARCSEC, DEG, MICRO_G, STANDARD_GRAVITY};
 use northfinder_core::Solution;
 
 use super::phase::{Slip, HEADING_SHARE, SCALE_WARN, SIGMAS};
@@ -661,9 +661,6 @@ impl Timing {
     }
 }
 
-/// Standard gravity, m/s² (CGPM 1901), the unit g of an accelerometer's data sheet.
-const STANDARD_GRAVITY: f64 = 9.806_65;
-
 /// Whether an accelerometer column off gravity by `ratio` holds converter codes: whole numbers
 /// (its lattice 1) more than [`COUNTS_RATIO`] times gravity (a code of 0.1–100 µg reads
 /// 10⁴–10⁷ times it; mg, the largest unit in use, 102 times).
@@ -783,28 +780,24 @@ fn spin_mistake(ratio: f64, interval: f64, increments: bool) -> Option<String> {
         // A time column in ms or µs reads the spin 10³ or 10⁶ times slow, and its samples as
         // far apart; a gyro in mrad/s or µrad/s reads 10³ or 10⁶ times fast at a sampler's
         // interval.
-        if interval >= SLOW_INTERVAL {
-            (
-                1000.0,
-                "the time column is in milliseconds: divide it by 1000".to_owned(),
-            )
-        } else {
-            (
-                1000.0,
-                "the gyro is in mrad/s (mrad an increment): divide its column by 1000".to_owned(),
-            )
-        },
-        if interval >= 1000.0 * SLOW_INTERVAL {
-            (
-                1e6,
-                "the time column is in microseconds: divide it by 10⁶".to_owned(),
-            )
-        } else {
-            (
-                1e6,
-                "the gyro is in µrad/s (µrad an increment): divide its column by 10⁶".to_owned(),
-            )
-        },
+        (
+            1000.0,
+            if interval >= SLOW_INTERVAL {
+                "the time column is in milliseconds: divide it by 1000"
+            } else {
+                "the gyro is in mrad/s (mrad an increment): divide its column by 1000"
+            }
+            .to_owned(),
+        ),
+        (
+            1e6,
+            if interval >= 1000.0 * SLOW_INTERVAL {
+                "the time column is in microseconds: divide it by 10⁶"
+            } else {
+                "the gyro is in µrad/s (µrad an increment): divide its column by 10⁶"
+            }
+            .to_owned(),
+        ),
     ];
     // An increment record of which the logger kept one row in k, the others' pulses lost:
     // each row's increment is one sample's, over k samples' interval.
@@ -1252,7 +1245,7 @@ impl fmt::Display for Warning {
                  a scale factor or skew off by that share moves the tilt by it, and the \
                  heading by up to {:.3}′ (tan φ × the tilt's share): check the height \
                  (--height-m), the skew and the units, or calibrate the accelerometer",
-                (ratio - 1.0) * 9.80665 / MICRO_G,
+                (ratio - 1.0) * STANDARD_GRAVITY / MICRO_G,
                 heading / ARCMIN
             ),
             Warning::Hemisphere {
