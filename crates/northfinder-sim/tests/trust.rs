@@ -140,6 +140,31 @@ fn the_fields_usual_mistakes() {
             Expect::Refused(&["rows missing: the platform turned 380.0", "in the 76.010 s"]),
         ),
         (
+            "a logger going from 100 Hz to 50 Hz after two of four revolutions",
+            {
+                let rows = four.lines().enumerate();
+                rows.filter(|&(k, _)| k <= 14_400 || k % 2 == 1)
+                    .map(|(_, l)| format!("{l}\n"))
+                    .collect()
+            },
+            30.0,
+            Expect::Answered(&[
+                "sampling: from line 14403 on, the rows are 20.000 ms apart, not 10.000 ms",
+                "or it keeps one row in 2 from there",
+            ]),
+        ),
+        (
+            "a logger going from 50 Hz to 100 Hz after one of four revolutions",
+            {
+                let rows = four.lines().enumerate();
+                rows.filter(|&(k, _)| k == 0 || k > 7200 || k % 2 == 1)
+                    .map(|(_, l)| format!("{l}\n"))
+                    .collect()
+            },
+            30.0,
+            Expect::Answered(&["sampling: from line 3603 on, the rows are 10.000 ms apart"]),
+        ),
+        (
             "two records one after the other, 228 s apart",
             {
                 let later = edit_rows(&one, |_, v| v[0] += 300.0);

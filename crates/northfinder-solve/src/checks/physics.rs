@@ -26,7 +26,7 @@ use northfinder_core::units::{ARCMIN, ARCSEC, DEG, MICRO_G, STANDARD_GRAVITY};
 use northfinder_core::Solution;
 
 use super::phase::{Slip, HEADING_SHARE, SCALE_WARN, SIGMAS};
-use super::screen::{EncoderSpikes, Gaps, Outliers, Screened, Stuck};
+use super::screen::{EncoderSpikes, Gaps, Outliers, Resampled, Screened, Stuck};
 use crate::record::GyroOutput;
 use crate::setup::Setup;
 
@@ -173,6 +173,13 @@ pub enum Warning {
         /// The gaps.
         gaps: Gaps,
         /// The sampling interval, s.
+        interval: f64,
+    },
+    /// The sampling interval changed, from a row to the record's end ([`Resampled`]).
+    Resampled {
+        /// Where, and to what.
+        resampled: Resampled,
+        /// The interval before, s.
         interval: f64,
     },
     /// Rows were left out as outliers.
@@ -475,6 +482,12 @@ pub fn check(
     let resting = screened.resting;
     if resting.leading.is_some() || resting.trailing.is_some() {
         warnings.push(Warning::AtRest(resting));
+    }
+    if let Some(resampled) = screened.resampled {
+        warnings.push(Warning::Resampled {
+            resampled,
+            interval: screened.interval,
+        });
     }
     if screened.gaps.count > 0 {
         warnings.push(Warning::Gaps {
@@ -1155,6 +1168,28 @@ impl fmt::Display for Warning {
                     "rest: the platform stood still {}, the encoder reading one angle: those \
                      rows are left out",
                     ends.join(" and ")
+                )
+            }
+            Warning::Resampled {
+                resampled,
+                interval,
+            } => {
+                let ratio = resampled.interval / interval;
+                let kept = ratio.round();
+                write!(
+                    f,
+                    "sampling: from line {} on, the rows are {:.3} ms apart, not {:.3} ms as \
+                     before: the logger's rate changed",
+                    resampled.line,
+                    resampled.interval * 1e3,
+                    interval * 1e3
+                )?;
+                if kept >= 2.0 && (ratio - kept).abs() < 0.01 * kept {
+                    write!(f, " (or it keeps one row in {kept:.0} from there)")?;
+                }
+                write!(
+                    f,
+                    "; the answer and its σ count the samples there are, each at its own time"
                 )
             }
             Warning::Gaps { gaps, interval } => {

@@ -130,6 +130,40 @@ pub struct Gaps {
     pub held: usize,
 }
 
+/// A record whose sampling interval changed, from a row to its end: a logger switched to
+/// another rate (or kept one row in k from there). Its rows are solved as they are, each at its
+/// own time; the intervals from there are counted neither as gaps nor in the timing's scatter.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Resampled {
+    /// The line of the first row at the new interval.
+    pub line: u64,
+    /// The new interval, s.
+    pub interval: f64,
+}
+
+/// How far from the sampling interval an interval must be to start or join a run of
+/// [`Resampled`] ones: 5%, beyond a sampler's jitter or a computer clock's stamps' usual.
+const RESAMPLED_OFF: f64 = 0.05;
+
+/// How alike the intervals of such a run are: within 1% of its first.
+const RESAMPLED_ALIKE: f64 = 0.01;
+
+/// The fewest intervals of a run, to the record's end, that make it [`Resampled`]: as many as
+/// the sampling interval is settled from, and a tenth of the record's.
+const RESAMPLED_ROWS: usize = WARM_UP;
+
+/// The run of alike intervals off the sampling interval that the record's intervals end in, so
+/// far: where it starts (the line of its first interval's row), its intervals' ratio to the
+/// sampling interval, and what its intervals added to the timing's squares and to the gaps.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Run {
+    line: u64,
+    ratio: f64,
+    intervals: usize,
+    squares: f64,
+    gaps: usize,
+}
+
 /// The rows whose readings were outliers, left out or repaired.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Outliers {
@@ -234,6 +268,8 @@ pub struct Screened {
     pub encoder: EncoderSpikes,
     /// The sensor readings stuck at one value.
     pub stuck: Stuck,
+    /// Where the sampling interval changed, to the record's end (None if it did not).
+    pub resampled: Option<Resampled>,
 }
 
 impl Screened {
@@ -550,6 +586,8 @@ pub struct Screen {
     carry: [f64; 3],
     /// The first [`LISTED`] outliers: time, line, channel and z.
     listed: Vec<(f64, u64, usize, f64)>,
+    /// The run of alike intervals off the sampling interval the intervals end in.
+    retimed: Run,
     screened: Screened,
 }
 
@@ -591,6 +629,7 @@ impl Screen {
             after_stuck: false,
             carry: [0.0; 3],
             listed: Vec::new(),
+            retimed: Run::default(),
             screened: Screened::default(),
         }
     }
@@ -634,13 +673,32 @@ impl Screen {
             .map(|s| s.step.unwrap_or(0.0))
             .fold(0.0, f64::max);
         let accel_step = self.scales[self.channels].step.unwrap_or(0.0);
-        Screened {
+        let mut screened = Screened {
             gyro_step,
             accel: (self.screened.accel.0, accel_step),
             turn: self.wraps.turn(),
             travel: self.wraps.travel(),
             ..self.screened
+        };
+        let run = self.retimed;
+        let (_, intervals) = screened.timing;
+        if run.intervals >= RESAMPLED_ROWS && 10 * run.intervals >= intervals {
+            screened.resampled = Some(Resampled {
+                line: run.line,
+                interval: run.ratio * screened.interval,
+            });
+            screened.timing = (
+                (screened.timing.0 - run.squares).max(0.0),
+                intervals - run.intervals,
+            );
+            // Gaps all of the run's are its intervals, not lost rows (unless a counter lost
+            // their pulses, which the gaps' warning names).
+            let g = &mut screened.gaps;
+            if g.count == run.gaps && g.held == 0 {
+                *g = Gaps::default();
+            }
         }
+        screened
     }
 
     /// Takes row `index` (read from `line` of its file); calls `release` with each row judged
@@ -1114,11 +1172,13 @@ impl Screen {
         // is one. Below 1.5 that is 1, without a rounding call.
         let r = dt / interval;
         let whole = if r < 1.5 { 1.0 } else { r.round() };
+        let square = (r - whole).powi(2);
         let t = &mut self.screened.timing;
-        t.0 += (r - whole).powi(2);
+        t.0 += square;
         t.1 += 1;
-        if dt > GAP_FACTOR * interval {
-            let lost = dt - interval;
+        let gap = dt > GAP_FACTOR * interval;
+        let lost = dt - interval;
+        if gap {
             let g = &mut self.screened.gaps;
             g.count += 1;
             g.total += lost;
@@ -1126,6 +1186,21 @@ impl Screen {
                 g.longest = Some((lost, line));
             }
         }
+        let run = &mut self.retimed;
+        if (r - 1.0).abs() <= RESAMPLED_OFF {
+            *run = Run::default();
+            return;
+        }
+        if run.intervals == 0 || (r / run.ratio - 1.0).abs() > RESAMPLED_ALIKE {
+            *run = Run {
+                line,
+                ratio: r,
+                ..Run::default()
+            };
+        }
+        run.intervals += 1;
+        run.squares += square;
+        run.gaps += usize::from(gap);
     }
 
     /// The record has ended before its sampling interval was settled: settle it on what there
@@ -1525,6 +1600,58 @@ mod tests {
             }
         }
         assert!(answered > 3 * 401 * 2 * 2, "answered {answered}");
+    }
+
+    /// The rows' times from `times`, screened: what the screen saw.
+    fn screened_times(times: &[f64]) -> Screened {
+        let mut screen = Screen::new(1, false);
+        let mut release = |_: usize, _: Row| Ok::<(), ()>(());
+        for (k, &t) in times.iter().enumerate() {
+            let row = Row::pair(t, t * 0.0873, 1e-4 * (k % 7) as f64, 5.86);
+            screen.push(k, k as u64 + 2, row, &mut release).unwrap();
+        }
+        screen.settle();
+        screen.finish(&mut release).unwrap();
+        screen.screened()
+    }
+
+    /// A logger that goes from 100 Hz to 50 Hz at row 2000 of 4000 (line 2002): resampled from
+    /// there, its intervals neither gaps nor timing scatter; the other way round too. One that
+    /// loses one row in ten has gaps, and its intervals end in no run; a run too short (40 rows)
+    /// or too small a share of the record (the last 300 of 4000) is gaps as before.
+    #[test]
+    fn a_change_of_the_sampling_interval_is_named_where_it_starts() {
+        let rates = |n: usize, at: usize, first: f64, then: f64| -> Vec<f64> {
+            let mut t = vec![0.0];
+            for k in 1..n {
+                let dt = if k < at { first } else { then };
+                t.push(t[k - 1] + dt);
+            }
+            t
+        };
+        let s = screened_times(&rates(4000, 2000, 0.01, 0.02));
+        let r = s.resampled.expect("resampled");
+        assert_eq!(r.line, 2002);
+        assert!((r.interval - 0.02).abs() < 1e-12, "{r:?}");
+        assert_eq!(s.gaps, Gaps::default());
+        assert!(s.timing_scatter().unwrap() < 1e-9, "{:?}", s.timing);
+        let s = screened_times(&rates(4000, 2000, 0.02, 0.01));
+        let r = s.resampled.expect("resampled");
+        assert_eq!((r.line, s.gaps.count), (2002, 0));
+        assert!((r.interval - 0.01).abs() < 1e-12, "{r:?}");
+        assert!(s.timing_scatter().unwrap() < 1e-9, "{:?}", s.timing);
+        // One row in ten lost: gaps, every one.
+        let lossy: Vec<f64> = (0..4000)
+            .filter(|k| k % 10 != 9)
+            .map(|k| k as f64 * 0.01)
+            .collect();
+        let s = screened_times(&lossy);
+        assert_eq!((s.resampled, s.gaps.count), (None, 399));
+        // Too few, or too small a share of the record.
+        for at in [3960, 3700] {
+            let s = screened_times(&rates(4000, at, 0.01, 0.02));
+            assert_eq!((s.resampled, s.gaps.count), (None, 4000 - at), "{at}");
+        }
     }
 
     /// A quiet gyro's increments (a platform at rest, or the start of a slow spin-up): 0 pulses
