@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::{anyhow, Result};
 use northfinder_core::sensor::MAGIC_SKEW;
-use northfinder_core::units::{ARCMIN, DEG, DEG_PER_HOUR, MICRO_G};
+use northfinder_core::units::{ARCMIN, ARCSEC, DEG, DEG_PER_HOUR, MICRO_G};
 use northfinder_core::window::Window;
 use northfinder_core::{Geometry, SensorAxis, Site};
 use northfinder_solve::{Channels, GyroOutput, Method, Pairing, Setup, Solved};
@@ -292,6 +292,7 @@ pub fn solution_json(
         "mean_rate_deg_s": d.mean_rate / DEG,
         "earth_rate_ratio": s.earth_rate_ratio,
         "beside_ratio": northfinder_solve::checks::physics::beside_ratio(s),
+        "turn_residual_arcsec": d.turn_residual.map(|r| r / ARCSEC),
         "window": match d.window {
             Window::Tapered => "tapered",
             _ => "rectangular",

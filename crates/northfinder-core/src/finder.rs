@@ -560,6 +560,8 @@ impl EncoderFit {
 struct Spin {
     rate: Demodulated,
     noise: Noise,
+    /// The encoder fit's residual σ, rad ([`Demodulation::turn_residual`]).
+    residual: f64,
 }
 
 /// A window's lock-in outputs and their noise, before the spin's removal and the offsets.
@@ -874,6 +876,7 @@ impl Run {
                 })
             }),
             window,
+            turn_residual: Some(spin.residual),
         })
     }
 
@@ -1006,6 +1009,7 @@ impl Run {
                 in_phase: sd(2),
                 quadrature: sd(1),
             },
+            residual: libm::sqrt(solved.variance.max(0.0)),
         }
     }
 

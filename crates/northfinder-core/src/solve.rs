@@ -189,6 +189,12 @@ pub struct Demodulation {
     pub third: Option<crate::beside::Third>,
     /// The lock-ins' window ([`crate::window`]).
     pub window: crate::window::Window,
+    /// How far the encoder's angle strays from a steady turn: the rms residual of its fit
+    /// (offset, slope and the harmonics 1…7 of the angle, [`crate::finder::EncoderFit`]), rad.
+    /// An encoder's noise and counts make it a fraction of an arcsecond; a platform that stalls
+    /// or steps its rate for a moment, which the gyro reads and the steady spin the solver
+    /// takes out does not hold, makes it degrees. None where no encoder fit is made.
+    pub turn_residual: Option<f64>,
 }
 
 impl Demodulation {

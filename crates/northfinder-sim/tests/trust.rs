@@ -76,6 +76,36 @@ fn edit_rows(text: &str, mut edit: impl FnMut(usize, &mut [f64; 4])) -> String {
     out
 }
 
+/// The paper record `text` with its platform stalled for `rows` rows from row `from`: the
+/// encoder held at that row's reading, the gyro without the spin it read (cos β·5 °/s), the
+/// accelerometer held too; the rows after them those `rows` rows earlier, at their own times
+/// (the turn resumed where it stopped).
+fn stalled(text: &str, from: usize, rows: usize) -> String {
+    let spin = 54.7356f64.to_radians().cos() * 5f64.to_radians();
+    let lines: Vec<&str> = text.lines().collect();
+    let row = |k: usize| -> Vec<f64> {
+        lines[k + 1]
+            .split(',')
+            .map(|f| f.parse().unwrap())
+            .collect()
+    };
+    let mut out = format!("{}\n", lines[0]);
+    for k in 0..lines.len() - 1 {
+        let v = if k < from {
+            row(k)
+        } else if k < from + rows {
+            let (held, now) = (row(from), row(k));
+            vec![now[0], held[1], now[2] - spin, held[3]]
+        } else {
+            let mut earlier = row(k - rows);
+            earlier[0] = row(k)[0];
+            earlier
+        };
+        out.push_str(&format!("{},{},{},{}\n", v[0], v[1], v[2], v[3]));
+    }
+    out
+}
+
 /// A spread of row k's, uniform in [−1, 1), independent from row to row (k through
 /// SplitMix64's finaliser: a clock's scatter).
 fn spread(k: usize) -> f64 {
@@ -163,6 +193,18 @@ fn the_fields_usual_mistakes() {
             },
             30.0,
             Expect::Answered(&["sampling: from line 3603 on, the rows are 10.000 ms apart"]),
+        ),
+        (
+            "the platform stalling for 0.2 s",
+            stalled(&four, 10_000, 20),
+            30.0,
+            Expect::Answered(&["turn: the encoder's angle strays", "a stall"]),
+        ),
+        (
+            "the platform stalling for 1 s",
+            stalled(&four, 10_000, 100),
+            30.0,
+            Expect::Refused(&["the platform's turn was not steady", "strays"]),
         ),
         (
             "two records one after the other, 228 s apart",

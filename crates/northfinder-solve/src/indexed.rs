@@ -122,6 +122,8 @@ pub fn solve_channels(
         gyro_white: None,
         third: None,
         window: northfinder_core::window::Window::Rectangular,
+        // The dwells' encoder is not fitted as a turn.
+        turn_residual: None,
     };
     let problem = Problem {
         geometry: channels[0],

@@ -61,12 +61,18 @@ pub fn combine(solutions: &[Solution], problem: &Problem) -> Result<Solution, Er
         .map(|s| s.demodulation.gyro_white.map(|b| b * b))
         .sum::<Option<f64>>()
         .map(|v| v.sqrt() / c);
+    // The encoder is one for all the channels: the largest of their fits' residuals.
+    let turn_residual = solutions
+        .iter()
+        .filter_map(|s| s.demodulation.turn_residual)
+        .reduce(f64::max);
     let demodulation = Demodulation {
         gyro,
         accel,
         gyro_noise,
         accel_noise,
         gyro_white,
+        turn_residual,
         // The rows used: every channel reads every row.
         ..*first
     };

@@ -99,6 +99,13 @@ pub enum Implausible {
     /// The time column scatters beyond a sampler's clock ([`TIMING_WARN`]), and a check of
     /// the rates taken from it refused the record.
     Timing(Timing),
+    /// The encoder's angle strays from a steady turn ([`UNSTEADY_TURN`]), and a check of the
+    /// rates refused the record.
+    UnsteadyTurn {
+        /// The encoder fit's rms residual, rad
+        /// ([`northfinder_core::solve::Demodulation::turn_residual`]).
+        residual: f64,
+    },
     /// The gyro's mean is not cos β times the spin the encoder shows.
     Spin {
         /// `D_g / (cos β·ω)`.
@@ -217,6 +224,11 @@ pub enum Warning {
     /// The time column's intervals scatter by more than [`TIMING_WARN`] of the sampling
     /// interval.
     Timing(Timing),
+    /// The encoder's angle strays from a steady turn by more than [`UNSTEADY_TURN`].
+    UnsteadyTurn {
+        /// The encoder fit's rms residual, rad.
+        residual: f64,
+    },
     /// Rows that repeated the row before them to the bit were left out.
     Duplicates {
         /// How many.
@@ -361,11 +373,29 @@ pub fn check(
             scatter,
             interval: screened.interval,
         });
-    let refused = |refusal: Implausible| Err(timing.map_or(refusal, Implausible::Timing));
+    // A turn that is not steady (a stall) makes the gyro read rates the steady spin does not
+    // hold: the checks of rates below would refuse the record for it, and are named by it.
+    // (A wrapped encoder whose turn is off strays at every wrap: that is named instead.)
+    let wrap_off = screened.turn.filter(|t| spinning && t.off());
+    let unsteady = d.turn_residual.filter(|&r| {
+        spinning
+            && timing.is_none()
+            && wrap_off.is_none()
+            && r > UNSTEADY_TURN.max(screened.encoder_step)
+    });
+    let refused = |refusal: Implausible| {
+        Err(timing.map_or_else(
+            || unsteady.map_or(refusal, |residual| Implausible::UnsteadyTurn { residual }),
+            Implausible::Timing,
+        ))
+    };
     if let Some(timing) = timing {
         warnings.push(Warning::Timing(timing));
     }
-    if let Some(turn) = screened.turn.filter(|t| spinning && t.off()) {
+    if let Some(residual) = unsteady {
+        warnings.push(Warning::UnsteadyTurn { residual });
+    }
+    if let Some(turn) = wrap_off {
         if turn.scale.abs() > TURN_REFUSE {
             return refused(Implausible::EncoderTurn(turn));
         }
@@ -409,11 +439,12 @@ pub fn check(
     let ratio = solution.earth_rate_ratio;
     let latitude = setup.site.latitude;
     if !(EARTH_RATE_MIN..=EARTH_RATE_MAX).contains(&ratio) {
-        return Err(Implausible::EarthRate {
+        let refusal = Implausible::EarthRate {
             ratio,
             latitude,
             interval: screened.interval,
-        });
+        };
+        return Err(unsteady.map_or(refusal, |residual| Implausible::UnsteadyTurn { residual }));
     }
     let sigma = solution.sigma.azimuth;
     let off =
@@ -650,6 +681,16 @@ impl Sway {
 /// warning of 10⁹ σ). Where it is warned of, the wrap's warning, a measure of rates, is not
 /// given.
 pub const TIMING_WARN: f64 = 0.005;
+
+/// The encoder's rms departure from a steady turn (its fit's residual: offset, slope and the
+/// harmonics 1…7 of the angle) above which the platform's turn is not steady, unless the
+/// encoder's own count is coarser: 30″. A 22-bit encoder's counts and read-out noise make
+/// 0.1″ (the navigation-grade records, with their base's sway, gaps and jolts), a 16-bit one's
+/// counts 6″; a platform stalling for 0.2 s at 5 °/s makes 300″ — whose gyro reads the spin's
+/// stop, which the solver's steady spin (the encoder's fit, not its differences) does not hold:
+/// the paper record was solved 14° off (σ 20°), and a 1-s stall refused as 2.3 × the Earth
+/// rate.
+pub const UNSTEADY_TURN: f64 = 30.0 * ARCSEC;
 
 /// The time column's scatter ([`Screened::timing_scatter`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -957,6 +998,15 @@ impl fmt::Display for Implausible {
                  times (its sample count times its interval)",
                 t.text()
             ),
+            Implausible::UnsteadyTurn { residual } => write!(
+                f,
+                "the platform's turn was not steady: the encoder's angle strays {:.1}″ rms from \
+                 a steady turn (an encoder's counts and noise make a fraction of an \
+                 arcsecond): a stall, or a step of the spin's rate, which the gyro reads and the \
+                 solver's steady spin does not hold; check the platform's drive, and solve a \
+                 record of steady turning",
+                residual / ARCSEC
+            ),
             Implausible::Outliers { count, rows } => write!(
                 f,
                 "{count} of {rows} rows hold readings that jump out of their neighbours (more \
@@ -1068,6 +1118,14 @@ impl fmt::Display for Warning {
                 "timing: {}, and the answer's σ with them: give the sampler's own times if it \
                  has them",
                 t.text()
+            ),
+            Warning::UnsteadyTurn { residual } => write!(
+                f,
+                "turn: the encoder's angle strays {:.1}″ rms from a steady turn (a stall, or a \
+                 step of the spin's rate): the gyro reads it, the solver's steady spin does not \
+                 hold it, and the answer's σ counts what it leaks into the heading; check the \
+                 platform's drive",
+                residual / ARCSEC
             ),
             Warning::SwayAtTwice(sway) => write!(
                 f,

@@ -270,6 +270,9 @@ pub struct Screened {
     pub stuck: Stuck,
     /// Where the sampling interval changed, to the record's end (None if it did not).
     pub resampled: Option<Resampled>,
+    /// The least nonzero departure of an encoder reading from the turn of the two rows before
+    /// it, rad (0 before one): about its count, for an encoder coarser than its noise.
+    pub encoder_step: f64,
 }
 
 impl Screened {
@@ -678,6 +681,7 @@ impl Screen {
             accel: (self.screened.accel.0, accel_step),
             turn: self.wraps.turn(),
             travel: self.wraps.travel(),
+            encoder_step: self.encoder_count.unwrap_or(0.0),
             ..self.screened
         };
         let run = self.retimed;
