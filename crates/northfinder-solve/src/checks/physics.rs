@@ -1002,9 +1002,9 @@ impl fmt::Display for Implausible {
                 f,
                 "the platform's turn was not steady: the encoder's angle strays {:.1}″ rms from \
                  a steady turn (an encoder's counts and noise make a fraction of an \
-                 arcsecond): a stall, or a step of the spin's rate, which the gyro reads and the \
-                 solver's steady spin does not hold; check the platform's drive, and solve a \
-                 record of steady turning",
+                 arcsecond): a stall, a step of the spin's rate or a wobble faster than seven \
+                 times a revolution, which the gyro reads and the solver's steady spin does not \
+                 hold; check the platform's drive, and solve a record of steady turning",
                 residual / ARCSEC
             ),
             Implausible::Outliers { count, rows } => write!(
@@ -1121,10 +1121,10 @@ impl fmt::Display for Warning {
             ),
             Warning::UnsteadyTurn { residual } => write!(
                 f,
-                "turn: the encoder's angle strays {:.1}″ rms from a steady turn (a stall, or a \
-                 step of the spin's rate): the gyro reads it, the solver's steady spin does not \
-                 hold it, and the answer's σ counts what it leaks into the heading; check the \
-                 platform's drive",
+                "turn: the encoder's angle strays {:.1}″ rms from a steady turn (a stall, a step \
+                 of the spin's rate or a wobble faster than seven times a revolution): the gyro \
+                 reads it, the solver's steady spin does not hold it, and the answer's σ counts \
+                 what it leaks into the heading; check the platform's drive",
                 residual / ARCSEC
             ),
             Warning::SwayAtTwice(sway) => write!(
