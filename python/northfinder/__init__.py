@@ -295,7 +295,8 @@ class Solution(_Answer):
     ``azimuth_sigma_deg`` is the 1σ the record supports (white noise, its own scatter, the
     calibration's σ); ``warnings`` what the answer stands with; ``earth_rate_ratio`` the
     measured horizontal Earth rate against the site's (1 for a sound record), ``beside_ratio``
-    the gyro's scatter against its white noise.
+    the gyro's scatter against its white noise, ``turn_residual_arcsec`` the encoder's rms
+    departure from a steady turn (a fraction of an arcsecond for a sound platform).
     """
 
     azimuth_deg: float
@@ -313,6 +314,7 @@ class Solution(_Answer):
     mean_rate_deg_s: float
     earth_rate_ratio: float
     beside_ratio: Optional[float]
+    turn_residual_arcsec: Optional[float]
     window: str
     latitude_deg: float
     height_m: float
