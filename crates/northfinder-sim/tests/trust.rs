@@ -118,13 +118,18 @@ fn spread(k: usize) -> f64 {
     2.0 * (z >> 11) as f64 / (1u64 << 53) as f64 - 1.0
 }
 
-/// The rows `from..to` (0-based data rows) left out.
-fn without_rows(text: &str, from: usize, to: usize) -> String {
+/// The header and the rows (0-based data rows) that `keep` keeps.
+fn kept_rows(text: &str, keep: impl Fn(usize) -> bool) -> String {
     text.lines()
         .enumerate()
-        .filter(|&(k, _)| k == 0 || !(from + 1..to + 1).contains(&k))
+        .filter(|&(k, _)| k == 0 || keep(k - 1))
         .map(|(_, l)| format!("{l}\n"))
         .collect()
+}
+
+/// The rows `from..to` (0-based data rows) left out.
+fn without_rows(text: &str, from: usize, to: usize) -> String {
+    kept_rows(text, |k| !(from..to).contains(&k))
 }
 
 /// What a case must give.
@@ -171,12 +176,7 @@ fn the_fields_usual_mistakes() {
         ),
         (
             "a logger going from 100 Hz to 50 Hz after two of four revolutions",
-            {
-                let rows = four.lines().enumerate();
-                rows.filter(|&(k, _)| k <= 14_400 || k % 2 == 1)
-                    .map(|(_, l)| format!("{l}\n"))
-                    .collect()
-            },
+            kept_rows(&four, |k| k < 14_400 || k % 2 == 0),
             30.0,
             Expect::Answered(&[
                 "sampling: from line 14403 on, the rows are 20.000 ms apart, not 10.000 ms",
@@ -185,12 +185,7 @@ fn the_fields_usual_mistakes() {
         ),
         (
             "a logger going from 50 Hz to 100 Hz after one of four revolutions",
-            {
-                let rows = four.lines().enumerate();
-                rows.filter(|&(k, _)| k == 0 || k > 7200 || k % 2 == 1)
-                    .map(|(_, l)| format!("{l}\n"))
-                    .collect()
-            },
+            kept_rows(&four, |k| k >= 7200 || k % 2 == 0),
             30.0,
             Expect::Answered(&["sampling: from line 3603 on, the rows are 10.000 ms apart"]),
         ),
