@@ -18,7 +18,10 @@
 //! [`SPIN_WARN`], a gravity ratio off by more than [`GRAVITY_WARN`], an Earth-rate ratio more
 //! than [`EARTH_RATE_SIGMAS`] of its σ and [`EARTH_RATE_WARN`] off 1 (naming every heading the
 //! record fits where the same latitude in the other hemisphere fits it: a wrong sign, or a
-//! mirror image of the record, [`Warning::Hemisphere`]), any gap, any outlier.
+//! mirror image of the record, [`Warning::Hemisphere`]), any gap, any outlier, a change of the
+//! sampling interval ([`Warning::Resampled`]), an encoder straying from a steady turn by more
+//! than [`UNSTEADY_TURN`] (a stall: then it, not the rates it corrupted, names a refusal of the
+//! spin or the Earth rate, [`Implausible::UnsteadyTurn`]).
 
 use core::fmt;
 
