@@ -189,7 +189,7 @@ impl Columns {
 }
 
 /// A field without one pair of surrounding double quotes, as a CSV writer may quote it.
-fn unquote(text: &str) -> &str {
+pub(super) fn unquote(text: &str) -> &str {
     text.strip_prefix('"')
         .and_then(|t| t.strip_suffix('"'))
         .unwrap_or(text)

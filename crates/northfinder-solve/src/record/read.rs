@@ -240,14 +240,9 @@ impl<R: BufRead> Reader<R> {
 /// Whether no field of a line is a number: a second header line (of units, say), where the
 /// first data row should be.
 fn no_numbers(fields: &[&str]) -> bool {
-    fields.iter().all(|f| {
-        let f = f.trim();
-        let f = f
-            .strip_prefix('"')
-            .and_then(|t| t.strip_suffix('"'))
-            .unwrap_or(f);
-        f.parse::<f64>().is_err()
-    })
+    fields
+        .iter()
+        .all(|f| super::columns::unquote(f.trim()).parse::<f64>().is_err())
 }
 
 /// The file lines of the last rows read: a row error names one of the last few rows read (the
