@@ -152,6 +152,16 @@ impl Columns {
         self.names.len()
     }
 
+    /// Whether `fields` are the header's names again (trimmed and unquoted as the header's
+    /// were): a header repeated under the first, as joining two records' files makes one.
+    pub fn is_header(&self, fields: &[&str]) -> bool {
+        fields.len() == self.names.len()
+            && fields
+                .iter()
+                .zip(&self.names)
+                .all(|(f, n)| unquote(f.trim()) == n)
+    }
+
     /// The row of a data line's fields (untrimmed): as many fields as the header, each
     /// required one a finite number. `file` and `line` name it in errors. (Whether time
     /// increases is the caller's to check, across rows.)

@@ -83,6 +83,19 @@ pub enum RecordError {
         /// The offending text, trimmed (cut short when long).
         value: String,
     },
+    /// A line repeats the header under it: two records' files joined (`cat a.csv b.csv`).
+    #[error(
+        "record `{file}`, line {line}: the line repeats the header, as two records' files \
+         joined one after the other make it: a record is one file's rows under one header; \
+         solve each file on its own (or delete the line, where the rows after it go on in time \
+         as the same record)"
+    )]
+    RepeatedHeader {
+        /// The file.
+        file: String,
+        /// The line of the file.
+        line: u64,
+    },
     /// The first line under the header holds no number at all: a second header line (a line
     /// of units, say).
     #[error(

@@ -203,6 +203,12 @@ impl<R: BufRead> Reader<R> {
         let row = columns
             .parse_row(&fields, &self.name, line)
             .map_err(|e| match e {
+                RecordError::NotANumber { .. } if columns.is_header(&fields) => {
+                    RecordError::RepeatedHeader {
+                        file: self.name.clone(),
+                        line,
+                    }
+                }
                 RecordError::NotANumber { .. } if self.rows == 0 && no_numbers(&fields) => {
                     RecordError::SecondHeader {
                         file: self.name.clone(),

@@ -178,6 +178,25 @@ fn a_commented_header_is_the_header() {
 }
 
 #[test]
+fn a_repeated_header_is_named_as_files_joined() {
+    let h = "time_s,encoder_rad,gyro_rad_s,accel_m_s2";
+    let (e, msg) = err_str(&format!("{h}\n0,1,2,3\n{h}\n1,2,3,4\n"));
+    assert!(
+        matches!(e, RecordError::RepeatedHeader { line: 3, .. }),
+        "{e:?}"
+    );
+    assert!(msg.contains("two records' files"), "{msg}");
+    // Quoted and spaced as a writer may, and right under the first.
+    let (e, _) = err_str(&format!(
+        "{h}\n \"time_s\", encoder_rad,gyro_rad_s,accel_m_s2\n0,1,2,3\n"
+    ));
+    assert!(
+        matches!(e, RecordError::RepeatedHeader { line: 2, .. }),
+        "{e:?}"
+    );
+}
+
+#[test]
 fn a_line_of_units_under_the_header_is_named() {
     let (e, msg) = err_str("time_s,encoder_rad,gyro_rad_s,accel_m_s2\ns,rad,rad/s,m/s2\n0,1,2,3\n");
     assert!(
