@@ -223,6 +223,19 @@ fn the_fields_usual_mistakes() {
             Expect::Refused(&["it holds the cumulative angle", "gyro_dtheta_rad"]),
         ),
         (
+            "accelerometer with gravity taken out (an IMU's linear acceleration)",
+            {
+                let rows = one.lines().skip(1);
+                let mean = rows
+                    .map(|l| l.rsplit(',').next().unwrap().parse::<f64>().unwrap())
+                    .sum::<f64>()
+                    / 7200.0;
+                edit_rows(&one, |_, v| v[3] -= mean)
+            },
+            30.0,
+            Expect::Refused(&["gravity taken out", "linear acceleration"]),
+        ),
+        (
             "accelerometer in g",
             edit_rows(&one, |_, v| v[3] /= g),
             30.0,

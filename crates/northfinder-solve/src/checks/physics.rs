@@ -132,6 +132,9 @@ pub enum Implausible {
         /// Whether the column holds whole numbers (its readings' lattice is 1), far above
         /// gravity in m/s²: a converter's codes.
         codes: bool,
+        /// The specific force along the spin axis, `D_a/cos β_a`, over normal gravity: about
+        /// 0 (while the tilt's once-per-revolution part is there) where gravity was taken out.
+        along: f64,
     },
     /// The gyro saw far less or far more Earth rate than the latitude implies.
     EarthRate {
@@ -429,6 +432,7 @@ pub fn check(
             ratio,
             sign: d.accel.mean.signum(),
             codes: codes(screened, ratio),
+            along: along / g,
         });
     }
     if (ratio - 1.0).abs() > GRAVITY_WARN {
@@ -738,6 +742,7 @@ pub fn gravity_of_mean(setup: &Setup, screened: &Screened) -> Option<Implausible
         ratio,
         sign: mean.signum(),
         codes: codes(screened, ratio),
+        along: mean / setup.geometry.accel.skew.cos() / setup.site.gravity(),
     })
 }
 
@@ -934,7 +939,12 @@ impl fmt::Display for Implausible {
                     ),
                 }
             }
-            Implausible::Gravity { ratio, sign, codes } => {
+            Implausible::Gravity {
+                ratio,
+                sign,
+                codes,
+                along,
+            } => {
                 write!(
                     f,
                     "the accelerometer saw {ratio:.4} × normal gravity (1 within {:.0}%)",
@@ -957,6 +967,13 @@ impl fmt::Display for Implausible {
                     write!(f, ": {unit}")
                 } else if ratio < GRAVITY_DEAD {
                     f.write_str(": it reads no gravity (a dead channel, or a column of zeros?)")
+                } else if along.abs() < GRAVITY_DEAD {
+                    write!(
+                        f,
+                        ": its mean is {along:+.5} × gravity along the spin axis while it turns \
+                         with the tilt — gravity taken out (an IMU's \"linear acceleration\" \
+                         output?): log the specific force the accelerometer measures"
+                    )
                 } else {
                     f.write_str(
                         ": check the accelerometer's units and sign, and its skew (--skew-deg)",
@@ -1574,6 +1591,30 @@ mod tests {
         refused(assessed(1.0, 1.0 / 9.80665, 1.0, 1e-9), "in g");
         refused(assessed(1.0, 1000.0 / 9.80665, 1.0, 1e-9), "in mg");
         refused(assessed(1.0, -1.0, 1.0, 1e-9), "sign is flipped");
+        // Gravity taken out: the mean gone, the tilt's once-per-revolution part left (2.5° of
+        // tilt: 0.0436 g).
+        let removed = Implausible::Gravity {
+            ratio: 0.0436,
+            sign: 1.0,
+            codes: false,
+            along: 1e-5,
+        };
+        assert!(
+            removed.to_string().contains("gravity taken out"),
+            "{removed}"
+        );
+        let skewed = Implausible::Gravity {
+            ratio: 0.0436,
+            sign: 1.0,
+            codes: false,
+            along: 0.0436,
+        };
+        assert!(
+            skewed
+                .to_string()
+                .contains("check the accelerometer's units"),
+            "{skewed}"
+        );
     }
 
     /// The Earth-rate ratio (its σ the heading's: here σ_I over the signal): warned beyond 0.2%
