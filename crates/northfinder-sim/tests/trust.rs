@@ -225,12 +225,9 @@ fn the_fields_usual_mistakes() {
         (
             "accelerometer with gravity taken out (an IMU's linear acceleration)",
             {
-                let rows = one.lines().skip(1);
-                let mean = rows
-                    .map(|l| l.rsplit(',').next().unwrap().parse::<f64>().unwrap())
-                    .sum::<f64>()
-                    / 7200.0;
-                edit_rows(&one, |_, v| v[3] -= mean)
+                let mut sum = 0.0;
+                edit_rows(&one, |_, v| sum += v[3]);
+                edit_rows(&one, |_, v| v[3] -= sum / 7200.0)
             },
             30.0,
             Expect::Refused(&["gravity taken out", "linear acceleration"]),

@@ -389,11 +389,10 @@ pub fn check(
             && wrap_off.is_none()
             && r > UNSTEADY_TURN.max(screened.encoder_step)
     });
+    let unsteady_or =
+        |refusal| unsteady.map_or(refusal, |residual| Implausible::UnsteadyTurn { residual });
     let refused = |refusal: Implausible| {
-        Err(timing.map_or_else(
-            || unsteady.map_or(refusal, |residual| Implausible::UnsteadyTurn { residual }),
-            Implausible::Timing,
-        ))
+        Err(timing.map_or_else(|| unsteady_or(refusal), Implausible::Timing))
     };
     if let Some(timing) = timing {
         warnings.push(Warning::Timing(timing));
@@ -451,7 +450,7 @@ pub fn check(
             latitude,
             interval: screened.interval,
         };
-        return Err(unsteady.map_or(refusal, |residual| Implausible::UnsteadyTurn { residual }));
+        return Err(unsteady_or(refusal));
     }
     let sigma = solution.sigma.azimuth;
     let off =
