@@ -45,6 +45,9 @@ pub const FREE: usize = 12;
 /// The highest harmonic fitted.
 pub const TOP: usize = 7;
 
+/// The lock-ins' own terms at the head of the basis: D, I, Q and τ.
+pub const MODEL: usize = TERMS - FREE;
+
 /// A sample's regressors, in the module's basis order.
 pub type Terms = [f64; TERMS];
 
@@ -547,6 +550,53 @@ pub const NEAR_F: f64 = 5.456_396;
 fn free(theta: &Terms, known: &[f64; FREE]) -> [f64; FREE] {
     let h = TERMS - FREE;
     core::array::from_fn(|i| theta[h + i] - known[i])
+}
+
+/// The model's own terms s (D, I, Q, and τ where `trend`), fitted from a window's sums with
+/// the harmonics' content `known` taken out rather than fitted: `a`, `b` the window's
+/// `Σ w·x·xᵀ` and `Σ w²·x·xᵀ`, `values` a channel's `Σ w·x·y`, h the harmonics,
+///
+/// ```text
+/// θ_s = A_ss⁻¹·(b_s − A_sh·known),   C_ss = A_ss⁻¹·B_ss·A_ss⁻¹
+/// ```
+///
+/// (θ's covariance over the white noise's variance). Returns θ in the module's basis order
+/// (the harmonics' entries, and τ's without `trend`, 0) and `C_ss`; None if the samples do
+/// not determine it.
+pub fn model_fit(
+    a: &[[f64; TERMS]; TERMS],
+    b: &[[f64; TERMS]; TERMS],
+    values: &Terms,
+    known: &[f64; FREE],
+    trend: bool,
+) -> Option<(Terms, [[f64; MODEL]; MODEL])> {
+    let n = if trend { MODEL } else { MODEL - 1 };
+    let h = TERMS - FREE;
+    let block = |m: &[[f64; TERMS]; TERMS]| -> [[f64; MODEL]; MODEL] {
+        core::array::from_fn(|i| {
+            core::array::from_fn(|j| if i < n && j < n { m[i][j] } else { 0.0 })
+        })
+    };
+    let inverse = invert(&block(a), n)?;
+    let bs = block(b);
+    let rhs: [f64; MODEL] = core::array::from_fn(|i| {
+        if i < n {
+            values[i] - (0..FREE).map(|k| a[i][h + k] * known[k]).sum::<f64>()
+        } else {
+            0.0
+        }
+    });
+    let mut theta = [0.0; TERMS];
+    for (i, t) in theta.iter_mut().enumerate().take(n) {
+        *t = (0..n).map(|j| inverse[i][j] * rhs[j]).sum::<f64>();
+    }
+    let ib: [[f64; MODEL]; MODEL] = core::array::from_fn(|i| {
+        core::array::from_fn(|k| (0..n).map(|j| inverse[i][j] * bs[j][k]).sum::<f64>())
+    });
+    let covariance = core::array::from_fn(|i| {
+        core::array::from_fn(|j| (0..n).map(|k| ib[i][k] * inverse[j][k]).sum::<f64>())
+    });
+    (theta.iter().all(|t| t.is_finite())).then_some((theta, covariance))
 }
 
 /// A line at a harmonic of the rotation frequency ([`Solved::line`]), in the channel's unit.

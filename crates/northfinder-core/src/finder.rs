@@ -845,7 +845,7 @@ impl Run {
         let scattered =
             levels.side.0.is_none() && self.revolutions >= SCATTER_REVOLUTIONS && !trend;
         let mut out = match window {
-            Window::Tapered => self.tapered(&side, &squared, trend, &levels)?,
+            Window::Tapered => self.tapered(&side, &squared, trend, &levels, ripple)?,
             _ => self.rectangular(trend, &levels)?,
         };
         out.gyro = self.without_spin(&out.gyro, &spin.rate);
@@ -919,18 +919,38 @@ impl Run {
         })
     }
 
-    /// The tapered window's outputs: the side fit's, a weighted least-squares fit that holds the
-    /// harmonics 2…7 too, so that the weights cannot lean a platform's ripple at those harmonics
-    /// on the once-per-revolution terms (a taper's weights are not orthogonal to them, as whole
-    /// revolutions of equal weights are); `side` and `squared` its sums in the window. The
-    /// model is the lock-ins', with the trend only where a linear drift is fitted (over one
-    /// revolution τ leans on sin α: fitted, it would cost the quadrature 1.6 × its σ).
+    /// The tapered window's outputs, weighted least-squares fits of the lock-ins' model (with
+    /// the trend only where a linear drift is fitted: over one revolution τ leans on sin α,
+    /// fitted it would cost the quadrature 1.6 × its σ); `side` and `squared` the side fit's
+    /// sums in the window.
+    ///
+    /// A taper's weights are not orthogonal to the harmonics 2…7, as whole revolutions of equal
+    /// weights are, so what the record holds there leans on the once-per-revolution terms. In
+    /// the gyro that is the platform's own rate ripple, which the encoder fit knows
+    /// (`ripple`, [`Run::ripple`]): it is taken out, `b_s − A_sh·r`, and only the model's terms
+    /// s are fitted,
+    ///
+    /// ```text
+    /// θ_s = A_ss⁻¹·(b_s − A_sh·r),   C_ss = A_ss⁻¹·B_ss·A_ss⁻¹.
+    /// ```
+    ///
+    /// Fitting the harmonics instead would bend the estimate's kernel `w·cos α` by harmonics
+    /// 2…7 over the whole record, which catch a sway's tilt rate near 2…7 times the rotation
+    /// frequency, where it rises as f² (its angle's spectrum is flat below the resonance): on
+    /// the navigation-grade instrument's narrowband sway (2″ rms pitch at 0.47 Hz and roll at
+    /// 0.73 Hz, ζ = 0.1, one revolution) the sway's part of the heading was 11.7′ against the
+    /// 5.5′ the taper alone leaves (`bench/sway_window.sh`, 100 records; the rectangular window
+    /// 18.8′). The ripple's subtraction is tested in `tests/window.rs`. The
+    /// accelerometer, whose harmonics hold no such rise (it reads the tilt, not its rate) and
+    /// whose own (a wobble, a nonlinearity) nothing knows, keeps the side fit's, harmonics
+    /// held.
     fn tapered(
         &self,
         side: &Side,
         squared: &beside::Gram,
         trend: bool,
         levels: &Levels,
+        ripple: &[f64; FREE],
     ) -> Result<Outputs, Error> {
         let (a_side, b_side) = (side.gram.full(), squared.full());
         let solved = if trend {
@@ -939,8 +959,10 @@ impl Run {
             beside::Solved::without_trend(&a_side, &b_side)
         }
         .ok_or(Error::Undetermined)?;
-        let (g, a) = (solved.theta(&side.gyro), solved.theta(&side.accel));
+        let a = solved.theta(&side.accel);
         let c = &solved.covariance;
+        let (g, cg) = beside::model_fit(&a_side, &b_side, &side.gyro, ripple, trend)
+            .ok_or(Error::Undetermined)?;
         // The fitted line's mean over the samples where a trend is fitted.
         let mean_tau = if trend {
             side.gram.at(0, 3) / side.gram.at(0, 0)
@@ -963,9 +985,9 @@ impl Run {
         Ok(Outputs {
             gyro: demodulated(&g, (0.0, 1.0)),
             accel: demodulated(&a, (sn, cs)),
-            gyro_noise: noise(levels.sigma(0), (c[1][1], c[2][2])),
+            gyro_noise: noise(levels.sigma(0), (cg[1][1], cg[2][2])),
             accel_noise: noise(levels.sigma(1), (var_i, var_q)),
-            white: levels.white.0 * libm::sqrt(0.5 * (c[1][1] + c[2][2])),
+            white: levels.white.0 * libm::sqrt(0.5 * (cg[1][1] + cg[2][2])),
         })
     }
 

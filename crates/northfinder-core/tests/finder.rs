@@ -47,21 +47,6 @@ fn solve(run: &Run, reference: Reference) -> Solution {
         .unwrap_or_else(|e| panic!("{run:?} {reference:?}: {e}"))
 }
 
-/// Attitude errors, degrees: azimuth (wrapped to (−180, 180]), pitch, roll.
-fn attitude_errors(sol: &Solution, truth: &Truth) -> [f64; 3] {
-    let a = &sol.attitude;
-    [
-        deg_diff(a.azimuth / DEG, truth.azimuth / DEG),
-        (a.pitch - truth.pitch) / DEG,
-        (a.roll - truth.roll) / DEG,
-    ]
-}
-
-/// Samples that cover `revs` whole revolutions and a further fraction `frac` < 0.9 of one.
-fn samples_for(run: &Run, revs: u32, frac: f64) -> usize {
-    ((f64::from(revs) + frac) * run.samples_per_rev()).ceil() as usize + 1
-}
-
 /// The heading for azimuths every 15° over [0°, 360°) and 359.99°, latitudes −80…80°, random
 /// pitch/roll in ±10°, spin up to ±5 °/s either way, arbitrary start, wrapped or unwrapped
 /// encoder, 1–5 whole revolutions and a trailing part-revolution that must be ignored.

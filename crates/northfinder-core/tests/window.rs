@@ -8,6 +8,7 @@ mod common;
 use std::f64::consts::TAU;
 
 use common::*;
+use northfinder_core::steady::Steady;
 use northfinder_core::window::Window;
 use northfinder_core::{Config, Geometry, NorthFinder, Reference, SensorAxis, Site, Solution};
 
@@ -30,8 +31,8 @@ fn run() -> Run {
     }
 }
 
-fn solve(window: Option<Window>, phase: f64) -> Solution {
-    let run = run();
+/// The sine method with the spin taken out (the optimal's lock-ins) over `run`'s geometry.
+fn config(run: &Run, window: Option<Window>) -> Config {
     let axis = SensorAxis::skewed(run.skew);
     let site = Site {
         latitude: run.latitude,
@@ -48,12 +49,17 @@ fn solve(window: Option<Window>, phase: f64) -> Solution {
     .unwrap();
     config.spin_removal = true;
     config.window = window;
+    config
+}
+
+fn solve(window: Option<Window>, phase: f64) -> Solution {
+    let run = run();
     let (a, f) = TONE;
     let samples = run.generate().into_iter().map(|mut s| {
         s.gyro += a * (TAU * f * s.time + phase).cos();
         s
     });
-    NorthFinder::run(config, samples).unwrap()
+    NorthFinder::run(config(&run, window), samples).unwrap()
 }
 
 /// The rectangular window's heading error from the tone, by hand. Facing north and level the
@@ -149,24 +155,7 @@ fn each_streamed_estimate_is_the_batch_answer_of_its_revolutions() {
         })
         .collect();
     for window in [None, Some(Window::Rectangular), Some(Window::Tapered)] {
-        let config = {
-            let axis = SensorAxis::skewed(run.skew);
-            let mut c = Config::new(
-                Site {
-                    latitude: run.latitude,
-                    height: run.height,
-                },
-                Geometry {
-                    gyro: axis,
-                    accel: axis,
-                },
-                Reference::Sine,
-            )
-            .unwrap();
-            c.spin_removal = true;
-            c.window = window;
-            c
-        };
+        let config = config(&run, window);
         let mut finder = NorthFinder::new(config);
         let mut checked = 0;
         for (k, s) in samples.iter().enumerate() {
@@ -187,4 +176,54 @@ fn each_streamed_estimate_is_the_batch_answer_of_its_revolutions() {
         }
         assert_eq!(checked, 3, "{window:?}");
     }
+}
+
+/// The taper's weights are not orthogonal to the harmonics 2…7 (whole revolutions of equal
+/// weights are), so a platform's rate ripple there would lean on the once-per-revolution terms;
+/// the encoder fit knows the ripple, and the tapered fit takes it out of the gyro rather than
+/// fitting the harmonics (which would bend the estimate's kernel towards a sway's rising tilt
+/// rate, `northfinder_core::finder`'s `Run::tapered`). A ripple of 1e-4 at 2 and at 3 times
+/// per revolution (its cos β·α̇ in the gyro a tenth of the Earth's signal), noise-free, over
+/// one and two revolutions spun either way: the tapered heading is the truth to 1e-4°, as the
+/// rectangular one is (`tests/finder.rs`, `rate_ripple_twice_per_revolution`). Taken out of
+/// neither, the ripple leaks through the taper by 0.19–0.50° (measured with its subtraction
+/// removed). (A ripple of 0.5 % leaves 0.001–0.02°: its second order, ε² of the spin, is
+/// not a harmonic of the encoder fit's first-order rate.)
+#[test]
+fn the_tapered_window_takes_the_platforms_known_ripple_out() {
+    let mut failures = Vec::new();
+    for (harmonic, rate, revolutions) in [
+        (2.0, 5.0f64, 1),
+        (3.0, -4.0, 2),
+        (2.0, -5.0, 2),
+        (3.0, 4.0, 1),
+    ] {
+        let rot_hz = rate.abs() / 360.0;
+        let mut run = Run {
+            truth: Truth::deg(60.0, 1.5, -2.0),
+            rate: rate * DEG,
+            start: 0.4,
+            ripple: Some(Ripple {
+                relative: 1e-4,
+                frequency_hz: harmonic * rot_hz,
+                phase: 0.7,
+            }),
+            ..Run::paper()
+        };
+        run.samples = samples_for(&run, revolutions, 0.3);
+        // A ripple of 0.5 % is rightly refused as unsteady by the default gate: off here.
+        let config = Config {
+            steady: Steady::OFF,
+            ..config(&run, Some(Window::Tapered))
+        };
+        let sol = NorthFinder::run(config, run.generate()).unwrap();
+        assert_eq!(sol.demodulation.window, Window::Tapered);
+        let e = attitude_errors(&sol, &run.truth);
+        if e.iter().any(|&x| !within(x, 1e-4)) || sol.demodulation.revolutions != revolutions {
+            failures.push(format!(
+                "{harmonic}× at {rate} °/s, {revolutions} rev: errors {e:?}°"
+            ));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

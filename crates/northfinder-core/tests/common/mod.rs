@@ -7,7 +7,7 @@
 
 use std::f64::consts::{PI, TAU};
 
-use northfinder_core::Sample;
+use northfinder_core::{Sample, Solution};
 
 /// One degree, rad.
 pub const DEG: f64 = PI / 180.0;
@@ -268,4 +268,19 @@ pub fn deg_diff(a: f64, b: f64) -> f64 {
     } else {
         d
     }
+}
+
+/// Attitude errors, degrees: azimuth (wrapped to (−180, 180]), pitch, roll.
+pub fn attitude_errors(sol: &Solution, truth: &Truth) -> [f64; 3] {
+    let a = &sol.attitude;
+    [
+        deg_diff(a.azimuth / DEG, truth.azimuth / DEG),
+        (a.pitch - truth.pitch) / DEG,
+        (a.roll - truth.roll) / DEG,
+    ]
+}
+
+/// Samples that cover `revs` whole revolutions and a further fraction `frac` < 0.9 of one.
+pub fn samples_for(run: &Run, revs: u32, frac: f64) -> usize {
+    ((f64::from(revs) + frac) * run.samples_per_rev()).ceil() as usize + 1
 }
