@@ -118,7 +118,7 @@ class Record:
     :meth:`Record.write` would write it (header on line 1, row k on line k + 2).
     """
 
-    __slots__ = ("columns", "gyro_output", "channels", "name", "lines", "unterminated")
+    __slots__ = ("columns", "gyro_output", "channels", "name", "lines", "unterminated", "cut")
 
     def __init__(
         self,
@@ -129,6 +129,7 @@ class Record:
         name: str,
         lines: Optional[np.ndarray] = None,
         unterminated: Optional[int] = None,
+        cut: Optional[int] = None,
     ) -> None:
         self.columns = columns
         self.gyro_output = gyro_output
@@ -136,6 +137,8 @@ class Record:
         self.name = name
         self.lines = lines
         self.unterminated = unterminated
+        # The line of a last line cut short (a logger stopped mid-line), left out of the rows.
+        self.cut = cut
 
     @classmethod
     def from_arrays(
@@ -262,7 +265,7 @@ class Record:
 def read_record(path: Union[str, "os.PathLike[str]"]) -> Record:
     """Reads a record CSV file (the CLI's format: header, then one row per sample)."""
     name = os.fspath(path)
-    columns, gyro, channels, lines, unterminated = _native.read_record(name)
+    columns, gyro, channels, lines, unterminated, cut = _native.read_record(name)
     return Record(
         columns,
         gyro_output=gyro,
@@ -270,6 +273,7 @@ def read_record(path: Union[str, "os.PathLike[str]"]) -> Record:
         name=name,
         lines=lines,
         unterminated=unterminated,
+        cut=cut,
     )
 
 
@@ -393,6 +397,7 @@ def solve(
             window=window,
             pair=None if pair is None else (int(pair[0]), int(pair[1])),
             progress=progress,
+            cut=record.cut,
         )
     )
     solution = Solution._of(raw)

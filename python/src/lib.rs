@@ -329,17 +329,18 @@ type RecordParts<'py> = (
     usize,
     Bound<'py, numpy::PyArray1<u64>>,
     Option<u64>,
+    Option<u64>,
 );
 
-/// Reads a record file: its columns, gyro output, channels, each row's line, and the line of
-/// an unterminated last row.
+/// Reads a record file: its columns, gyro output, channels, each row's line, the line of an
+/// unterminated last row, and that of a last line cut short (left out).
 #[pyfunction]
 fn read_record<'py>(py: Python<'py>, path: PathBuf) -> PyResult<RecordParts<'py>> {
     let record = py.detach(|| Record::read_path(&path)).map_err(refused)?;
     let (gyro, channels) = layout_names(record.layout);
     let columns = record_columns(py, &record)?;
     let lines = record.lines.clone().into_pyarray(py);
-    Ok((columns, gyro, channels, lines, record.unterminated))
+    Ok((columns, gyro, channels, lines, record.unterminated, record.cut))
 }
 
 /// Writes columns as a record file (the CLI's format; whole or not at all).
@@ -363,7 +364,7 @@ fn write_record(
 #[pyfunction]
 #[pyo3(signature = (
     columns, gyro, channels, name, lines, unterminated, *, latitude_deg, height_m, skew_deg,
-    method, calibration, linear_drift, max_tilt_deg, window, pair, progress=None
+    method, calibration, linear_drift, max_tilt_deg, window, pair, progress=None, cut=None
 ))]
 #[allow(clippy::too_many_arguments)]
 fn solve(
@@ -384,6 +385,7 @@ fn solve(
     window: &str,
     pair: Option<(usize, usize)>,
     progress: Option<Py<PyAny>>,
+    cut: Option<u64>,
 ) -> PyResult<String> {
     let args = SolverArgs {
         record: PathBuf::from(name),
@@ -434,6 +436,11 @@ fn solve(
         solved
             .warnings
             .push(northfinder_solve::Warning::Unterminated { line });
+    }
+    if let Some(line) = cut {
+        solved
+            .warnings
+            .push(northfinder_solve::Warning::CutShort { line });
     }
     let json = solution_json(
         &solved,

@@ -155,6 +155,22 @@ def test_a_gap_warns_and_names_its_line(tmp_path):
     assert sol.gaps["count"] == 1 and math.isclose(sol.gaps["longest_s"], 2.01, abs_tol=0.011)
 
 
+def test_a_last_line_cut_short_is_left_out_and_named(tmp_path):
+    """A logger stopped mid-line: the last line, without its line feed and short of fields, is
+    left out with a warning naming it, and the answer is the CLI's."""
+    # Three revolutions and a bit (a noise-free vector, south of the equator, spun clockwise).
+    text = (VECTORS / "south-reversed-3rev.csv").read_text()
+    path = tmp_path / "cut.csv"
+    path.write_text(text.rstrip("\n").rsplit(",", 1)[0])  # the last value and its comma gone
+    record = nf.read_record(path)
+    lines = text.count("\n")  # the header and the rows
+    assert record.cut == lines and len(record) == lines - 2
+    with pytest.warns(nf.Warning, match="cut short"):
+        sol = nf.solve(record, latitude_deg=-42.5, height_m=0)
+    assert sol.to_dict() == cli_json("solve", path, "--latitude-deg", -42.5, "--height-m", 0)
+    assert abs(sol.azimuth_deg - 300.0) < 1e-6
+
+
 def test_solves_on_threads_equal_the_solves_in_turn():
     """`solve` lets go of the GIL: records solved on a thread pool give the answers solved one
     after another, in the same order."""

@@ -38,9 +38,10 @@ pub const RAMP: f64 = 0.1;
 /// record (12 degrees of freedom each, correlated), and on white noise the taper's is the larger
 /// by its cost, so a plain "the smaller" would keep the taper on white noise by chance (16% of
 /// the paper instrument's records, measured) and lose efficiency for nothing. With 1.2 the taper
-/// is kept in 0.4–0.9% of white-noise records (the paper scenario, three seeds of 2000: 1.011–
-/// 1.028 × the Cramér–Rao bound, against 1.033 with 1.1), and wherever a vehicle's motion
-/// leaks into the rectangular window enough to matter.
+/// is kept in 2.2–3.9% of white-noise records (the paper scenario, `montecarlo --trials 2000`
+/// seeds 1–3: 1.011–1.034 × the Cramér–Rao bound, 1.022 on average; 1.2–2.4% and 1.020 while
+/// the tapered fit held the harmonics 2…7, whose cost in σ hid the taper more often), and
+/// wherever a vehicle's motion leaks into the rectangular window enough to matter.
 pub const PREFERENCE: f64 = 1.2;
 
 /// The lock-in's window.

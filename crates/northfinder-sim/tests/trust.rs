@@ -190,6 +190,13 @@ fn the_fields_usual_mistakes() {
             Expect::Answered(&["sampling: from line 3603 on, the rows are 10.000 ms apart"]),
         ),
         (
+            "a logger stopped in the middle of its last line",
+            // The last row's accelerometer value and the line feed gone.
+            four.trim_end().rsplit_once(',').unwrap().0.to_owned(),
+            30.0,
+            Expect::Answered(&["last line: line 28801", "cut short", "the row was left out"]),
+        ),
+        (
             "the platform stalling for 0.2 s",
             stalled(&four, 10_000, 20),
             30.0,

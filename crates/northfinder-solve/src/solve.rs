@@ -200,6 +200,9 @@ pub fn solve(
     if let Some(line) = record.unterminated {
         solved.warnings.push(Warning::Unterminated { line });
     }
+    if let Some(line) = record.cut {
+        solved.warnings.push(Warning::CutShort { line });
+    }
     Ok(solved)
 }
 
@@ -333,6 +336,9 @@ pub fn solve_stream<R: std::io::BufRead, E: From<Error>>(
     let mut assessed = session.finish().map_err(|e| fail(&lines, e))?;
     if let Some(line) = reader.unterminated() {
         assessed.warnings.push(Warning::Unterminated { line });
+    }
+    if let Some(line) = reader.cut() {
+        assessed.warnings.push(Warning::CutShort { line });
     }
     Ok(Solved::new(assessed, layout, rows))
 }

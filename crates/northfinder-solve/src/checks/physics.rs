@@ -284,6 +284,13 @@ pub enum Warning {
         /// Its line.
         line: u64,
     },
+    /// The record's last line ended without a line feed and was cut short (fewer fields than
+    /// the header, or its last not a number), as a logger stopped mid-line leaves it: the row
+    /// was left out.
+    CutShort {
+        /// Its line.
+        line: u64,
+    },
     /// The Earth rate is off what the latitude implies, beyond its noise (as
     /// [`Warning::EarthRate`]), and fits the same latitude in the other hemisphere: the
     /// latitude's sign is wrong, or the record is a mirror image (the encoder and the gyro both
@@ -1344,6 +1351,12 @@ impl fmt::Display for Warning {
                 f,
                 "last line: line {line} ends without a line feed: if the file was cut short (or \
                  is still being written), its last value may be cut too; the row was used"
+            ),
+            Warning::CutShort { line } => write!(
+                f,
+                "last line: line {line} ends without a line feed, cut short (fewer fields than \
+                 the header, or its last value not a number), as a logger stopped in the middle \
+                 of writing it leaves it: the row was left out"
             ),
             Warning::Spin { ratio } => write!(
                 f,

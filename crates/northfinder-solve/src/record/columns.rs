@@ -152,6 +152,11 @@ impl Columns {
         self.names.len()
     }
 
+    /// The name of the header's last column.
+    pub fn last_name(&self) -> Option<&str> {
+        self.names.last().map(String::as_str)
+    }
+
     /// Whether `fields` are the header's names again (trimmed and unquoted as the header's
     /// were): a header repeated under the first, as joining two records' files makes one.
     pub fn is_header(&self, fields: &[&str]) -> bool {

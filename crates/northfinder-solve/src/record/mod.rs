@@ -227,6 +227,9 @@ pub struct Record {
     /// The line of its last row if that ended without a line feed (see
     /// [`Reader::unterminated`]).
     pub unterminated: Option<u64>,
+    /// The line of a last line that ended without a line feed and was cut short, left out (see
+    /// [`Reader::cut`]).
+    pub cut: Option<u64>,
 }
 
 impl Record {
@@ -237,6 +240,7 @@ impl Record {
             rows,
             lines: Vec::new(),
             unterminated: None,
+            cut: None,
         }
     }
 
@@ -296,6 +300,7 @@ impl Record {
         }
         record.layout = reader.layout().ok_or_else(|| reader.empty())?;
         record.unterminated = reader.unterminated();
+        record.cut = reader.cut();
         Ok(record)
     }
 }

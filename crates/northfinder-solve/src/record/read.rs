@@ -35,6 +35,9 @@ pub struct Reader<R> {
     bytes: u64,
     /// The line of a last line that had no line feed, once [`Reader::finish`] took it.
     unterminated: Option<u64>,
+    /// The line of a last line that had no line feed and was cut short, which
+    /// [`Reader::finish`] left out.
+    cut: Option<u64>,
 }
 
 impl Reader<BufReader<File>> {
@@ -64,6 +67,7 @@ impl<R: BufRead> Reader<R> {
             rows: 0,
             bytes: 0,
             unterminated: None,
+            cut: None,
         }
     }
 
@@ -76,6 +80,13 @@ impl<R: BufRead> Reader<R> {
     /// (or still being written) ends so, and its last value may be cut too.
     pub fn unterminated(&self) -> Option<u64> {
         self.unterminated
+    }
+
+    /// The line of the record's last line if it ended without a line feed and was cut short
+    /// (fewer fields than the header, or its last field not a number): a logger stopped in the
+    /// middle of writing it. [`Reader::finish`] leaves such a line out.
+    pub fn cut(&self) -> Option<u64> {
+        self.cut
     }
 
     /// The record's name in messages.
@@ -130,23 +141,50 @@ impl<R: BufRead> Reader<R> {
         }
     }
 
-    /// At the source's end for good: the last line, if it had no line feed, taken as it is;
-    /// then an empty record (no header, or no data row) is an error.
+    /// At the source's end for good: the last line, if it had no line feed, taken as it is —
+    /// or, after rows, left out where it is cut short as a logger stopped mid-line leaves it
+    /// ([`Reader::cut`]); then an empty record (no header, or no data row) is an error.
     pub fn finish(&mut self) -> Result<Option<(u64, Row)>, RecordError> {
         let last = std::mem::take(&mut self.pending);
         let row = if last.is_empty() {
             None
         } else {
-            let row = self.line(&last)?;
-            if row.is_some() {
-                self.unterminated = Some(self.line);
+            match self.line(&last) {
+                Ok(row) => {
+                    if row.is_some() {
+                        self.unterminated = Some(self.line);
+                    }
+                    row
+                }
+                Err(e) if self.rows > 0 && self.cut_short(&last, &e) => {
+                    self.cut = Some(self.line);
+                    None
+                }
+                Err(e) => return Err(e),
             }
-            row
         };
         if self.rows == 0 {
             return Err(self.empty());
         }
         Ok(row)
+    }
+
+    /// Whether `error`, of the unterminated last line `bytes`, is of a line cut short: fewer
+    /// fields than the header, or all of them with the last not a number (cut within it, or
+    /// empty). Any other error (a field too many, a value not a number before the last) is the
+    /// line's own, and stands.
+    fn cut_short(&self, bytes: &[u8], error: &RecordError) -> bool {
+        let Some(columns) = &self.columns else {
+            return false;
+        };
+        let fields = bytes.split(|&b| b == b',').count();
+        match error {
+            RecordError::Malformed { .. } => fields < columns.width(),
+            RecordError::NotANumber { column, .. } => {
+                fields == columns.width() && columns.last_name() == Some(column.as_str())
+            }
+            _ => false,
+        }
     }
 
     /// The error of a record with no data rows.

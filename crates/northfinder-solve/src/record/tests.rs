@@ -684,3 +684,50 @@ fn a_row_repeated_to_the_bit_is_read() {
     assert_eq!(record.rows.len(), 4);
     assert_eq!(record.rows[1], record.rows[2]);
 }
+
+/// A logger stopped in the middle of writing its last line (power lost, the program killed)
+/// leaves it without a line feed and cut short: fewer fields than the header, or its last
+/// value cut to nothing or to no number. That line is left out and named (`Record::cut`); the
+/// rows before it stand. The same line with its line feed, or one not cut but wrong (a field
+/// too many, a value before the last not a number), is the error it was.
+#[test]
+fn a_last_line_cut_short_is_left_out() {
+    let head = "time_s,encoder_rad,gyro_rad_s,accel_m_s2\n0,1,2,3\n0.01,1.1,2,3\n";
+    for tail in [
+        "0.02,1.2,2",
+        "0.02,1.2",
+        "0.02",
+        "0.02,1.2,2,",
+        "0.02,1.2,2,3e",
+        "0.02,1.2,2,-",
+    ] {
+        let record = Record::read(format!("{head}{tail}").as_bytes(), "test.csv")
+            .unwrap_or_else(|e| panic!("{tail:?}: {e}"));
+        assert_eq!(record.rows.len(), 2, "{tail:?}");
+        assert_eq!(record.cut, Some(4), "{tail:?}");
+        assert_eq!(record.unterminated, None, "{tail:?}");
+    }
+    // Whole (its last value may be cut, but it is a number): used, and named as unterminated.
+    let record = Record::read(format!("{head}0.02,1.2,2,3.1").as_bytes(), "test.csv").unwrap();
+    assert_eq!(
+        (record.rows.len(), record.cut, record.unterminated),
+        (3, None, Some(4))
+    );
+    for (tail, line) in [
+        ("0.02,1.2,2\n", 4),   // ended: a malformed line, not a cut one
+        ("0.02,1.2,2,3,4", 4), // a field too many
+        ("0.02,x,2,3", 4),     // not a number before the last field
+    ] {
+        let e = Record::read(format!("{head}{tail}").as_bytes(), "test.csv").unwrap_err();
+        assert!(
+            e.to_string().contains(&format!("line {line}")),
+            "{tail:?}: {e}"
+        );
+    }
+    // A record of only a header and a cut line has no rows: empty, as before.
+    let e = Record::read(
+        "time_s,encoder_rad,gyro_rad_s,accel_m_s2\n0,1".as_bytes(),
+        "test.csv",
+    );
+    assert!(e.is_err());
+}
