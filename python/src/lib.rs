@@ -340,7 +340,14 @@ fn read_record<'py>(py: Python<'py>, path: PathBuf) -> PyResult<RecordParts<'py>
     let (gyro, channels) = layout_names(record.layout);
     let columns = record_columns(py, &record)?;
     let lines = record.lines.clone().into_pyarray(py);
-    Ok((columns, gyro, channels, lines, record.unterminated, record.cut))
+    Ok((
+        columns,
+        gyro,
+        channels,
+        lines,
+        record.unterminated,
+        record.cut,
+    ))
 }
 
 /// Writes columns as a record file (the CLI's format; whole or not at all).
