@@ -9,7 +9,7 @@
 #     cargo build --release -p northfinder-cli && bash bench/sway_window.sh [seconds] [records] [--set …]
 #
 # (72 s, 100 records). Measured 2026-12-21, 72 s, 100 records: rectangular 18.80′, tapered
-# 5.51′ (11.72′ while the tapered fit held the harmonics 2–7 free).
+# 5.50′ (11.72′ while the tapered fit held the harmonics 2–7 always).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${NORTHFINDER:-target/release/northfinder}

@@ -19,9 +19,11 @@ def check_columns(
 ) -> int:
     """Checks a record's values (finite, time increasing, one length); gives its rows."""
 
-def read_record(path: str) -> Tuple[Dict[str, F64], str, int, U64, Optional[int]]:
+def read_record(
+    path: str,
+) -> Tuple[Dict[str, F64], str, int, U64, Optional[int], Optional[int]]:
     """A record file's columns, gyro output (rate|increment), channels (1|3), each row's file
-    line, and the line of an unterminated last row."""
+    line, the line of an unterminated last row, and that of a last line cut short (left out)."""
 
 def write_record(path: str, columns: Dict[str, F64], gyro: str, channels: int) -> None:
     """Writes columns as a record CSV (whole or not at all)."""
@@ -44,6 +46,7 @@ def solve(
     window: str,
     pair: Optional[Tuple[int, int]],
     progress: Progress = None,
+    cut: Optional[int] = None,
 ) -> str:
     """``solve --json``'s object, as JSON text."""
 

@@ -483,6 +483,51 @@ impl Solved {
         })
     }
 
+    /// The power of harmonics 2…[`HELD`] against that of the higher ones, each per
+    /// coefficient over the white noise's variance, `known` taken out as in
+    /// [`Solved::white_equivalent`]:
+    ///
+    /// ```text
+    /// F = (θ_lᵀ·(C_ll)⁻¹·θ_l / 4) / (θ_uᵀ·(C_uu)⁻¹·θ_u / 8)
+    /// ```
+    ///
+    /// (l the four coefficients of harmonics 2 and 3, u the eight of 4…7, each of its own
+    /// covariance block), `F(4, 8)`-distributed on white noise: above [`LOW_F`] the low
+    /// harmonics hold lines — a motion near the rotation frequency — that a tapered fit must
+    /// hold ([`model_fit`]). None if not determined.
+    pub fn low_lines(&self, theta: &Terms, known: &[f64; FREE]) -> Option<f64> {
+        let free = free(theta, known);
+        let low = 2 * (HELD - 1);
+        let lower = self.power_of(&free, 0..low)? / low as f64;
+        let upper = self.power_of(&free, low..FREE)? / (FREE - low) as f64;
+        // Lines over no noise at all are lines (+∞); nothing over nothing is not determined.
+        let f = lower / upper;
+        (!f.is_nan()).then_some(f)
+    }
+
+    /// `θ_iᵀ·(C_ii)⁻¹·θ_i` over the harmonic coefficients `i` (a range of 0…[`FREE`]).
+    fn power_of(&self, free: &[f64; FREE], i: core::ops::Range<usize>) -> Option<f64> {
+        let (first, n) = (i.start, i.len());
+        let h = TERMS - FREE;
+        let block: [[f64; FREE]; FREE] = core::array::from_fn(|r| {
+            core::array::from_fn(|c| {
+                if r < n && c < n {
+                    self.covariance[h + first + r][h + first + c]
+                } else {
+                    0.0
+                }
+            })
+        });
+        let inverse = invert(&block, n)?;
+        let mut q = 0.0;
+        for r in 0..n {
+            for c in 0..n {
+                q += free[first + r] * inverse[r][c] * free[first + c];
+            }
+        }
+        Some(q)
+    }
+
     /// Harmonic k against the others ([`Solved::line`]); None if not determined or `k` is out
     /// of 2…[`TOP`].
     fn split(&self, theta: &Terms, known: &[f64; FREE], k: usize) -> Option<Split> {
@@ -552,51 +597,92 @@ fn free(theta: &Terms, known: &[f64; FREE]) -> [f64; FREE] {
     core::array::from_fn(|i| theta[h + i] - known[i])
 }
 
-/// The model's own terms s (D, I, Q, and τ where `trend`), fitted from a window's sums with
-/// the harmonics' content `known` taken out rather than fitted: `a`, `b` the window's
-/// `Σ w·x·xᵀ` and `Σ w²·x·xᵀ`, `values` a channel's `Σ w·x·y`, h the harmonics,
+/// The highest harmonic a tapered fit may hold beside the model's terms ([`model_fit`]).
+pub const HELD: usize = 3;
+
+/// The most terms [`model_fit`] fits: the model's and the held harmonics' coefficients.
+const FITTED: usize = MODEL + 2 * (HELD - 1);
+
+/// How far harmonics 2…[`HELD`] must stand above the higher ones for a tapered fit to hold
+/// them ([`Solved::low_lines`]): `F(4, 8)`'s 97.5% point (5.0526; 5.043 from 2·10⁶ draws), so
+/// that on white noise 2.5% of records hold them.
+pub const LOW_F: f64 = 5.0526;
+
+/// The model's own terms (D, I, Q, and τ where `trend`) and the harmonics 2…`held` (none for
+/// `held` < 2, at most [`HELD`]), fitted from a window's sums with what the higher harmonics
+/// are known to hold, `known`, taken out rather than fitted: `a`, `b` the window's
+/// `Σ w·x·xᵀ` and `Σ w²·x·xᵀ`, `values` a channel's `Σ w·x·y`, s the terms fitted and h the
+/// harmonics above `held`,
 ///
 /// ```text
-/// θ_s = A_ss⁻¹·(b_s − A_sh·known),   C_ss = A_ss⁻¹·B_ss·A_ss⁻¹
+/// θ_s = A_ss⁻¹·(b_s − A_sh·known_h),   C_ss = A_ss⁻¹·B_ss·A_ss⁻¹
 /// ```
 ///
-/// (θ's covariance over the white noise's variance). Returns θ in the module's basis order
-/// (the harmonics' entries, and τ's without `trend`, 0) and `C_ss`; None if the samples do
-/// not determine it.
+/// (θ's covariance over the white noise's variance). Returns θ in the module's basis order (the
+/// entries not fitted 0) and `C` of the model's terms; None if the samples do not determine it.
+///
+/// Why the harmonics are held only where the record shows lines there (the taper's reason,
+/// `finder`'s `Run::tapered`): a motion near once or twice the rotation frequency puts lines at
+/// harmonics 1…3, which a taper's weights lean on the signal unless they are fitted, while each
+/// harmonic fitted bends the estimate's kernel towards a sway's tilt rate, which rises as f²
+/// towards the higher ones. Measured on 100 noise-free records of one revolution (a plain
+/// weighted fit of the gyro, the motion's part of its I and Q in heading, arcmin), holding
+/// none, 3, 2…3 or 2…7: the narrowband sway of `bench/sway_window.sh` 4.74, 5.21, 5.94, 9.80;
+/// a rocking band of 2″ at 0.02–0.04 Hz (`bench/moving.sh`'s case e) 43.1, 37.2, 35.1, 36.6.
 pub fn model_fit(
     a: &[[f64; TERMS]; TERMS],
     b: &[[f64; TERMS]; TERMS],
     values: &Terms,
     known: &[f64; FREE],
     trend: bool,
+    held: usize,
 ) -> Option<(Terms, [[f64; MODEL]; MODEL])> {
-    let n = if trend { MODEL } else { MODEL - 1 };
     let h = TERMS - FREE;
-    let block = |m: &[[f64; TERMS]; TERMS]| -> [[f64; MODEL]; MODEL] {
-        core::array::from_fn(|i| {
-            core::array::from_fn(|j| if i < n && j < n { m[i][j] } else { 0.0 })
+    let top = MODEL + 2 * held.clamp(1, HELD).saturating_sub(1);
+    let mut index = [0usize; FITTED];
+    let mut n = 0;
+    for i in (0..top).filter(|&i| trend || i != 3) {
+        index[n] = i;
+        n += 1;
+    }
+    let block = |m: &[[f64; TERMS]; TERMS]| -> [[f64; FITTED]; FITTED] {
+        core::array::from_fn(|r| {
+            core::array::from_fn(|c| {
+                if r < n && c < n {
+                    m[index[r]][index[c]]
+                } else {
+                    0.0
+                }
+            })
         })
     };
     let inverse = invert(&block(a), n)?;
     let bs = block(b);
-    let rhs: [f64; MODEL] = core::array::from_fn(|i| {
-        if i < n {
-            values[i] - (0..FREE).map(|k| a[i][h + k] * known[k]).sum::<f64>()
+    let rhs: [f64; FITTED] = core::array::from_fn(|r| {
+        if r < n {
+            let i = index[r];
+            values[i] - (top - h..FREE).map(|k| a[i][h + k] * known[k]).sum::<f64>()
         } else {
             0.0
         }
     });
     let mut theta = [0.0; TERMS];
-    for (i, t) in theta.iter_mut().enumerate().take(n) {
-        *t = (0..n).map(|j| inverse[i][j] * rhs[j]).sum::<f64>();
+    for r in 0..n {
+        theta[index[r]] = (0..n).map(|c| inverse[r][c] * rhs[c]).sum::<f64>();
     }
-    let ib: [[f64; MODEL]; MODEL] = core::array::from_fn(|i| {
-        core::array::from_fn(|k| (0..n).map(|j| inverse[i][j] * bs[j][k]).sum::<f64>())
+    let ib: [[f64; FITTED]; FITTED] = core::array::from_fn(|r| {
+        core::array::from_fn(|c| (0..n).map(|k| inverse[r][k] * bs[k][c]).sum::<f64>())
     });
-    let covariance = core::array::from_fn(|i| {
-        core::array::from_fn(|j| (0..n).map(|k| ib[i][k] * inverse[j][k]).sum::<f64>())
-    });
-    (theta.iter().all(|t| t.is_finite())).then_some((theta, covariance))
+    let mut covariance = [[0.0; MODEL]; MODEL];
+    for r in (0..n).filter(|&r| index[r] < MODEL) {
+        for c in (0..n).filter(|&c| index[c] < MODEL) {
+            covariance[index[r]][index[c]] = (0..n).map(|k| ib[r][k] * inverse[c][k]).sum::<f64>();
+        }
+    }
+    theta
+        .iter()
+        .all(|t| t.is_finite())
+        .then_some((theta, covariance))
 }
 
 /// A line at a harmonic of the rotation frequency ([`Solved::line`]), in the channel's unit.

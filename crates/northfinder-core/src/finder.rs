@@ -928,7 +928,8 @@ impl Run {
     /// weights are, so what the record holds there leans on the once-per-revolution terms. In
     /// the gyro that is the platform's own rate ripple, which the encoder fit knows
     /// (`ripple`, [`Run::ripple`]): it is taken out, `b_s − A_sh·r`, and only the model's terms
-    /// s are fitted,
+    /// s are fitted (with harmonics 2 and 3 where the record shows lines there, a motion near
+    /// the rotation frequency: [`beside::model_fit`], [`beside::Solved::low_lines`]),
     ///
     /// ```text
     /// θ_s = A_ss⁻¹·(b_s − A_sh·r),   C_ss = A_ss⁻¹·B_ss·A_ss⁻¹.
@@ -961,7 +962,12 @@ impl Run {
         .ok_or(Error::Undetermined)?;
         let a = solved.theta(&side.accel);
         let c = &solved.covariance;
-        let (g, cg) = beside::model_fit(&a_side, &b_side, &side.gyro, ripple, trend)
+        // Harmonics 2…3 held where the record shows lines there, else none.
+        let lines = solved
+            .low_lines(&solved.theta(&side.gyro), ripple)
+            .is_some_and(|f| f > beside::LOW_F);
+        let held = if lines { beside::HELD } else { 0 };
+        let (g, cg) = beside::model_fit(&a_side, &b_side, &side.gyro, ripple, trend, held)
             .ok_or(Error::Undetermined)?;
         // The fitted line's mean over the samples where a trend is fitted.
         let mean_tau = if trend {

@@ -227,3 +227,42 @@ fn the_tapered_window_takes_the_platforms_known_ripple_out() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// A line at three times the rotation frequency that the encoder does not know (a motion near
+/// twice it: a tilt `a·sin 2ωt` of a sensor turning at ω is halves at ω and 3ω) leans on the
+/// taper's weights unless the fit holds it; the record shows it standing out of the higher
+/// harmonics (`beside::Solved::low_lines`), so the tapered fit holds harmonics 2 and 3. The
+/// gyro with a tone at 3ω of a fifth of the Earth's signal and a white noise of 1e-8 rad/s a
+/// sample, one and two revolutions either way, eight phases of the tone: the tapered heading
+/// is the truth to 1e-3° (the noise's own σ is some 1e-4°); unheld, the tone moves it by
+/// 0.04–1.06° (measured with the hold removed).
+#[test]
+fn the_tapered_window_holds_lines_at_the_low_harmonics() {
+    let mut failures = Vec::new();
+    for (rate, revolutions) in [(5.0f64, 1), (-4.0, 2)] {
+        let mut run = Run {
+            rate: rate * DEG,
+            start: 0.4,
+            ..run()
+        };
+        run.samples = samples_for(&run, revolutions, 0.3);
+        let signal = run.skew.sin() * OMEGA * run.latitude.cos();
+        for phase in phases() {
+            let mut rng = Rng::new(11);
+            let (omega, start) = (run.rate, run.start);
+            let samples = run.generate().into_iter().map(|mut s| {
+                let angle = start + omega * s.time;
+                s.gyro += 0.2 * signal * (3.0 * angle + phase).cos() + 1e-8 * rng.normal();
+                s
+            });
+            let sol = NorthFinder::run(config(&run, Some(Window::Tapered)), samples).unwrap();
+            let error = deg_diff(sol.attitude.azimuth / DEG, run.truth.azimuth / DEG);
+            if !within(error, 1e-3) {
+                failures.push(format!(
+                    "{rate} °/s, {revolutions} rev, φ {phase:.2}: {error:e}°"
+                ));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
