@@ -492,7 +492,9 @@ impl Solved {
     /// ```
     ///
     /// (l the four coefficients of harmonics 2 and 3, u the eight of 4…7, each of its own
-    /// covariance block), `F(4, 8)`-distributed on white noise: above [`LOW_F`] the low
+    /// covariance block), `F(4, 8)`-distributed on white noise where the blocks are
+    /// uncorrelated (whole revolutions of equal weights; nearly so under the taper, whose
+    /// weights differ from 1 on a fifth of a revolution): above [`LOW_F`] the low
     /// harmonics hold lines — a motion near the rotation frequency — that a tapered fit must
     /// hold ([`model_fit`]). None if not determined.
     pub fn low_lines(&self, theta: &Terms, known: &[f64; FREE]) -> Option<f64> {
