@@ -115,7 +115,10 @@ class Record:
     ``record["gyro_rad_s"]`` gives a column; ``len(record)`` the rows. A record read from a file
     keeps each row's file line (``lines``), which errors and warnings name; one made from arrays
     is named by row index (0-based) in errors, and its warnings name lines as
-    :meth:`Record.write` would write it (header on line 1, row k on line k + 2).
+    :meth:`Record.write` would write it (header on line 1, row k on line k + 2). A file's last
+    line without its line feed is kept if it is whole (``unterminated`` its line) and left out
+    if it is cut short, as a logger stopped mid-line leaves it (``cut`` its line); :func:`solve`
+    warns of either.
     """
 
     __slots__ = ("columns", "gyro_output", "channels", "name", "lines", "unterminated", "cut")
