@@ -499,22 +499,25 @@ impl Solved {
     /// hold ([`model_fit`]). None if not determined.
     pub fn low_lines(&self, theta: &Terms, known: &[f64; FREE]) -> Option<f64> {
         let free = free(theta, known);
-        let low = 2 * (HELD - 1);
-        let lower = self.power_of(&free, 0..low)? / low as f64;
-        let upper = self.power_of(&free, low..FREE)? / (FREE - low) as f64;
+        const LOW: usize = 2 * (HELD - 1);
+        let lower: [usize; LOW] = core::array::from_fn(|i| i);
+        let upper: [usize; FREE - LOW] = core::array::from_fn(|i| LOW + i);
+        let lower = self.power_of(&free, &lower)? / LOW as f64;
+        let upper = self.power_of(&free, &upper)? / (FREE - LOW) as f64;
         // Lines over no noise at all are lines (+∞); nothing over nothing is not determined.
         let f = lower / upper;
         (!f.is_nan()).then_some(f)
     }
 
-    /// `θ_iᵀ·(C_ii)⁻¹·θ_i` over the harmonic coefficients `i` (a range of 0…[`FREE`]).
-    fn power_of(&self, free: &[f64; FREE], i: core::ops::Range<usize>) -> Option<f64> {
-        let (first, n) = (i.start, i.len());
+    /// `θ_iᵀ·(C_ii)⁻¹·θ_i` over the harmonic coefficients `i` (indices into 0…[`FREE`], in
+    /// order), `C_ii` their own covariance block; None if it is singular.
+    fn power_of(&self, free: &[f64; FREE], i: &[usize]) -> Option<f64> {
+        let n = i.len();
         let h = TERMS - FREE;
         let block: [[f64; FREE]; FREE] = core::array::from_fn(|r| {
             core::array::from_fn(|c| {
                 if r < n && c < n {
-                    self.covariance[h + first + r][h + first + c]
+                    self.covariance[h + i[r]][h + i[c]]
                 } else {
                     0.0
                 }
@@ -524,7 +527,7 @@ impl Solved {
         let mut q = 0.0;
         for r in 0..n {
             for c in 0..n {
-                q += free[first + r] * inverse[r][c] * free[first + c];
+                q += free[i[r]] * inverse[r][c] * free[i[c]];
             }
         }
         Some(q)
@@ -547,16 +550,7 @@ impl Solved {
         {
             *slot = i;
         }
-        let block: [[f64; FREE - 2]; FREE - 2] = core::array::from_fn(|i| {
-            core::array::from_fn(|j| self.covariance[h + others[i]][h + others[j]])
-        });
-        let inverse = invert(&block, FREE - 2)?;
-        let mut q = 0.0;
-        for i in 0..FREE - 2 {
-            for j in 0..FREE - 2 {
-                q += free[others[i]] * inverse[i][j] * free[others[j]];
-            }
-        }
+        let q = self.power_of(&free, &others)?;
         // Its own pair's power, `θ_kᵀ·(C_kk)⁻¹·θ_k`, by the 2×2 block's inverse.
         let (cc, cs, ss) = (
             self.covariance[h + c][h + c],
