@@ -5,7 +5,8 @@
 # 0.02 to 0.04 Hz), and on a still base, at 1, 2, 4
 # and 8 revolutions: Monte Carlo σ against the still base's, mean reported σ over the Monte Carlo
 # σ, the fraction within ±2σ, and the budget's σ against the Monte Carlo's, each with its
-# standard error. Usage: bench/moving.sh [trials] [method] (200, optimal).
+# standard error. Usage: bench/moving.sh [trials] [method] (200, optimal); CASES='still c' runs
+# only those cases (the still base always, as the reference).
 #
 #     cargo build --release -p northfinder-cli && bash bench/moving.sh 200 optimal
 set -euo pipefail
@@ -27,19 +28,21 @@ run() { # case duration -> json
     "$bin" montecarlo --scenario scenarios/navigation-grade.toml --method "$method" \
         --trials "$trials" --set "sampling.duration_s=$2" "${sets[@]}" --json 2>/dev/null
 }
+cases=${CASES:-still a b c d e}
+[[ " $cases " == *" still "* ]] || cases="still $cases"
 out=$(mktemp -d)
 for d in 72 144 288 576; do
-    for c in still a b c d e; do run "$c" "$d" >"$out/$c-$d.json"; done
+    for c in $cases; do run "$c" "$d" >"$out/$c-$d.json"; done
 done
-python3 - "$out" "$trials" <<'PY'
+python3 - "$out" "$trials" $cases <<'PY'
 import json, math, sys
-out, n = sys.argv[1], int(sys.argv[2])
+out, n, cases = sys.argv[1], int(sys.argv[2]), sys.argv[3:]
 print(f"| case | rev | MC σ ′ | still σ ′ | MC/still | reported/MC | within 2σ | budget/MC |")
 print("|---|---|---|---|---|---|---|---|")
 for d in (72, 144, 288, 576):
     still = json.load(open(f"{out}/still-{d}.json"))
     s0 = still["azimuth_error_arcmin"]["std"]
-    for c in ("still", "a", "b", "c", "d", "e"):
+    for c in cases:
         j = json.load(open(f"{out}/{c}-{d}.json"))
         s = j["azimuth_error_arcmin"]["std"]
         rep = j["azimuth_reported_sigma_arcmin"] / s

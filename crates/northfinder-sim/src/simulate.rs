@@ -50,7 +50,7 @@ use std::f64::consts::TAU;
 use northfinder_core::angle::Turn;
 use northfinder_core::model::Inputs;
 use northfinder_core::units::{ARCSEC, DEG, DEG_PER_HOUR, MICRO_G};
-use northfinder_core::{Geometry, Sample, SensorAxis};
+use northfinder_core::{Attitude, Geometry, Sample, SensorAxis};
 use rand::{Rng, RngCore, SeedableRng};
 use rand_distr::StandardNormal;
 use rand_xoshiro::{SplitMix64, Xoshiro256PlusPlus};
@@ -61,6 +61,7 @@ use crate::instrument::encoder::Encoder;
 use crate::instrument::pendulous::Pendulous;
 use crate::instrument::phasor::Lattice;
 use crate::instrument::platform::{Platform, Spin, SpinBanks, Tone};
+use crate::instrument::resonance::Resonances;
 use crate::instrument::rlg::{lobatto, Counter, Rlg, INNER};
 use crate::scenario::{Scenario, Truth};
 use northfinder_solve::calibration::Calibration;
@@ -249,7 +250,6 @@ impl Simulator {
                     rms: m.rms_arcsec * ARCSEC,
                     frequency: m.frequency_hz,
                     damping: m.damping,
-                    f_max: scenario.sampling.rate_hz / 2.0,
                 })
                 .collect(),
             vibration: scenario
@@ -620,6 +620,10 @@ pub struct Stream<'a, R> {
     /// Where the record's start falls between the encoder's counts ([`Encoder::grid`]).
     grid: f64,
     base: Base,
+    /// The random sway, stepped on the grid whether or not the phasors are on.
+    sway: Resonances<R>,
+    /// Whether the base stands still (no tone, vibration or sway).
+    still: bool,
     channels: Vec<Channel<R>>,
     /// The start of the next gyro interval (increment mode).
     edge: Option<f64>,
@@ -659,13 +663,7 @@ impl<'a, R: Rng + Clone + Jump> Stream<'a, R> {
         let mut other = rng.clone();
         other.jump();
         let spin = sim.platform.spin(&mut other);
-        let base = Base::with_random(
-            sim.truth.attitude,
-            &sim.sway,
-            &sim.random_sway,
-            &sim.vibration,
-            &mut other,
-        );
+        let base = Base::with_random(sim.truth.attitude, &sim.sway, &sim.vibration, &mut other);
         let first = Channel {
             gyro_drift: sim.gyro_drift.start(&mut other),
             accel_drift: sim.accel_drift.start(&mut other),
@@ -710,8 +708,15 @@ impl<'a, R: Rng + Clone + Jump> Stream<'a, R> {
             lattice,
             position: lattice.position(first),
         });
+        // The random sway's own stream, a jump beyond the last channel's.
+        let mut sway_rng = next;
+        sway_rng.jump();
+        let sway = Resonances::new(&sim.random_sway, lattice, first, sway_rng);
+        let still = base.is_still() && sway.is_empty();
         Self {
             sim,
+            sway,
+            still,
             white: rng,
             other,
             spin,
@@ -733,10 +738,15 @@ impl<'a, R: Rng + Clone + Jump> Stream<'a, R> {
 
     /// Earth rate plus the base's rate, and the specific force, in the body frame at time `t`.
     fn inputs(&self, t: f64) -> Inputs {
-        if self.base.is_still() {
+        if self.still {
             return self.sim.still;
         }
-        self.inputs_of(self.base.state(t))
+        self.inputs_of(self.base.state_with(t, self.swaying(t)))
+    }
+
+    /// The random sway's angles and rates at `t`, if there is any.
+    fn swaying(&self, t: f64) -> Option<(Attitude, Attitude)> {
+        (!self.sway.is_empty()).then(|| self.sway.euler(t))
     }
 
     /// The body-frame inputs of the base in `state`.
@@ -773,10 +783,10 @@ impl<'a, R: Rng + Clone + Jump> Stream<'a, R> {
         let Some((alpha, rate, turn)) = grid.spin.state(t, delta) else {
             return self.at(t);
         };
-        let inputs = if self.base.is_still() {
+        let inputs = if self.still {
             self.sim.still
         } else {
-            match grid.base.state(delta) {
+            match grid.base.state(delta, self.swaying(t)) {
                 Some(state) => self.inputs_of(state),
                 None => return self.at(t),
             }
@@ -793,6 +803,9 @@ impl<'a, R: Rng + Clone + Jump> Stream<'a, R> {
     fn advance(&mut self) {
         if let Some(grid) = &mut self.phasors {
             grid.advance();
+        }
+        if !self.sway.is_empty() {
+            self.sway.advance();
         }
     }
 
@@ -1041,6 +1054,62 @@ mod tests {
         // 3° of sway: the attitude's turn is beyond the series.
         let sway = unquantized(&["base.motion.0.amplitude_arcsec=10800.0"]);
         assert_same(&sway, "3° of sway");
+    }
+
+    /// The random sway's resonances are stepped on the grid in both paths, the vibration's tones
+    /// are phasors: the same records to rounding, in both output modes, delayed, and with a
+    /// triad (whose channels draw beside the sway's stream, not from it).
+    #[test]
+    fn phasors_give_the_direct_record_of_random_motion() {
+        let random = "base.sway=[{axis=\"pitch\",rms_arcsec=2.0,frequency_hz=0.47,damping=0.1},\
+                      {axis=\"yaw\",rms_arcsec=1.0,frequency_hz=1.3,damping=1.0}]";
+        let band = "base.vibration=[{axis=\"roll\",rms_arcsec=0.5,low_hz=5.0,high_hz=45.0}]";
+        for (extra, what) in [
+            (None, "increments"),
+            (Some("gyro.output=\"rate\""), "rate output"),
+            (Some("gyro.delay_s=0.002"), "delayed gyro"),
+            (Some("triad.enabled=true"), "triad"),
+        ] {
+            let mut sets = vec![random, band];
+            sets.extend(extra);
+            let sim = unquantized(&sets);
+            assert_eq!(sim.random_sway.len(), 2);
+            assert_same(&sim, what);
+        }
+    }
+
+    /// The sway draws from its own stream: what it adds to a noisy record is what it adds to the
+    /// noise-free one (to rounding), so the white noises and drifts are the trial's as without
+    /// it; and the encoder, which reads the platform, not the base, is the same to the bit.
+    #[test]
+    fn random_sway_draws_from_its_own_stream() {
+        let sway = "base.sway=[{axis=\"roll\",rms_arcsec=2.0,frequency_hz=0.6,damping=0.1}]";
+        let still = unquantized(&["base.motion=[]"]);
+        let swaying = unquantized(&["base.motion=[]", sway]);
+        let rows =
+            |sim: &Simulator| -> Vec<Row> { sim.direct_readings(rng(4, 0)).take(3000).collect() };
+        let (a, b) = (rows(&still), rows(&swaying));
+        let (a0, b0) = (rows(&still.noise_free()), rows(&swaying.noise_free()));
+        let mut moved: f64 = 0.0;
+        for k in 0..a.len() {
+            assert_eq!(a[k].encoder, b[k].encoder, "row {k}");
+            let (noisy, clean) = (
+                b[k].accel[0] - a[k].accel[0],
+                b0[k].accel[0] - a0[k].accel[0],
+            );
+            assert!(
+                (noisy - clean).abs() < 1e-12,
+                "row {k}: {noisy:e} against {clean:e}"
+            );
+            let (noisy, clean) = (b[k].gyro[0] - a[k].gyro[0], b0[k].gyro[0] - a0[k].gyro[0]);
+            assert!(
+                (noisy - clean).abs() < 1e-15,
+                "row {k}: {noisy:e} against {clean:e}"
+            );
+            moved = moved.max(clean.abs());
+        }
+        // 2″ of roll at 0.6 Hz: a rate of ~4·10⁻⁵ rad/s, ~4·10⁻⁷ rad a 10-ms increment.
+        assert!(moved > 1e-8, "{moved}");
     }
 
     #[test]

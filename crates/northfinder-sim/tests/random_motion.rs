@@ -12,6 +12,8 @@ use std::f64::consts::TAU;
 use northfinder_core::units::ARCSEC;
 use northfinder_core::Attitude;
 use northfinder_sim::instrument::base::{Axis, Base, RandomSway, Vibration, K};
+use northfinder_sim::instrument::phasor::Lattice;
+use northfinder_sim::instrument::resonance::Resonances;
 use northfinder_sim::scenario::{keys, ScenarioError};
 use northfinder_sim::simulate::{rng, Simulator};
 use northfinder_sim::Scenario;
@@ -25,10 +27,19 @@ const LEVEL: Attitude = Attitude {
     roll: 0.0,
 };
 
-/// Trial `trial`'s pitch angle, rad, sampled at `fs` for `n` samples.
+/// Trial `trial`'s pitch angle, rad, sampled at `fs` for `n` samples: the vibration's tones
+/// evaluated at each instant, the sway's resonance stepped from one to the next.
 fn pitch(sway: &[RandomSway], vibration: &[Vibration], trial: u64, fs: f64, n: usize) -> Vec<f64> {
-    let base = Base::with_random(LEVEL, &[], sway, vibration, &mut rng(11, trial));
-    (0..n).map(|k| base.euler(k as f64 / fs).0.pitch).collect()
+    let base = Base::with_random(LEVEL, &[], vibration, &mut rng(11, trial));
+    let mut resonances = Resonances::new(sway, Lattice::uniform(1.0 / fs), 0, rng(12, trial));
+    (0..n)
+        .map(|k| {
+            let t = k as f64 / fs;
+            let x = base.euler(t).0.pitch + resonances.euler(t).0.pitch;
+            resonances.advance();
+            x
+        })
+        .collect()
 }
 
 /// The one-sided PSD `S(f)` of `x` (sampled at `fs`, Hann-windowed) at each of `freqs`.
@@ -99,32 +110,30 @@ fn lorentzian(freqs: &[f64], s: &[f64]) -> (f64, f64) {
     (mid + c, 2.0 * (delta / alpha - c * c).sqrt())
 }
 
-fn sway(rms: f64, f0: f64, zeta: f64, f_max: f64) -> RandomSway {
+fn sway(rms: f64, f0: f64, zeta: f64) -> RandomSway {
     RandomSway {
         axis: Axis::Pitch,
         rms,
         frequency: f0,
         damping: zeta,
-        f_max,
     }
 }
 
-/// Each trial's mean square of the motion over a long record: its variance `Σ A_j²/2` is rms²
-/// by construction, and what the record shows differs only by the beats of tones closer than
-/// 1/T, whose mean over the random phases is zero. So the mean over M trials must be rms² within
-/// 4 of its standard errors (measured from the trials' scatter); and that standard error must
-/// be small enough (below 2% of rms²) for the check to tell a wrong amplitude.
+/// Each trial's mean square of the motion over a long record: the vibration's variance
+/// `Σ A_j²/2` is rms² by construction, and what the record shows differs only by the beats of
+/// tones closer than 1/T, whose mean over the random phases is zero; the sway starts in its
+/// stationary law, so its mean square's expectation is rms² at every length. So the mean over M
+/// trials must be rms² within 4 of its standard errors (measured from the trials' scatter); and
+/// that standard error must be small enough (below 2% of rms²) for the check to tell a wrong
+/// amplitude (the sway at ζ = 0.05: a trial's relative scatter `√(2/(T·2ζω0))` ≈ 0.056 over
+/// 1000 s, 0.004 over 200 trials).
 #[test]
 fn random_motion_has_its_rms() {
     let rms = 3.0 * ARCSEC;
     let (fs, n, trials) = (20.0, 20_000, 200);
     let models: [(&str, Vec<RandomSway>, Vec<Vibration>); 3] = [
-        (
-            "sway ζ = 0.05",
-            vec![sway(rms, 1.0, 0.05, fs / 2.0)],
-            vec![],
-        ),
-        ("sway ζ = 1", vec![sway(rms, 1.0, 1.0, fs / 2.0)], vec![]),
+        ("sway ζ = 0.05", vec![sway(rms, 1.0, 0.05)], vec![]),
+        ("sway ζ = 1", vec![sway(rms, 1.0, 1.0)], vec![]),
         (
             "vibration 2…6 Hz",
             vec![],
@@ -160,7 +169,7 @@ fn random_motion_has_its_rms() {
 fn random_sway_peaks_at_its_frequency_with_its_width() {
     let (f0, zeta) = (1.0, 0.05);
     let (fs, n) = (5.0, 1024);
-    let model = [sway(ARCSEC, f0, zeta, fs / 2.0)];
+    let model = [sway(ARCSEC, f0, zeta)];
     let half = 1.5 * zeta * f0;
     let freqs: Vec<f64> = (0..=120)
         .map(|i| f0 - half + 2.0 * half * i as f64 / 120.0)
@@ -257,6 +266,56 @@ fn random_vibration_is_flat_within_its_band() {
             "sub-band at {a} Hz: {p} (σ {sigma})"
         );
     }
+}
+
+/// What the heading sees of a sway is its spectrum's flat tail far below the resonance, near
+/// the rotation frequency f_r: there the sway must be the Gaussian process it models, not a
+/// few tones. Over 400 trials of 144 s at 10 Hz of a 0.6-Hz sway (ζ = 0.1), each trial's
+/// projections `c, s = (2/N)·Σ x_k·(cos, sin)(2π f_r t_k)`, f_r = 1/72 Hz (two whole cycles):
+///
+/// - their mean power `E[c² + s²] = 2·S(f_r)/T`, with the one-sided PSD
+///   `S(f) = rms²·p(f)/∫₀^∞p = rms²·(4ζf0³/π)·p(f)` (`∫₀^∞ p df = π/(4ζf0³)`), within 4 of its
+///   standard errors (from the trials' scatter);
+/// - their kurtosis, pooled over the 800 values, 3 within 4·√(24/800) = 0.69 (a Gaussian's
+///   kurtosis has standard error √(24/n)); the 32 importance-sampled tones that made the sway
+///   before put the tail in rare heavy tones (kurtosis 134 and the mean power 35% low in a
+///   NumPy emulation of them over 400 trials).
+#[test]
+fn the_sways_tail_is_gaussian_at_the_rotation_frequency() {
+    let (f0, zeta, rms) = (0.6, 0.1, 3.0 * ARCSEC);
+    let model = [sway(rms, f0, zeta)];
+    let (fs, n, trials, fr) = (10.0, 1440, 400, 1.0 / 72.0);
+    let t_len = n as f64 / fs;
+    let mut values = Vec::new();
+    let mut powers = Vec::new();
+    for trial in 0..trials {
+        let x = pitch(&model, &[], trial, fs, n);
+        let (mut c, mut s) = (0.0, 0.0);
+        for (k, x) in x.iter().enumerate() {
+            let (sin, cos) = (TAU * fr * k as f64 / fs).sin_cos();
+            c += 2.0 / n as f64 * x * cos;
+            s += 2.0 / n as f64 * x * sin;
+        }
+        values.extend([c, s]);
+        powers.push((c * c + s * s) / (rms * rms));
+    }
+    let psd = rms * rms * 4.0 * zeta * f0.powi(3) / std::f64::consts::PI * model[0].psd(fr);
+    let expected = 2.0 * psd / t_len / (rms * rms);
+    let (m, se) = mean_se(&powers);
+    let v = values.len() as f64;
+    let var = values.iter().map(|x| x * x).sum::<f64>() / v;
+    let kurtosis = values.iter().map(|x| x.powi(4)).sum::<f64>() / v / (var * var);
+    println!("power {m:.4e} ± {se:.1e} (expected {expected:.4e}), kurtosis {kurtosis:.2}");
+    // The check tells a tail off by a fifth (a χ²₂ power over 400 trials: 5% standard error).
+    assert!(se < 0.07 * expected, "{se}");
+    assert!(
+        (m - expected).abs() < 4.0 * se,
+        "{m} ± {se} against {expected}"
+    );
+    assert!(
+        (kurtosis - 3.0).abs() < 4.0 * (24.0 / v).sqrt(),
+        "{kurtosis}"
+    );
 }
 
 /// Each refusal of a random term's key names the key, entry by entry.

@@ -3,27 +3,20 @@
 //! Each term oscillates one Euler angle of DESIGN.md §2 — `azimuth` for yaw, `pitch`, `roll` —
 //! as `a·sin(2π f t + p)`, with a phase drawn per trial.
 //!
-//! Two random motions are sums of [`K`] such sinusoids, drawn anew each trial,
+//! Narrowband random sway ([`RandomSway`], wind on a suspension) is the angle of a second-order
+//! resonance driven by white noise, of PSD `p(f) ∝ 1/((f0² − f²)² + (2ζ f0 f)²)`: a Gaussian
+//! process stepped exactly on the simulator's grid by [`crate::instrument::resonance`], whose
+//! angles and rates [`Base::state_with`] and [`Banks::state`] add to the tones'.
 //!
-//! `θ(t) = Σ_j A_j·sin(2π f_j t + φ_j)`, `θ̇(t) = Σ_j 2π f_j·A_j·cos(2π f_j t + φ_j)`,
+//! Broadband random vibration ([`Vibration`], an engine, a generator) is a sum of [`K`]
+//! sinusoids drawn anew each trial, `θ(t) = Σ_j A_j·sin(2π f_j t + φ_j)`,
+//! `θ̇(t) = Σ_j 2π f_j·A_j·cos(2π f_j t + φ_j)`, of a flat PSD between the band edges: `f_j`
+//! uniform in [low, high], `φ_j` uniform in [0, 2π), `A_j = rms·√(2/K)`, so that, like the
+//! tones, it is evaluable at any `t` with its exact rate and its variance `Σ_j A_j²/2` is
+//! exactly `rms²` in every trial.
 //!
-//! so that, like the tones, they are evaluable at any `t` with their exact rate; each `φ_j` is
-//! uniform in [0, 2π), and the term's variance `Σ_j A_j²/2` is exactly `rms²` in every trial:
-//!
-//! - narrowband random sway ([`RandomSway`], wind on a suspension): the angle of a second-order
-//!   resonance driven by white noise, of PSD `p(f) ∝ 1/((f0² − f²)² + (2ζ f0 f)²)`. The `f_j`
-//!   are drawn by importance sampling from a Cauchy (Lorentzian) proposal centred at `f0` with
-//!   half-width `γ = ζ·f0`, truncated to (0, f_max]: with `F(f) = 1/2 + atan((f − f0)/γ)/π`,
-//!   `f_j = f0 + γ·tan(π·(F(0) + u·(F(f_max) − F(0)) − 1/2))`, `u` uniform in [0, 1), of
-//!   density `q(f) = 1/(π γ (1 + ((f − f0)/γ)²)·(F(f_max) − F(0)))`. Each is weighted
-//!   `w_j = p(f_j)/q(f_j)` and `A_j² = 2·rms²·w_j/Σ_i w_i`, so that the power near `f` is
-//!   `rms²·p(f)/∫p` on average over trials;
-//! - broadband random vibration ([`Vibration`], an engine, a generator): a flat PSD between the
-//!   band edges, `f_j` uniform in [low, high] and `A_j = rms·√(2/K)`.
-//!
-//! [`Base::with_random`] draws, from its rng, the tones' phases, then each random sway term's
-//! `(u_j, φ_j)` for j = 1…K, then each vibration term's `(f_j, φ_j)` (nothing for a scenario
-//! without random terms). The gyro feels the body's angular
+//! [`Base::with_random`] draws, from its rng, the tones' phases, then each vibration term's
+//! `(f_j, φ_j)` for j = 1…K (nothing for a scenario without them). The gyro feels the body's angular
 //! rate, exact for Euler angles of the sequence `C_n^b = R_y(γ)·R_x(θ)·R_z(−A)`:
 //!
 //! `ω_nb^b = [0, γ̇, 0] + R_y(γ)·[θ̇, 0, 0] + R_y(γ)·R_x(θ)·[0, 0, −Ȧ]`,
@@ -31,7 +24,7 @@
 //! and both sensors feel gravity through the moving `C_n^b(t)`. The linear acceleration that an
 //! angular vibration gives a sensor away from the centre of rotation is not modelled.
 
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::TAU;
 
 use northfinder_core::angle::Turn;
 use northfinder_core::frame::{Body, Rotation, Vector};
@@ -78,8 +71,6 @@ pub struct RandomSway {
     pub frequency: f64,
     /// The damping ratio ζ, in (0, 1].
     pub damping: f64,
-    /// The highest frequency drawn, Hz (the sampling's Nyquist frequency).
-    pub f_max: f64,
 }
 
 impl RandomSway {
@@ -87,47 +78,6 @@ impl RandomSway {
     pub fn psd(&self, f: f64) -> f64 {
         let (f0, z) = (self.frequency, self.damping);
         1.0 / ((f0 * f0 - f * f).powi(2) + (2.0 * z * f0 * f).powi(2))
-    }
-
-    /// The Cauchy proposal's half-width `γ = ζ·f0`, Hz.
-    fn gamma(&self) -> f64 {
-        self.damping * self.frequency
-    }
-
-    /// The Cauchy CDF `F(f) = 1/2 + atan((f − f0)/γ)/π`.
-    fn cdf(&self, f: f64) -> f64 {
-        0.5 + ((f - self.frequency) / self.gamma()).atan() / PI
-    }
-
-    /// The proposal truncated to (0, f_max] at `u` ∈ [0, 1): the inverse CDF
-    /// `f0 + γ·tan(π·(F(0) + u·(F(f_max) − F(0)) − 1/2))`.
-    pub fn proposal_at(&self, u: f64) -> f64 {
-        let (a, b) = (self.cdf(0.0), self.cdf(self.f_max));
-        self.frequency + self.gamma() * (PI * (a + u * (b - a) - 0.5)).tan()
-    }
-
-    /// The truncated proposal's density
-    /// `q(f) = 1/(π γ (1 + ((f − f0)/γ)²)·(F(f_max) − F(0)))`.
-    pub fn proposal_density(&self, f: f64) -> f64 {
-        let (g, x) = (self.gamma(), (f - self.frequency) / self.gamma());
-        1.0 / (PI * g * (1.0 + x * x) * (self.cdf(self.f_max) - self.cdf(0.0)))
-    }
-
-    /// One trial's K tones, drawing `(u_j, φ_j)` for each from `rng`:
-    /// `A_j² = 2·rms²·w_j/Σw`, `w_j = p(f_j)/q(f_j)`.
-    fn draw<R: Rng>(&self, rng: &mut R) -> Vec<(Sway, f64)> {
-        let drawn: Vec<(f64, f64)> = (0..K)
-            .map(|_| (self.proposal_at(rng.random()), TAU * rng.random::<f64>()))
-            .collect();
-        let weight = |f: f64| self.psd(f) / self.proposal_density(f);
-        let total: f64 = drawn.iter().map(|(f, _)| weight(*f)).sum();
-        drawn
-            .into_iter()
-            .map(|(f, phase)| {
-                let amplitude = (2.0 * self.rms * self.rms * weight(f) / total).sqrt();
-                (tone(self.axis, amplitude, f), phase)
-            })
-            .collect()
     }
 }
 
@@ -187,16 +137,15 @@ impl Base {
     /// The base at `nominal` attitude with `terms`, each given a uniform random phase from `rng`
     /// (nothing is drawn when there are no terms).
     pub fn new<R: Rng>(nominal: Attitude, terms: &[Sway], rng: &mut R) -> Self {
-        Self::with_random(nominal, terms, &[], &[], rng)
+        Self::with_random(nominal, terms, &[], rng)
     }
 
     /// The base at `nominal` attitude with the tones `terms` (each given a uniform random
-    /// phase), then the random `sway` and `vibration` terms, each drawn as [`K`] tones, from
-    /// `rng` in that order (see the module's doc).
+    /// phase), then the `vibration` terms, each drawn as [`K`] tones, from `rng` in that order
+    /// (see the module's doc; the random sway is [`crate::instrument::resonance`]'s).
     pub fn with_random<R: Rng>(
         nominal: Attitude,
         terms: &[Sway],
-        sway: &[RandomSway],
         vibration: &[Vibration],
         rng: &mut R,
     ) -> Self {
@@ -204,9 +153,6 @@ impl Base {
             .iter()
             .map(|s| (*s, TAU * rng.random::<f64>()))
             .collect();
-        for s in sway {
-            terms.extend(s.draw(rng));
-        }
         for v in vibration {
             terms.extend(v.draw(rng));
         }
@@ -243,7 +189,21 @@ impl Base {
 
     /// The attitude matrix and body rate at time `t`.
     pub fn state(&self, t: f64) -> State {
-        let (angle, dot) = self.euler(t);
+        self.state_with(t, None)
+    }
+
+    /// [`Base::state`] with the Euler angles and rates `with` (the random sway's, from
+    /// [`crate::instrument::resonance::Resonances::euler`]) added to the tones'.
+    pub fn state_with(&self, t: f64, with: Option<(Attitude, Attitude)>) -> State {
+        let (mut angle, mut dot) = self.euler(t);
+        if let Some((a, r)) = with {
+            angle.azimuth += a.azimuth;
+            angle.pitch += a.pitch;
+            angle.roll += a.roll;
+            dot.azimuth += r.azimuth;
+            dot.pitch += r.pitch;
+            dot.roll += r.roll;
+        }
         Self::state_by(
             [
                 Turn::of(angle.yaw()),
@@ -320,12 +280,20 @@ impl Banks {
         self.axes.advance();
     }
 
-    /// [`Base::state`] at `t_m + delta`, the same to rounding, or `None` when the offset is too
-    /// large for the phasors' series (the caller then asks [`Base::state`]).
-    pub fn state(&self, delta: f64) -> Option<State> {
+    /// [`Base::state_with`] at `t_m + delta`, the same to rounding, or `None` when the offset
+    /// is too large for the phasors' series (the caller then asks [`Base::state_with`]).
+    pub fn state(&self, delta: f64, with: Option<(Attitude, Attitude)>) -> Option<State> {
         let mut sums = [(0.0, 0.0); 3];
         if !self.axes.sums(delta, &mut sums) {
             return None;
+        }
+        if let Some((a, r)) = with {
+            sums[0].0 += a.azimuth;
+            sums[0].1 += r.azimuth;
+            sums[1].0 += a.pitch;
+            sums[1].1 += r.pitch;
+            sums[2].0 += a.roll;
+            sums[2].1 += r.roll;
         }
         let [yaw, pitch, roll] = sums;
         // ψ = −A: the yaw turns by −(the azimuth's sway).
@@ -344,6 +312,7 @@ impl Banks {
 mod tests {
     use super::*;
     use northfinder_core::frame::{rot_x_by, rot_y_by};
+    use std::f64::consts::PI;
 
     /// The body rate multiplied out equals the matrices applied: over 20 000 attitudes
     /// and Euler rates spread over ±π and ±10 rad/s, with some rates exactly 0 (an axis

@@ -149,8 +149,14 @@ impl Lattice {
         }
     }
 
+    /// The number of points in a period.
+    #[inline]
+    pub fn points(&self) -> usize {
+        self.points
+    }
+
     /// The step from point j of a period to the next, s.
-    fn step(&self, j: usize) -> f64 {
+    pub fn step(&self, j: usize) -> f64 {
         if j + 1 < self.points {
             self.offsets[j + 1] - self.offsets[j]
         } else {

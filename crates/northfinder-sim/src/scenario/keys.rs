@@ -1342,8 +1342,8 @@ pub static KEYS: &[Key] = &[
         .range(RMS)
         .error()
         .doc(
-            "rms angle of a second-order resonance driven by white noise (exactly, in every \
-             trial): a sum of 32 sinusoids drawn per trial",
+            "rms angle of a second-order resonance driven by white noise: its stationary rms, \
+             the process stepped exactly on the sampling grid (a Gaussian process)",
         )
         .module("base"),
     motion!(sway, Number, frequency_hz)
