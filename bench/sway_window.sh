@@ -8,8 +8,9 @@
 #
 #     cargo build --release -p northfinder-cli && bash bench/sway_window.sh [seconds] [records] [--set …]
 #
-# (72 s, 100 records). Measured 2026-12-21, 72 s, 100 records: rectangular 18.80′, tapered
-# 5.50′ (11.72′ while the tapered fit held the harmonics 2–7 always).
+# (72 s, 100 records). Measured 2026-12-21, 72 s, 100 records: rectangular 18.91′, tapered
+# 6.00′, kurtosis 3.0 and 2.3 (with the sway as 32 random tones, before the resonance was
+# simulated as its Gaussian process: 18.80′ and 5.50′, the tapered error's kurtosis 11).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${NORTHFINDER:-target/release/northfinder}
@@ -43,5 +44,7 @@ for line in sys.stdin:
     window, azimuth = line.split()
     errors.setdefault(window, []).append((float(azimuth) - 135.0) * 60.0)
 for window, e in errors.items():
-    print(f"{window:12} mean {statistics.mean(e):+8.3f}′  sd {statistics.pstdev(e):8.3f}′  ({len(e)} records)")
+    m, sd = statistics.mean(e), statistics.pstdev(e)
+    kurtosis = sum((x - m) ** 4 for x in e) / len(e) / sd**4
+    print(f"{window:12} mean {m:+8.3f}′  sd {sd:8.3f}′  kurtosis {kurtosis:5.1f}  ({len(e)} records)")
 '
