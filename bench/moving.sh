@@ -6,13 +6,16 @@
 # and 8 revolutions: Monte Carlo σ against the still base's, mean reported σ over the Monte Carlo
 # σ, the fraction within ±2σ, and the budget's σ against the Monte Carlo's, each with its
 # standard error. Usage: bench/moving.sh [trials] [method] (200, optimal); CASES='still c' runs
-# only those cases (the still base always, as the reference).
+# only those cases (the still base always, as the reference); WINDOW=tapered or rectangular
+# forces the lock-ins' window in every trial of every case (`montecarlo --window`; auto by
+# default).
 #
 #     cargo build --release -p northfinder-cli && bash bench/moving.sh 200 optimal
 set -euo pipefail
 cd "$(dirname "$0")/.."
 trials=${1:-200}
 method=${2:-optimal}
+window=${WINDOW:-auto}
 bin=${NORTHFINDER:-target/release/northfinder}
 declare -A case=(
     [still]='base.motion=[]'
@@ -25,7 +28,7 @@ declare -A case=(
 run() { # case duration -> json
     local sets=() IFS=';'
     for s in ${case[$1]}; do sets+=(--set "$s"); done
-    "$bin" montecarlo --scenario scenarios/navigation-grade.toml --method "$method" \
+    "$bin" montecarlo --scenario scenarios/navigation-grade.toml --method "$method" --window "$window" \
         --trials "$trials" --set "sampling.duration_s=$2" "${sets[@]}" --json 2>/dev/null
 }
 cases=${CASES:-still a b c d e}

@@ -35,8 +35,8 @@ So the taper is within 2–5% of the best linear estimator at every length, and 
 the still base's σ (`bench/moving.sh`: 8.82′, 6.05′, 4.11′, 2.81′, with pulses and bias
 instability), what GLS adds to `white`: 1.18, 1.15, 1.15, 1.15 × the still base's σ at 1, 2, 4, 8
 revolutions, the least any estimator of this gyro can leave. (`bench/moving.sh` measures 1.34,
-1.36, 1.34, 1.32 with the simulator's Gaussian sway, the window chosen per record; the taper
-forced on 300 records at one revolution, `--window tapered`, 9.51′ against auto's 10.75′.)
+1.36, 1.34, 1.32 with the simulator's Gaussian sway, the window chosen per record; with the
+taper forced in every trial, `WINDOW=tapered`, 1.19, 1.18, 1.13, 1.15 × the tapered still σ.)
 """
 import sys
 

@@ -71,21 +71,32 @@ pub struct ScenarioArgs {
     /// budget then shows what it leaves of the fixed errors it covers, and its own σ.
     #[arg(long, value_name = "FILE")]
     pub calibration: Option<std::path::PathBuf>,
+    /// Solve every trial in this window of the lock-ins (sine and optimal methods), as `solve
+    /// --window`: `auto` keeps, on every estimate, the one whose heading σ the record shows to
+    /// be the smaller; `rectangular` and `tapered` force one, to study what each gives. The
+    /// budget's spectral terms are the rectangular window's whatever this says; its base motion
+    /// and quantization terms are solved in this window.
+    #[arg(long, value_enum, default_value_t = solve::WindowArg::Auto)]
+    pub window: solve::WindowArg,
 }
 
 impl ScenarioArgs {
-    /// The scenario, read, overridden and checked, with `--calibration`'s calibration.
+    /// The scenario, read, overridden and checked, with `--calibration`'s calibration and
+    /// `--window`'s window.
     pub fn read(&self) -> anyhow::Result<northfinder_sim::Scenario> {
         let mut s = northfinder_sim::Scenario::read_path_with(&self.scenario, &self.set)?;
         s.calibration = self.calibration()?;
+        s.window = self.window.window();
         Ok(s)
     }
 
-    /// The scenario's source, for a sweep, with `--calibration`'s calibration.
+    /// The scenario's source, for a sweep, with `--calibration`'s calibration and `--window`'s
+    /// window.
     pub fn source(&self) -> anyhow::Result<northfinder_sim::study::sweep::Source> {
         Ok(
             northfinder_sim::study::sweep::Source::read_path(&self.scenario, self.set.clone())?
-                .with_calibration(self.calibration()?),
+                .with_calibration(self.calibration()?)
+                .with_window(self.window.window()),
         )
     }
 

@@ -236,7 +236,16 @@ fn table(o: &Outcome, b: &Option<Budget>, args: &Args, scenario: &Scenario) -> S
             100.0 * o.sway_warned
         );
     }
-    if o.tapered > 0.0 {
+    if let Some(window) = scenario.window {
+        outln!(
+            out,
+            "  window: {} in every trial (`--window`)",
+            match window {
+                northfinder_core::window::Window::Tapered => "tapered",
+                _ => "rectangular",
+            }
+        );
+    } else if o.tapered > 0.0 {
         outln!(
             out,
             "  window: tapered in {:.1}% of trials (where the record showed the rectangular one's \

@@ -111,6 +111,17 @@ pub enum WindowArg {
     Tapered,
 }
 
+impl WindowArg {
+    /// The window it forces, None for `auto`.
+    pub fn window(self) -> Option<Window> {
+        match self {
+            WindowArg::Auto => None,
+            WindowArg::Rectangular => Some(Window::Rectangular),
+            WindowArg::Tapered => Some(Window::Tapered),
+        }
+    }
+}
+
 impl SolverArgs {
     /// The record's name as errors and reports show it.
     pub fn file(&self) -> String {
@@ -147,11 +158,7 @@ impl SolverArgs {
         setup.max_tilt = self.max_tilt_deg * DEG;
         let calibrated = read_calibration(self.calibration.as_deref())?;
         setup.calibration = calibrated.as_ref().map(|c| c.calibration);
-        setup.window = match self.window {
-            WindowArg::Auto => None,
-            WindowArg::Rectangular => Some(Window::Rectangular),
-            WindowArg::Tapered => Some(Window::Tapered),
-        };
+        setup.window = self.window.window();
         if self.linear_drift {
             if !method.fits_linear_drift() {
                 return Err(anyhow!(

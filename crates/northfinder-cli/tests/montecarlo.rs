@@ -304,3 +304,37 @@ fn montecarlo_shows_no_progress_bar_when_stderr_is_not_a_terminal() {
     ));
     assert!(r.stderr.is_empty(), "stderr not empty:\n{}", r.describe());
 }
+
+/// `--window` forces the lock-ins' window in every trial, as `solve --window` does a record's:
+/// on a base swaying by a tone that leaks through the rectangular window (so that `auto` tapers
+/// every trial), every trial tapered, or none, and the human report says it was forced.
+#[test]
+fn montecarlo_window_is_forced_in_every_trial() {
+    let sway = "base.motion=[{axis=\"pitch\",amplitude_arcsec=20.0,frequency_hz=0.47}]";
+    let fraction = |window: &str| {
+        let r = ok(paper_cmd(
+            "montecarlo",
+            &[
+                "--trials", "12", "--window", window, "--set", sway, "--json",
+            ],
+        ));
+        r.json()["tapered_fraction"].as_f64().unwrap()
+    };
+    assert_eq!(fraction("tapered"), 1.0);
+    assert_eq!(fraction("rectangular"), 0.0);
+    assert_eq!(fraction("auto"), 1.0);
+    let r = ok(paper_cmd(
+        "montecarlo",
+        &["--trials", "4", "--window", "tapered"],
+    ));
+    assert!(
+        r.stdout
+            .contains("window: tapered in every trial (`--window`)"),
+        "{}",
+        r.stdout
+    );
+    fails(
+        paper_cmd("montecarlo", &["--trials", "4", "--window", "hann"]),
+        &["hann"],
+    );
+}

@@ -151,6 +151,8 @@ pub struct Simulator {
     samples: usize,
     /// The calibration every trial is solved with ([`Simulator::with_calibration`]).
     calibration: Option<Calibration>,
+    /// The window every trial is solved in ([`Scenario::window`]); None: the record's choice.
+    window: Option<northfinder_core::window::Window>,
 }
 
 impl Simulator {
@@ -285,6 +287,7 @@ impl Simulator {
             samples: scenario.samples(),
             truth,
             calibration: scenario.calibration,
+            window: scenario.window,
         }
     }
 
@@ -375,6 +378,7 @@ impl Simulator {
     pub fn setup(&self) -> Result<Setup, northfinder_core::Error> {
         let mut setup = Setup::new(self.truth.site, self.truth.geometry)?;
         setup.calibration = self.calibration;
+        setup.window = self.window;
         Ok(setup)
     }
 

@@ -130,6 +130,41 @@ fn spin_up_wrapped_encoder_ripple() {
     );
 }
 
+/// A window forced on the scenario (`--window`) is the window of every trial, fused or not:
+/// the fused trial gives the unfused one's answer, solved with the simulator's own setup, and
+/// both were solved in that window.
+#[test]
+fn a_forced_window_is_every_trials() {
+    use northfinder_core::window::Window;
+    for window in [Window::Rectangular, Window::Tapered] {
+        let mut scenario = paper(&["sampling.duration_s=144.0"]);
+        scenario.window = Some(window);
+        let sim = Simulator::new(&scenario);
+        let setup = sim.setup().unwrap();
+        for method in [Method::Sine, Method::Optimal] {
+            let plan = Plan::new(&sim, method).expect("a white-noise scenario is fused");
+            let mut scratch = Scratch::default();
+            for trial in 0..3 {
+                let fused = plan.trial(&mut rng(9, trial), &mut scratch).unwrap();
+                let rows = sim.samples(rng(9, trial)).map(northfinder_solve::Row::from);
+                let unfused = northfinder_solve::solve_rows(
+                    &setup,
+                    method,
+                    northfinder_solve::Layout::pair(sim.output()),
+                    northfinder_solve::Pairing::All,
+                    rows,
+                )
+                .unwrap()
+                .solution;
+                let what = format!("{window:?}, {}, trial {trial}", method.name());
+                assert_eq!(fused.demodulation.window, window, "{what}");
+                assert_eq!(unfused.demodulation.window, window, "{what}");
+                assert_close(&fused, &unfused, &what);
+            }
+        }
+    }
+}
+
 /// What is not white-only is not fused.
 #[test]
 fn other_randomness_is_not_fused() {

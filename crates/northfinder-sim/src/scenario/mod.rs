@@ -102,6 +102,12 @@ pub struct Scenario {
     /// the solver's, not the instrument's, so never a key of the file. None by default.
     #[serde(skip)]
     pub calibration: Option<northfinder_solve::calibration::Calibration>,
+    /// The lock-ins' window every record of the scenario is solved with (`--window`): None (the
+    /// default) to keep, on every estimate, the one the record shows to be the better
+    /// ([`northfinder_core::window`]); the solver's, not the instrument's, so never a key of the
+    /// file.
+    #[serde(skip)]
+    pub window: Option<northfinder_core::window::Window>,
 }
 
 /// `[campaign]`: a calibration campaign, the whole instrument set on a turntable or an indexing

@@ -60,6 +60,7 @@ pub struct Source {
     file: String,
     overrides: Vec<String>,
     calibration: Option<northfinder_solve::calibration::Calibration>,
+    window: Option<northfinder_core::window::Window>,
 }
 
 impl Source {
@@ -70,7 +71,14 @@ impl Source {
             file: file.into(),
             overrides,
             calibration: None,
+            window: None,
         }
+    }
+
+    /// The same source, its scenarios solved in `window` ([`Scenario::window`]).
+    pub fn with_window(mut self, window: Option<northfinder_core::window::Window>) -> Self {
+        self.window = window;
+        self
     }
 
     /// The same source, its scenarios solved with `calibration` ([`Scenario::calibration`]).
@@ -106,6 +114,7 @@ impl Source {
     pub fn base(&self) -> Result<Scenario, ScenarioError> {
         let mut s = Scenario::from_toml_with(&self.text, &self.file, &self.overrides)?;
         s.calibration = self.calibration;
+        s.window = self.window;
         Ok(s)
     }
 }
