@@ -626,8 +626,6 @@ pub struct Stream<'a, R> {
     base: Base,
     /// The random sway, stepped on the grid whether or not the phasors are on.
     sway: Resonances<R>,
-    /// Whether the base stands still (no tone, vibration or sway).
-    still: bool,
     channels: Vec<Channel<R>>,
     /// The start of the next gyro interval (increment mode).
     edge: Option<f64>,
@@ -716,11 +714,9 @@ impl<'a, R: Rng + Clone + Jump> Stream<'a, R> {
         let mut sway_rng = next;
         sway_rng.jump();
         let sway = Resonances::new(&sim.random_sway, lattice, first, sway_rng);
-        let still = base.is_still() && sway.is_empty();
         Self {
             sim,
             sway,
-            still,
             white: rng,
             other,
             spin,
@@ -742,10 +738,15 @@ impl<'a, R: Rng + Clone + Jump> Stream<'a, R> {
 
     /// Earth rate plus the base's rate, and the specific force, in the body frame at time `t`.
     fn inputs(&self, t: f64) -> Inputs {
-        if self.still {
+        if self.still() {
             return self.sim.still;
         }
         self.inputs_of(self.base.state_with(t, self.swaying(t)))
+    }
+
+    /// Whether the base stands still: no tone, vibration or sway.
+    fn still(&self) -> bool {
+        self.base.is_still() && self.sway.is_empty()
     }
 
     /// The random sway's angles and rates at `t`, if there is any.
@@ -787,7 +788,7 @@ impl<'a, R: Rng + Clone + Jump> Stream<'a, R> {
         let Some((alpha, rate, turn)) = grid.spin.state(t, delta) else {
             return self.at(t);
         };
-        let inputs = if self.still {
+        let inputs = if self.still() {
             self.sim.still
         } else {
             match grid.base.state(delta, self.swaying(t)) {

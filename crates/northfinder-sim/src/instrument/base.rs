@@ -45,6 +45,31 @@ pub enum Axis {
     Roll,
 }
 
+impl Axis {
+    /// The three, in the order of the base's phasor groups: yaw, pitch, roll.
+    pub const ALL: [Axis; 3] = [Axis::Yaw, Axis::Pitch, Axis::Roll];
+
+    /// The Euler angle (or its rate) of `attitude` this axis moves: the azimuth for yaw.
+    pub fn of(self, attitude: &Attitude) -> f64 {
+        match self {
+            Axis::Yaw => attitude.azimuth,
+            Axis::Pitch => attitude.pitch,
+            Axis::Roll => attitude.roll,
+        }
+    }
+
+    /// Adds `value` to this axis's angle in `angle` and `dot` to its rate in `rate`.
+    pub fn add(self, angle: &mut Attitude, rate: &mut Attitude, value: f64, dot: f64) {
+        let (a, r) = match self {
+            Axis::Yaw => (&mut angle.azimuth, &mut rate.azimuth),
+            Axis::Pitch => (&mut angle.pitch, &mut rate.pitch),
+            Axis::Roll => (&mut angle.roll, &mut rate.roll),
+        };
+        *a += value;
+        *r += dot;
+    }
+}
+
 /// One sinusoidal term of the base motion (SI).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sway {
@@ -175,14 +200,12 @@ impl Base {
         for (s, phase) in &self.terms {
             let w = TAU * s.frequency;
             let (sin, cos) = (w * t + phase).sin_cos();
-            let (value, dot) = (s.amplitude * sin, s.amplitude * w * cos);
-            let (a, r) = match s.axis {
-                Axis::Yaw => (&mut angle.azimuth, &mut rate.azimuth),
-                Axis::Pitch => (&mut angle.pitch, &mut rate.pitch),
-                Axis::Roll => (&mut angle.roll, &mut rate.roll),
-            };
-            *a += value;
-            *r += dot;
+            s.axis.add(
+                &mut angle,
+                &mut rate,
+                s.amplitude * sin,
+                s.amplitude * w * cos,
+            );
         }
         (angle, rate)
     }
@@ -197,12 +220,9 @@ impl Base {
     pub fn state_with(&self, t: f64, with: Option<(Attitude, Attitude)>) -> State {
         let (mut angle, mut dot) = self.euler(t);
         if let Some((a, r)) = with {
-            angle.azimuth += a.azimuth;
-            angle.pitch += a.pitch;
-            angle.roll += a.roll;
-            dot.azimuth += r.azimuth;
-            dot.pitch += r.pitch;
-            dot.roll += r.roll;
+            for axis in Axis::ALL {
+                axis.add(&mut angle, &mut dot, axis.of(&a), axis.of(&r));
+            }
         }
         Self::state_by(
             [
@@ -254,7 +274,7 @@ impl Base {
                 .collect()
         };
         let n = self.nominal;
-        let groups = vec![axis(Axis::Yaw), axis(Axis::Pitch), axis(Axis::Roll)];
+        let groups = Axis::ALL.into_iter().map(axis).collect();
         Banks {
             axes: Bank::new(groups, lattice, first),
             nominal: [n.yaw(), n.pitch, n.roll],
@@ -288,12 +308,11 @@ impl Banks {
             return None;
         }
         if let Some((a, r)) = with {
-            sums[0].0 += a.azimuth;
-            sums[0].1 += r.azimuth;
-            sums[1].0 += a.pitch;
-            sums[1].1 += r.pitch;
-            sums[2].0 += a.roll;
-            sums[2].1 += r.roll;
+            // The groups are the axes in `Axis::ALL`'s order.
+            for (sum, axis) in sums.iter_mut().zip(Axis::ALL) {
+                sum.0 += axis.of(&a);
+                sum.1 += axis.of(&r);
+            }
         }
         let [yaw, pitch, roll] = sums;
         // ψ = −A: the yaw turns by −(the azimuth's sway).

@@ -317,13 +317,7 @@ impl<R: Rng> Resonances<R> {
         let (mut angle, mut rate) = (zero, zero);
         for term in &self.terms {
             let s = term.resonance.at(term.state, delta);
-            let (a, r) = match term.axis {
-                Axis::Yaw => (&mut angle.azimuth, &mut rate.azimuth),
-                Axis::Pitch => (&mut angle.pitch, &mut rate.pitch),
-                Axis::Roll => (&mut angle.roll, &mut rate.roll),
-            };
-            *a += s.angle;
-            *r += s.rate;
+            term.axis.add(&mut angle, &mut rate, s.angle, s.rate);
         }
         (angle, rate)
     }
