@@ -33,6 +33,26 @@ part flat over all of them (the debug build's per-harmonic powers on simulated r
 too: 3.2, 3.0, 2.9, 2.5, 3.4, 4.2 ·10⁻¹⁰ of sway at k = 2…7). Fitting the harmonics with I and Q
 also makes I and Q themselves six times as sensitive (6.38 against 1.09), which is why the
 finder's tapered heading fit holds none of them but where lines stand out.
+
+The second table is the level `northfinder_core::spread` measures from two revolutions on: each
+revolution's own fit D + I·cos α + Q·sin α in the window (the taper at both ends of the
+revolution, or none), and the white-equivalent sway variance of how the revolutions' (I, Q)
+spread about their weighted mean, `E[Σ (x_m − x̄)ᵀ·W_m·(x_m − x̄)]` under the sway over its value
+under unit white noise (2(M − 1)), beside the heading's own (the whole record's fit in the same
+window). Measured 2026-12-22:
+
+| revolutions | window | heading I, Q | spread |
+|---|---|---|---|
+| 2 | taper | 0.75, 0.55 | 0.83 |
+| 4 | taper | 0.63, 0.54 | 0.83 |
+| 8 | taper | 0.58, 0.54 | 0.83 |
+| 2 | rectangular | 9.26, 0.54 | 13.62 |
+| 4 | rectangular | 4.90, 0.54 | 11.44 |
+| 8 | rectangular | 2.72, 0.54 | 10.35 |
+
+So in the taper the spread holds 1.3–1.5 times the heading's sway where the harmonics hold 17
+times it; in the rectangular window, whose whole-record heading takes the tilt's change over the
+record into I, the per-revolution windows' own leak makes it 2–6 times (conservative).
 """
 import sys
 from pathlib import Path
@@ -89,5 +109,45 @@ def main(duration=72.0):
             print(f"| {wname} | {fname} | {eq[1]:.2f} | {eq[2]:.2f} | {text} |")
 
 
+def spread_level(revolutions, tapered):
+    """The heading's white-equivalent sway on I and Q over `revolutions` whole revolutions, and
+    the revolutions' spread's (the module docstring's second table)."""
+    n = int(sb.ROT * revolutions * sb.FS)
+    dt = 1 / sb.FS
+    t = (np.arange(n) + 0.5) * dt
+    alpha = 2 * np.pi * t / sb.ROT
+    total = 2 * np.pi * revolutions
+    cov = sway_covariance(n, dt, alpha, t - dt / 2) / 1e-12
+    whole = sb.taper(np.minimum(alpha, total - alpha)) if tapered else np.ones(n)
+    x = np.stack([np.ones(n), np.cos(alpha), np.sin(alpha)], 1)
+    heading = white_equivalent(x, whole, cov)
+    estimators, weights = [], []
+    for m in range(revolutions):
+        own = (alpha >= 2 * np.pi * m) & (alpha < 2 * np.pi * (m + 1))
+        a = alpha[own] - 2 * np.pi * m
+        w = sb.taper(np.minimum(a, 2 * np.pi - a)) if tapered else np.ones(own.sum())
+        xm = x[own]
+        h = np.zeros((2, n))
+        h[:, own] = np.linalg.solve((xm * w[:, None]).T @ xm, (xm * w[:, None]).T)[1:3]
+        estimators.append(h)
+        weights.append(np.linalg.inv(h @ h.T))
+    total_weight = sum(weights)
+    pooled = sum(w @ h for w, h in zip(weights, estimators))
+
+    def expected(c):
+        own = sum(np.trace(w @ h @ c @ h.T) for w, h in zip(weights, estimators))
+        return own - np.trace(np.linalg.solve(total_weight, pooled @ c @ pooled.T))
+
+    return heading[1], heading[2], expected(cov) / expected(np.eye(n))
+
+
 if __name__ == "__main__":
     main(*(float(a) for a in sys.argv[1:]))
+    print()
+    print("| revolutions | window | heading I, Q | spread |")
+    print("|---|---|---|---|")
+    for tapered in (True, False):
+        for m in (2, 4, 8):
+            i, q, level = spread_level(m, tapered)
+            name = "taper" if tapered else "rectangular"
+            print(f"| {m} | {name} | {i:.2f}, {q:.2f} | {level:.2f} |")

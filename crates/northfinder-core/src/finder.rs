@@ -32,6 +32,7 @@ use crate::sample::{Checks, Sample, DIRECTION_ROWS};
 use crate::solve::{
     check_setup, solve, Demodulation, Geometry, Noise, Problem, Solution, DEFAULT_MAX_TILT,
 };
+use crate::spread::{self, Level, Ramps, Spread};
 use crate::steady::{Gate, Steady, Verdict};
 use crate::trace::{NoTrace, Revolution, SideValues, Trace, Traced};
 use crate::units::DEG;
@@ -196,6 +197,7 @@ impl Sums {
             } else {
                 self.accel_normal
             },
+            ramps: Ramps::default(),
         }
     }
 }
@@ -210,6 +212,23 @@ struct Taper {
 }
 
 impl Taper {
+    /// The revolution's own taper's sums ([`Ramps`]) over this start ramp and `end`, its end
+    /// ramp: their leading terms (1, cos, sin).
+    fn ramps(&self, end: &Self) -> Ramps {
+        let both = |f: &dyn Fn(&Self) -> f64| f(self) + f(end);
+        let at = |g: fn(&Self) -> &beside::Gram, i: usize, j: usize| {
+            both(&|t: &Self| g(t).at(i.min(j), i.max(j)))
+        };
+        Ramps {
+            gram: core::array::from_fn(|i| core::array::from_fn(|j| at(|t| &t.side.gram, i, j))),
+            squared: core::array::from_fn(|i| core::array::from_fn(|j| at(|t| &t.squared, i, j))),
+            values: [
+                core::array::from_fn(|i| both(&|t: &Self| t.side.gyro[i])),
+                core::array::from_fn(|i| both(&|t: &Self| t.side.accel[i])),
+            ],
+        }
+    }
+
     /// Adds a sample of regressors `x`, readings `y` (less the run's first) and weight `w`.
     #[inline(always)]
     fn add(&mut self, x: &beside::Terms, y: (f64, f64), w: f64) {
@@ -432,6 +451,7 @@ impl Closed {
         run.offset.0 = first.0;
         run.offset.1 = first.1;
         run.scatter = [Scatter::default(); 2];
+        run.spread = Default::default();
         let done = &mut run.done;
         (done.gyro, done.accel) = Default::default();
         (done.gyro_d2, done.accel_d2) = second_differences;
@@ -486,6 +506,9 @@ struct Run {
     done: Sums,
     /// The scatter of the revolutions' own lock-in outputs (gyro, accelerometer).
     scatter: [Scatter; 2],
+    /// The spread of the revolutions' own fits ([`crate::spread`]), in the rectangular window
+    /// and in the tapered one, of the gyro and the accelerometer.
+    spread: [[Spread; 2]; 2],
     /// `cos β` of the gyro when the spin's rate is removed ([`Config::spin_removal`]).
     spin_cos: Option<f64>,
     /// `cos β` of the gyro: how much of the platform's rate it reads.
@@ -495,6 +518,9 @@ struct Run {
     start: Taper,
     ending: Taper,
     ended: Taper,
+    /// The start ramp of the revolution in progress: with `ending`, its own taper
+    /// ([`crate::spread`]).
+    beginning: Taper,
 }
 
 /// The fit of the encoder angle turned, `u = dir·(α − α_o)`, less ω_o·τ (ω_o the first sample's
@@ -575,10 +601,11 @@ struct Outputs {
 }
 
 /// The noise levels a window's σ is made of, per sample, (gyro, accelerometer): the side fit's
-/// white-equivalent σ beside the rotation frequency (None where its fit is not determined) and
-/// the white noise's from the second differences.
+/// white-equivalent variance beside the rotation frequency, weighed with the revolutions'
+/// spread at it ([`spread::combine`]; None where the side fit is not determined) and the white
+/// noise's σ from the second differences.
 struct Levels {
-    side: (Option<f64>, Option<f64>),
+    side: (Option<Level>, Option<Level>),
     white: (f64, f64),
     /// Whether the lock-ins are the paper's square waves.
     square: bool,
@@ -586,8 +613,9 @@ struct Levels {
 
 impl Levels {
     /// The σ per sample that channel 0 (gyro) or 1 (accelerometer) is carried to I and Q with:
-    /// the noise beside the rotation frequency times [`beside::COVERAGE`], else the white
-    /// noise's. The square wave's instruments see the noise at every odd harmonic (a sway at 43
+    /// the noise at and beside the rotation frequency times its coverage factor
+    /// ([`spread::coverage`], [`beside::COVERAGE`] for the side fit's own twelve degrees of
+    /// freedom), else the white noise's. The square wave's instruments see the noise at every odd harmonic (a sway at 43
     /// times the rotation frequency through its 43rd), which the side fit does not measure: for
     /// the paper's method the larger of the two, never below the sample-to-sample scatter's
     /// (which sees the whole band; measured on the navigation-grade vehicle, the side fit alone
@@ -599,8 +627,8 @@ impl Levels {
             (self.side.1, self.white.1)
         };
         match (side, self.square) {
-            (Some(sigma), false) => beside::COVERAGE * sigma,
-            (Some(sigma), true) => (beside::COVERAGE * sigma).max(white),
+            (Some(level), false) => level.sigma(),
+            (Some(level), true) => level.sigma().max(white),
             (None, _) => white,
         }
     }
@@ -668,6 +696,7 @@ impl Run {
             partial: Sums::default(),
             done: Sums::default(),
             scatter: [Scatter::default(); 2],
+            spread: Default::default(),
             spin_cos: config
                 .spin_removal
                 .then(|| libm::cos(config.problem.geometry.gyro.skew)),
@@ -675,6 +704,7 @@ impl Run {
             start: Taper::default(),
             ending: Taper::default(),
             ended: Taper::default(),
+            beginning: Taper::default(),
         }
     }
 
@@ -833,10 +863,28 @@ impl Run {
                 0.0
             }
         };
+        // The spread at the rotation frequency, the sine's instruments only (the square wave's
+        // see every odd harmonic, which it does not).
+        let spreads = &self.spread[usize::from(window == Window::Tapered)];
+        let spread = |c: usize| spreads[c].level().filter(|_| self.sine);
+        let level = |s: &beside::Solved, theta: &beside::Terms, known: &[f64; FREE], c: usize| {
+            let all = s.white_equivalent(theta, known)?;
+            let heading = s.heading_level(theta, known)?;
+            // A line at three times the rotation frequency has its twin at it, in phase over
+            // the record: the spread cannot see it, and does not lower it.
+            Some(if heading > all {
+                Level {
+                    variance: heading * heading,
+                    dof: FREE as f64,
+                }
+            } else {
+                spread::combine(all, spread(c))
+            })
+        };
         let levels = Levels {
             side: (
-                fits.and_then(|(s, g, _)| s.heading_level(&g, ripple)),
-                fits.and_then(|(s, _, a)| s.heading_level(&a, &[0.0; FREE])),
+                fits.and_then(|(s, g, _)| level(&s, &g, ripple, 0)),
+                fits.and_then(|(s, _, a)| level(&s, &a, &[0.0; FREE], 1)),
             ),
             white: (white(d.gyro_d2), white(d.accel_d2)),
             square: self.gyro.reference == Reference::Square,
@@ -1069,6 +1117,36 @@ impl Run {
         };
         self.scatter[0].add(&self.without_spin(&g, &spin.rate));
         self.scatter[1].add(&a);
+        if self.sine {
+            self.spread_revolution(r);
+        }
+    }
+
+    /// Adds a completed revolution's own fits, in both windows, to the spread
+    /// ([`crate::spread`]), each channel in the side fit's basis (the gyro's α + δ; the
+    /// accelerometer's lock-in sums turned into it where its phase differs).
+    fn spread_revolution(&mut self, r: &Revolution) {
+        let gram: [[f64; 3]; 3] =
+            core::array::from_fn(|i| core::array::from_fn(|j| r.gram.at(i.min(j), i.max(j))));
+        let gyro = [r.gyro.ry[0], r.gyro.ry[1], r.gyro.ry[2]];
+        let accel = if self.shared {
+            [r.accel.ry[0], r.accel.ry[1], r.accel.ry[2]]
+        } else {
+            // x_a = (1, c·cos Δ + s·sin Δ, s·cos Δ − c·sin Δ), Δ = δ_g − δ_a.
+            let (sn, cs) = libm::sincos(self.gyro.phase - self.accel.phase);
+            let (a1, a2) = (r.accel.ry[1], r.accel.ry[2]);
+            [r.accel.ry[0], cs * a1 - sn * a2, sn * a1 + cs * a2]
+        };
+        for (w, window) in [Window::Rectangular, Window::Tapered]
+            .into_iter()
+            .enumerate()
+        {
+            for (c, values) in [gyro, accel].iter().enumerate() {
+                if let Some(t) = spread::turn(&gram, values, &r.ramps, c, window) {
+                    self.spread[w][c].add(&t);
+                }
+            }
+        }
     }
 
     /// Closes the current revolution: its outputs to the scatter, its sums to the done ones.
@@ -1076,7 +1154,9 @@ impl Run {
         if self.sine {
             self.partial.lockin_from_side(self.trend, self.shared);
         }
-        let revolution = self.partial.revolution(self.shared);
+        let mut revolution = self.partial.revolution(self.shared);
+        revolution.ramps = self.beginning.ramps(&self.ending);
+        self.beginning = Taper::default();
         self.scatter_revolution(&revolution);
         trace.revolution(self.revolutions, &revolution);
         self.done.add(&self.partial);
@@ -1157,10 +1237,15 @@ impl Run {
         // The taper's ramps: from the run's start, and to the end of the revolution in progress.
         let ramp = window::RAMP * TAU;
         let to_end = f64::from(self.revolutions + 1) * TAU - u;
+        let from_start = u - f64::from(self.revolutions) * TAU;
         let start_ramp = (self.revolutions == 0 && u < ramp).then(|| window::taper(u));
+        let begin_ramp = (from_start < ramp).then(|| window::taper(from_start));
         let end_ramp = (to_end < ramp).then(|| window::taper(to_end));
         if let Some(w) = start_ramp {
             self.start.add(&side, y, w);
+        }
+        if let Some(w) = begin_ramp {
+            self.beginning.add(&side, y, w);
         }
         if let Some(w) = end_ramp {
             self.ending.add(&side, y, w);
@@ -1192,6 +1277,7 @@ impl Run {
             second_difference,
             side: [bg.x[1], bg.x[2], tau],
             start_ramp,
+            begin_ramp,
             end_ramp,
         });
         half

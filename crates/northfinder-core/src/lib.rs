@@ -15,6 +15,7 @@
 //! - [`lockin`]: the angle-domain lock-in amplifier (configuration apart from running sums).
 //! - [`window`]: the lock-in's window, rectangular or tapered at the record's ends.
 //! - [`beside`]: the noise beside the rotation frequency, the σ's measure.
+//! - [`spread`]: the noise at the rotation frequency, from the revolutions' own outputs.
 //! - [`solve`]: attitude and drifts from the lock-in outputs.
 //! - [`increments`]: RLG angle increments turned into rates without a phase error.
 //! - [`steady`]: where the platform's rate became steady, from the encoder.
@@ -44,6 +45,7 @@ pub mod model;
 pub mod sample;
 pub mod sensor;
 pub mod solve;
+pub mod spread;
 pub mod steady;
 pub mod trace;
 pub mod units;

@@ -34,6 +34,9 @@ pub struct Traced {
     /// The taper's weight w on the sample where it lies on the run's start ramp
     /// ([`crate::window`]).
     pub start_ramp: Option<f64>,
+    /// The taper's weight where the sample lies on the start ramp of its own revolution
+    /// ([`crate::spread`]; on the first revolution the run's start ramp).
+    pub begin_ramp: Option<f64>,
     /// The taper's weight where the sample lies on the end ramp of its own revolution.
     pub end_ramp: Option<f64>,
 }
@@ -67,6 +70,9 @@ pub struct Revolution {
     pub gyro_normal: Normal,
     /// The accelerometer lock-in's.
     pub accel_normal: Normal,
+    /// The revolution's own taper's sums ([`crate::spread::Ramps`]); their value sums, like the
+    /// others, are the readings' and replaced for other readings.
+    pub ramps: crate::spread::Ramps,
 }
 
 /// What watches a run of the finder ([`crate::finder::NorthFinder::push_traced`]). Every method

@@ -65,3 +65,40 @@ fn a_base_rocking_at_twice_the_rotation_frequency_keeps_its_sigma_honest() {
     );
     assert!((0.913..=0.996).contains(&f), "within 2σ: {f}");
 }
+
+/// Narrowband random sway (2″ rms of pitch at 0.47 Hz and of roll at 0.73 Hz, ζ = 0.1: wind on
+/// a suspension) over eight revolutions (576 s), where the revolutions' spread sets the σ
+/// ([`northfinder_core::spread`]): the side fit's harmonics alone hold 17 times the sway the
+/// tapered heading takes (`bench/side_level.py`). 400 trials each, moving and still (fixed
+/// seeds); with the spread cut out (its `ALONE_DOF` beyond reach) these same trials gave 399 of
+/// 400 within 2σ, a reported σ 2.00 times the error and a moving σ 1.31 times the still one,
+/// failing all three bounds. Bounds from the sampling statistics, as above:
+/// - the fraction of |error| < 2σ, binomial around 0.9545, within 4 SE: [0.913, 0.996];
+/// - the mean reported σ over the measured σ: the spread's own expectation is its coverage
+///   factor for 14 degrees of freedom, 1.10, times its 6% excess of sway and E[√(χ²₁₄/14)] =
+///   0.98: 1.14, more where a record's spread pools with the harmonics; at most 1.45, 4 SE of
+///   3.6% above 1.25 (the harmonics' 2.00 fails it by 15 SE);
+/// - the moving σ within 1.30 of the still one (the Gaussian bound for this sway with the taper
+///   is 1.15, `bench/sway_bound.py`; the ratio's SE 5%: 1.15 + 3 SE): the σ chooses the window,
+///   and the harmonics' σ, overstated more in the taper than in the rectangular window, kept
+///   the rectangular one where it leaks the sway.
+#[test]
+fn the_optimal_sigma_sees_a_random_sway_where_the_heading_does() {
+    let sway = "base.sway=[{axis=\"pitch\",rms_arcsec=2.0,frequency_hz=0.47,damping=0.1},\
+                {axis=\"roll\",rms_arcsec=2.0,frequency_hz=0.73,damping=0.1}]";
+    let duration = "sampling.duration_s=576.0";
+    let moving = common::scenario("navigation-grade", &[duration, "base.motion=[]", sway]);
+    let still = common::scenario("navigation-grade", &[duration, "base.motion=[]"]);
+    let m = run(&moving, Method::Optimal, 400, 14).unwrap();
+    let s = run(&still, Method::Optimal, 400, 15).unwrap();
+    let ratio = m.azimuth.std / s.azimuth.std;
+    let reported = m.azimuth_reported_sigma / m.azimuth.std;
+    let f = m.azimuth_within_2sigma;
+    println!(
+        "moving σ {:.3e}, still σ {:.3e}: {ratio:.3}; reported/σ {reported:.3}; within 2σ {f:.3}",
+        m.azimuth.std, s.azimuth.std
+    );
+    assert!((0.913..=0.996).contains(&f), "within 2σ: {f}");
+    assert!((0.95..=1.45).contains(&reported), "reported/σ {reported}");
+    assert!(ratio < 1.30, "moving/still {ratio}");
+}

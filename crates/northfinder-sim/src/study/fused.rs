@@ -56,6 +56,12 @@ struct Turn {
     /// Per field: the noise-free part A_f and the weights' total Σ_k W_f,k.
     clean: [Pair; FIELDS],
     total: [Pair; FIELDS],
+    /// The revolution's own taper ([`northfinder_core::spread::Ramps`]): each ramp sample's
+    /// index and weights `(w − 1)·(1, cos, sin)`, one for both channels, with their noise-free
+    /// sums and totals as for the fields.
+    ramp: Vec<(usize, [f64; FIELDS])>,
+    ramp_clean: [Pair; FIELDS],
+    ramp_total: [Pair; FIELDS],
 }
 
 /// Each sample's weights, field by field: one number for both channels when their lock-ins are
@@ -151,13 +157,16 @@ impl Block {
 }
 
 impl Turn {
-    fn new(
-        sums: Revolution,
-        start: usize,
-        unit: &[([f64; FIELDS], [f64; FIELDS])],
-        readings: &[Pair],
-        origin: Pair,
-    ) -> Self {
+    fn new((sums, start, unit, ramp): &Traced, readings: &[Pair], origin: Pair) -> Self {
+        let (sums, start) = (*sums, *start);
+        let mut ramp_clean = [[0.0; 2]; FIELDS];
+        let mut ramp_total = [[0.0; 2]; FIELDS];
+        for &(k, w) in ramp {
+            for f in 0..FIELDS {
+                ramp_clean[f] = add(ramp_clean[f], mul([w[f]; 2], sub(readings[k], origin)));
+                ramp_total[f] = add(ramp_total[f], [w[f]; 2]);
+            }
+        }
         let pairs: Vec<[Pair; FIELDS]> = unit
             .iter()
             .map(|(g, a)| core::array::from_fn(|f| [g[f], a[f]]))
@@ -183,6 +192,9 @@ impl Turn {
             weights,
             clean,
             total,
+            ramp: ramp.clone(),
+            ramp_clean,
+            ramp_total,
         }
     }
 
@@ -207,6 +219,20 @@ impl Turn {
             for (f, v) in value.iter().enumerate() {
                 sums.ry[f] = v[c];
             }
+        }
+        let mut ramp = [[0.0; 2]; FIELDS];
+        for &(k, w) in &self.ramp {
+            for (f, r) in ramp.iter_mut().enumerate() {
+                *r = add(*r, mul([w[f]; 2], white[k - self.start]));
+            }
+        }
+        for (f, d) in ramp.iter().enumerate() {
+            let v = add(
+                self.ramp_clean[f],
+                mul(sigma, sub(*d, mul(w_o, self.ramp_total[f]))),
+            );
+            r.ramps.values[0][f] = v[0];
+            r.ramps.values[1][f] = v[1];
         }
         r
     }
@@ -249,9 +275,15 @@ fn mul(a: Pair, b: Pair) -> Pair {
     [a[0] * b[0], a[1] * b[1]]
 }
 
-/// A revolution as traced: the geometry's sums, the first sample weighed, and each sample's
-/// instruments (gyro, accelerometer): its reading's weights in the value sums.
-type Traced = (Revolution, usize, Vec<([f64; FIELDS], [f64; FIELDS])>);
+/// A revolution as traced: the geometry's sums, the first sample weighed, each sample's
+/// instruments (gyro, accelerometer): its reading's weights in the value sums, and its own
+/// taper's ramp samples ([`Turn::ramp`]).
+type Traced = (
+    Revolution,
+    usize,
+    Vec<([f64; FIELDS], [f64; FIELDS])>,
+    Vec<(usize, [f64; FIELDS])>,
+);
 
 /// The longest record fused: 2²¹ samples (≈ 5.8 h at 100 Hz). A plan holds about 100 bytes a
 /// sample (the noise-free readings, each revolution's weights, the second differences) and each
@@ -459,9 +491,13 @@ impl Trace for Recorder {
         let r = p.revolution as usize;
         if self.turns.len() <= r {
             self.turns
-                .push((Revolution::default(), p.sample, Vec::new()));
+                .push((Revolution::default(), p.sample, Vec::new(), Vec::new()));
         }
-        let (_, start, unit) = &mut self.turns[r];
+        let (_, start, unit, ramp) = &mut self.turns[r];
+        if let Some(w) = p.begin_ramp.or(p.end_ramp) {
+            let [c, s, _] = p.side;
+            ramp.push((p.sample, [w - 1.0, (w - 1.0) * c, (w - 1.0) * s]));
+        }
         let i = p.sample - *start;
         if unit.len() <= i {
             unit.resize(i + 1, Default::default());
@@ -534,7 +570,7 @@ impl Plan {
             .turns
             .iter()
             .take(whole)
-            .map(|(sums, start, unit)| Turn::new(*sums, *start, unit, &readings, readings[first]))
+            .map(|traced| Turn::new(traced, &readings, readings[first]))
             .collect();
         let second = runs(
             recorder
@@ -636,7 +672,7 @@ fn closed_revolutions(recorder: &Recorder) -> usize {
     recorder
         .turns
         .iter()
-        .take_while(|(sums, _, _)| sums.gyro_normal.count > 0.0)
+        .take_while(|(sums, ..)| sums.gyro_normal.count > 0.0)
         .count()
 }
 
