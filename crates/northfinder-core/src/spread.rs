@@ -44,7 +44,8 @@
 //! third-harmonic line now take the spread's σ, which sees the rocking's whole band around the
 //! rotation frequency where the record's own heading error, the line's twin, is weak: at eight
 //! revolutions 94% → 99.5% within ±2σ (conservative; before, those records' σ was 1.6 times
-//! short of their error). Below four revolutions nothing changes ([`ALONE_DOF`]).
+//! short of their error). Below four revolutions the spread only raises a σ it stands far above
+//! ([`ALONE_DOF`], [`RAISE_Z`]): the two-revolution rows move within their standard errors.
 
 use crate::beside::{COVERAGE, FREE};
 use crate::lockin::invert;
@@ -247,13 +248,21 @@ impl Spread {
     }
 }
 
-/// The fewest degrees of freedom with which the spread's level counts (four revolutions): below
-/// it the harmonics' alone set the σ. With two or four degrees of freedom a σ is too loose to
-/// lower one or to raise it: on the navigation-grade vehicle's two revolutions (its sway's
-/// tones) the rectangular window's spread, χ² of two degrees of freedom, raised some records'
-/// σ tenfold and moved the window's choice to worse records (200 trials: 93.5% within 2σ, the
-/// largest error 22.5′ against 95.5% and 16.7′ without it).
+/// The fewest degrees of freedom with which the spread's level counts as the harmonics' peer
+/// (four revolutions). With two or four degrees of freedom a σ is too loose to lower one, or to
+/// raise it at the 5% gate: on the navigation-grade vehicle's two revolutions (its sway's
+/// tones) the spread gated so, χ² of two degrees of freedom, raised some records' σ tenfold and
+/// moved the window's choice to worse records (200 trials: 93.5% within 2σ, the largest error
+/// 22.5′ against 95.5% and 16.7′ without it). Below it the spread only raises the σ, where it
+/// stands above the harmonics' beyond [`RAISE_Z`].
 pub const ALONE_DOF: f64 = 6.0;
+
+/// The one-sided normal quantile (1%) beyond which a spread of fewer than [`ALONE_DOF`]
+/// degrees of freedom raises the σ ([`combine`]): Paulson's z of `s_n²/s_h²` as F(ν, 12), whose
+/// exact 1% points (6.93 for ν = 2, 5.41 for 4) it puts at 2.325 and 2.320. On white noise 1% of
+/// two- and three-revolution records take the spread's loose σ; at 0.1% a yawing base (below)
+/// had 57% of its headings within 2σ at two revolutions, at 1% 71%.
+pub const RAISE_Z: f64 = 2.326_348;
 
 /// The two-sided normal quantile beyond which the harmonics' level and the spread's are taken to
 /// disagree ([`combine`]): 5%.
@@ -269,7 +278,14 @@ pub const GATE_Z: f64 = 1.959_964;
 /// - where they differ beyond chance, the noise is not flat around the rotation frequency and the
 ///   spread is where the heading is: `s_n²` of ν degrees of freedom;
 ///
-/// each from [`ALONE_DOF`] on; below it the harmonics' own.
+/// each from [`ALONE_DOF`] on. Below it the harmonics' own, unless the spread stands above them
+/// beyond chance at 1% ([`RAISE_Z`], the same z of `s_n²/s_h²` as F(ν, 12)): then the spread's,
+/// of its few degrees of freedom. Noise at the rotation frequency that its neighbours do not
+/// show is what no other check of the record sees: a base yawing near the rotation frequency
+/// (2″ rms from 0.01 to 0.02 Hz on the navigation-grade instrument, whose gyro reads the yaw's
+/// rate there as the Earth's; 200 trials) had 35% of its headings within 2σ at four
+/// revolutions (error σ 20.7′ against a mean σ of 5.0′), 90.5% with the spread; 37% at two,
+/// 71% with the raise.
 ///
 /// Paulson's z, with `a = 2/(9·12)` and `b = 2/(9ν)`:
 ///
@@ -281,13 +297,14 @@ pub fn combine(harmonics: f64, spread: Option<Level>) -> Level {
         variance: harmonics * harmonics,
         dof: FREE as f64,
     };
-    let Some(near) = spread.filter(|l| l.variance > 0.0 && l.dof >= ALONE_DOF) else {
+    let Some(near) = spread.filter(|l| l.variance > 0.0) else {
         return own;
     };
-    let (a, b) = (2.0 / (9.0 * own.dof), 2.0 / (9.0 * near.dof));
-    let f = own.variance / near.variance;
-    let cube = libm::cbrt(f);
-    let z = ((1.0 - b) * cube - (1.0 - a)) / libm::sqrt(a + b * cube * cube);
+    if near.dof < ALONE_DOF {
+        let raised = paulson(near.variance / own.variance, near.dof, own.dof) > RAISE_Z;
+        return if raised { near } else { own };
+    }
+    let z = paulson(own.variance / near.variance, own.dof, near.dof);
     if z.abs() <= GATE_Z {
         let dof = own.dof + near.dof;
         Level {
@@ -297,6 +314,14 @@ pub fn combine(harmonics: f64, spread: Option<Level>) -> Level {
     } else {
         near
     }
+}
+
+/// Paulson's normal approximation of a ratio `f` of variances distributed as F(d1, d2)
+/// ([`combine`]).
+fn paulson(f: f64, d1: f64, d2: f64) -> f64 {
+    let (a, b) = (2.0 / (9.0 * d1), 2.0 / (9.0 * d2));
+    let cube = libm::cbrt(f);
+    ((1.0 - b) * cube - (1.0 - a)) / libm::sqrt(a + b * cube * cube)
 }
 
 /// The factor that makes ±2σ hold 95.45% (the normal law's 2σ) when σ's square has `dof`
@@ -439,11 +464,14 @@ mod tests {
         // A spread far above the harmonics is kept.
         let l = combine(1.0, near(100.0, 6.0));
         assert_eq!((l.variance, l.dof), (100.0, 6.0));
-        // Below six degrees of freedom the spread does not count, either way.
-        for v in [0.01, 1.0, 100.0] {
+        // Below six degrees of freedom the spread only raises the σ, beyond F(4, 12)'s 1%
+        // point (5.41): 5 times the harmonics' does not, 6 times does.
+        for v in [0.01, 1.0, 5.0 * 9.0] {
             let l = combine(3.0, near(v, 4.0));
             assert_eq!((l.variance, l.dof), (9.0, 12.0));
         }
+        let l = combine(3.0, near(6.0 * 9.0, 4.0));
+        assert_eq!((l.variance, l.dof), (54.0, 4.0));
         // No spread: the harmonics' own.
         let l = combine(2.0, None);
         assert_eq!((l.variance, l.dof), (4.0, 12.0));

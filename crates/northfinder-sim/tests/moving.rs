@@ -102,3 +102,32 @@ fn the_optimal_sigma_sees_a_random_sway_where_the_heading_does() {
     assert!((0.95..=1.45).contains(&reported), "reported/σ {reported}");
     assert!(ratio < 1.30, "moving/still {ratio}");
 }
+
+/// A base yawing near the rotation frequency (2″ rms from 0.01 to 0.02 Hz; the rotation's is
+/// 0.0139 Hz): the gyro reads the yaw's rate there as it reads the Earth's, and nothing beside
+/// the rotation frequency shows it, so the side fit's σ alone put 35% of 200 headings within 2σ
+/// over four revolutions (error σ 20.7′ against a mean σ of 5.0′). The revolutions' spread sees
+/// it wander from one revolution to the next ([`northfinder_core::spread`]): measured 90.5% of
+/// 200 (seed 1) and 86.8% of this test's 400 (seed 16). At least 81%: 4 SE (1.6% at 0.88, their
+/// mean) below 0.88, which the side fit's σ fails by 28 SE. (Not the 95.45% of an honest σ: the
+/// yaw's spectrum
+/// falls off across each revolution's own window, which the heading's longer one does not
+/// reach.)
+#[test]
+fn a_base_yawing_at_the_rotation_frequency_is_not_answered_confidently() {
+    let yaw = common::scenario(
+        "navigation-grade",
+        &[
+            "sampling.duration_s=288.0",
+            "base.vibration=[{axis=\"yaw\",rms_arcsec=2.0,low_hz=0.01,high_hz=0.02}]",
+        ],
+    );
+    let m = run(&yaw, Method::Optimal, 400, 16).unwrap();
+    let f = m.azimuth_within_2sigma;
+    println!(
+        "σ {:.3e}, reported/σ {:.3}, within 2σ {f:.3}",
+        m.azimuth.std,
+        m.azimuth_reported_sigma / m.azimuth.std
+    );
+    assert!(f >= 0.81, "within 2σ: {f}");
+}
