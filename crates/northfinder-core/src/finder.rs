@@ -212,19 +212,20 @@ struct Taper {
 }
 
 impl Taper {
-    /// The revolution's own taper's sums ([`Ramps`]) over this start ramp and `end`, its end
-    /// ramp: their leading terms (1, cos, sin).
-    fn ramps(&self, end: &Self) -> Ramps {
-        let both = |f: &dyn Fn(&Self) -> f64| f(self) + f(end);
-        let at = |g: fn(&Self) -> &beside::Gram, i: usize, j: usize| {
-            both(&|t: &Self| g(t).at(i.min(j), i.max(j)))
-        };
+    /// A revolution's own taper's sums ([`Ramps`]): `start`, over its start ramp, and this
+    /// end ramp's leading terms (1, cos, sin).
+    fn ramps(&self, start: &Ramps) -> Ramps {
+        let at = |g: &beside::Gram, i: usize, j: usize| g.at(i.min(j), i.max(j));
         Ramps {
-            gram: core::array::from_fn(|i| core::array::from_fn(|j| at(|t| &t.side.gram, i, j))),
-            squared: core::array::from_fn(|i| core::array::from_fn(|j| at(|t| &t.squared, i, j))),
+            gram: core::array::from_fn(|i| {
+                core::array::from_fn(|j| start.gram[i][j] + at(&self.side.gram, i, j))
+            }),
+            squared: core::array::from_fn(|i| {
+                core::array::from_fn(|j| start.squared[i][j] + at(&self.squared, i, j))
+            }),
             values: [
-                core::array::from_fn(|i| both(&|t: &Self| t.side.gyro[i])),
-                core::array::from_fn(|i| both(&|t: &Self| t.side.accel[i])),
+                core::array::from_fn(|i| start.values[0][i] + self.side.gyro[i]),
+                core::array::from_fn(|i| start.values[1][i] + self.side.accel[i]),
             ],
         }
     }
@@ -518,9 +519,9 @@ struct Run {
     start: Taper,
     ending: Taper,
     ended: Taper,
-    /// The start ramp of the revolution in progress: with `ending`, its own taper
-    /// ([`crate::spread`]).
-    beginning: Taper,
+    /// The start ramp of the revolution in progress, its leading terms: with `ending`'s, its
+    /// own taper ([`crate::spread`]).
+    beginning: Ramps,
 }
 
 /// The fit of the encoder angle turned, `u = dir·(α − α_o)`, less ω_o·τ (ω_o the first sample's
@@ -704,7 +705,7 @@ impl Run {
             start: Taper::default(),
             ending: Taper::default(),
             ended: Taper::default(),
-            beginning: Taper::default(),
+            beginning: Ramps::default(),
         }
     }
 
@@ -1155,8 +1156,7 @@ impl Run {
             self.partial.lockin_from_side(self.trend, self.shared);
         }
         let mut revolution = self.partial.revolution(self.shared);
-        revolution.ramps = self.beginning.ramps(&self.ending);
-        self.beginning = Taper::default();
+        revolution.ramps = self.ending.ramps(&core::mem::take(&mut self.beginning));
         self.scatter_revolution(&revolution);
         trace.revolution(self.revolutions, &revolution);
         self.done.add(&self.partial);
@@ -1245,7 +1245,7 @@ impl Run {
             self.start.add(&side, y, w);
         }
         if let Some(w) = begin_ramp {
-            self.beginning.add(&side, y, w);
+            self.beginning.add(&[side[0], side[1], side[2]], y, w);
         }
         if let Some(w) = end_ramp {
             self.ending.add(&side, y, w);

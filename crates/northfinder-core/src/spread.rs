@@ -69,6 +69,26 @@ pub struct Ramps {
     pub values: [[f64; TERMS]; 2],
 }
 
+impl Ramps {
+    /// Adds a sample of regressors `x` (1, cos, sin), readings `y` (gyro, accelerometer, less
+    /// the run's first) and taper weight `w`: `(w − 1)·x·xᵀ`, `(w² − 1)·x·xᵀ` and each
+    /// channel's `x·((w − 1)·y)`, as the side fit's taper sums weigh a sample.
+    #[inline(always)]
+    pub fn add(&mut self, x: &[f64; TERMS], y: (f64, f64), w: f64) {
+        let (w1, w2) = (w - 1.0, w * w - 1.0);
+        let (g, a) = (w1 * y.0, w1 * y.1);
+        for (i, xi) in x.iter().enumerate() {
+            let (wx, sx) = (w1 * xi, w2 * xi);
+            for (j, xj) in x.iter().enumerate() {
+                self.gram[i][j] += wx * xj;
+                self.squared[i][j] += sx * xj;
+            }
+            self.values[0][i] += xi * g;
+            self.values[1][i] += xi * a;
+        }
+    }
+}
+
 /// One revolution's own (I, Q) and their white-noise weight `W = C⁻¹` (module docs).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Turn {
@@ -489,6 +509,68 @@ mod tests {
         assert!(pooled(2.95) && !pooled(3.15));
     }
 
+    /// The spread of white noise is its variance, in both windows: 400 records of eight
+    /// revolutions of 360 samples, a sinusoid plus unit white noise (Box–Muller on a fixed
+    /// xorshift), each revolution's sums (the taper's ramps at both of its ends) to [`turn`].
+    /// s² is χ²_ν/ν a record, ν = 14 (12 where its trend stands out, 1% of records: at most
+    /// 3.5% of 400, 5 binomial SE above), of SE √(2/14) = 0.378, so the mean of 400 has SE
+    /// 0.0189: within 4 SE of 1 (measured 0.990 rectangular, 1.015 tapered). What it cannot
+    /// tell: the taper's sandwich `A⁻¹·B·A⁻¹` from `A⁻¹` alone, which gives 0.983 (the taper
+    /// costs a revolution little); `a_turn_fits_a_sinusoid` checks the weights themselves.
+    #[test]
+    fn white_noise_spreads_by_its_variance() {
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut uniform = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            ((state >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+        };
+        let mut gauss = move || {
+            let (u, v) = (uniform(), uniform());
+            libm::sqrt(-2.0 * libm::log(u)) * libm::cos(core::f64::consts::TAU * v)
+        };
+        let n = 360;
+        for window in [Window::Rectangular, Window::Tapered] {
+            let (mut total, mut detrended) = (0.0, 0);
+            let records = 400;
+            for _ in 0..records {
+                let mut spread = Spread::default();
+                for _ in 0..8 {
+                    let (mut gram, mut values) = ([[0.0; 3]; 3], [0.0; 3]);
+                    let mut ramps = Ramps::default();
+                    for k in 0..n {
+                        let a = core::f64::consts::TAU * (k as f64 + 0.5) / n as f64;
+                        let x = [1.0, libm::cos(a), libm::sin(a)];
+                        let y = 0.7 + 3.0 * x[1] + 1.0 * x[2] + gauss();
+                        let d = a.min(core::f64::consts::TAU - a);
+                        let w = crate::window::taper(d);
+                        if w < 1.0 {
+                            ramps.add(&x, (y, 0.0), w);
+                        }
+                        for i in 0..3 {
+                            values[i] += x[i] * y;
+                            for j in 0..3 {
+                                gram[i][j] += x[i] * x[j];
+                            }
+                        }
+                    }
+                    spread.add(&turn(&gram, &values, &ramps, 0, window).unwrap());
+                }
+                let level = spread.level().unwrap();
+                assert!(level.dof == 14.0 || level.dof == 12.0, "{level:?}");
+                detrended += usize::from(level.dof == 12.0);
+                total += level.variance;
+            }
+            let mean = total / records as f64;
+            assert!((mean - 1.0).abs() < 4.0 * 0.0189, "{window:?}: {mean}");
+            assert!(
+                detrended <= 14,
+                "{window:?}: {detrended} of {records} detrended"
+            );
+        }
+    }
+
     /// A revolution's fit on a noise-free sinusoid gives its I and Q, in both windows; the
     /// rectangular window's covariance is A⁻¹'s block.
     #[test]
@@ -519,8 +601,19 @@ mod tests {
         // Rectangular, uniform samples: C = diag(2/n) on I and Q, W = n/2.
         let t = turn(&gram, &values, &ramps, 0, Window::Rectangular).unwrap();
         assert!((t.weight[0][0] - n as f64 / 2.0).abs() < 1e-9 && t.weight[0][1].abs() < 1e-9);
-        // The taper's weight is smaller: it costs the revolution information.
+        // The taper's C = A⁻¹·B·A⁻¹ against NumPy's weighted least squares of the same 720
+        // samples (`H = (XᵀWX)⁻¹XᵀW`, `C = H·Hᵀ`): I's variance 1.195405 and Q's 1.004581
+        // times the rectangular window's (the taper at both ends of a revolution leans on
+        // cos α, which peaks there), uncorrelated.
         let tapered = turn(&gram, &values, &ramps, 0, Window::Tapered).unwrap();
-        assert!(tapered.weight[0][0] < t.weight[0][0]);
+        let (i, q) = (
+            t.weight[0][0] / tapered.weight[0][0],
+            t.weight[1][1] / tapered.weight[1][1],
+        );
+        assert!(
+            (i - 1.195_405).abs() < 1e-6 && (q - 1.004_581).abs() < 1e-6,
+            "{i} {q}"
+        );
+        assert!(tapered.weight[0][1].abs() < 1e-9 * tapered.weight[0][0]);
     }
 }
