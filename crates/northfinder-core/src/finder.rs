@@ -868,24 +868,34 @@ impl Run {
         // see every odd harmonic, which it does not).
         let spreads = &self.spread[usize::from(window == Window::Tapered)];
         let spread = |c: usize| spreads[c].level().filter(|_| self.sine);
+        // Each channel's level, and how far above the side fit's the spread's stood where it
+        // set the level alone.
         let level = |s: &beside::Solved, theta: &beside::Terms, known: &[f64; FREE], c: usize| {
             let all = s.white_equivalent(theta, known)?;
             let heading = s.heading_level(theta, known)?;
             // A line at three times the rotation frequency has its twin at it, in phase over
             // the record: the spread cannot see it, and does not lower it.
-            Some(if heading > all {
-                Level {
+            if heading > all {
+                let line = Level {
                     variance: heading * heading,
                     dof: FREE as f64,
-                }
-            } else {
-                spread::combine(all, spread(c))
-            })
+                };
+                return Some((line, None));
+            }
+            let near = spread(c);
+            let level = spread::combine(all, near);
+            let above = near
+                .filter(|n| *n == level && n.variance > all * all)
+                .map(|n| libm::sqrt(n.variance) / all);
+            Some((level, above))
         };
+        let gyro = fits.and_then(|(s, g, _)| level(&s, &g, ripple, 0));
+        let at_rotation = gyro.and_then(|(_, above)| above);
         let levels = Levels {
             side: (
-                fits.and_then(|(s, g, _)| level(&s, &g, ripple, 0)),
-                fits.and_then(|(s, _, a)| level(&s, &a, &[0.0; FREE], 1)),
+                gyro.map(|(l, _)| l),
+                fits.and_then(|(s, _, a)| level(&s, &a, &[0.0; FREE], 1))
+                    .map(|(l, _)| l),
             ),
             white: (white(d.gyro_d2), white(d.accel_d2)),
             square: self.gyro.reference == Reference::Square,
@@ -926,6 +936,7 @@ impl Run {
             }),
             window,
             turn_residual: Some(spin.residual),
+            at_rotation,
         })
     }
 

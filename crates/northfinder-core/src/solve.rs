@@ -195,6 +195,12 @@ pub struct Demodulation {
     /// or steps its rate for a moment, which the gyro reads and the steady spin the solver
     /// takes out does not hold, makes it degrees. None where no encoder fit is made.
     pub turn_residual: Option<f64>,
+    /// How many times the noise beside the rotation frequency the gyro's noise at the rotation
+    /// frequency itself is (a ratio of σ), where the revolutions' spread stood above the side
+    /// fit's level beyond chance and set the gyro's σ alone ([`crate::spread::combine`]): a
+    /// base yawing near the rotation frequency, whose rate the gyro reads as the Earth's and
+    /// nothing beside it shows. None elsewhere.
+    pub at_rotation: Option<f64>,
 }
 
 impl Demodulation {

@@ -710,6 +710,40 @@ fn the_navigation_grade_instruments_own_records_raise_no_false_warning() {
     assert!(warned.is_empty(), "{}", warned.join("\n"));
 }
 
+/// A base yawing near the rotation frequency (2″ rms from 0.01 to 0.02 Hz; the rotation's is
+/// 0.0139 Hz), four revolutions of the navigation-grade instrument: the gyro reads the yaw's rate
+/// as the Earth's and nothing beside the rotation frequency shows it, so the σ is the
+/// revolutions' spread's (`northfinder_core::spread`), and `solve` must say why it is large.
+/// Measured on 40 records: 34 warned (85%); the no-false-warning test above holds the still and
+/// the swaying records to none. Of these ten (fixed seeds), at least 6: P(X ≤ 5) = 1.4% for
+/// p = 0.85.
+#[test]
+fn a_base_yawing_at_the_rotation_frequency_is_named() {
+    let mut warned = 0;
+    for seed in 1..=10 {
+        let sc = common::scenario(
+            "navigation-grade",
+            &[
+                "sampling.duration_s=288",
+                "base.vibration=[{axis=\"yaw\",rms_arcsec=2.0,low_hz=0.01,high_hz=0.02}]",
+            ],
+        );
+        let mut bytes = Vec::new();
+        Simulator::new(&sc).record(seed).write(&mut bytes).unwrap();
+        let record = Record::read(&bytes[..], "yaw.csv").unwrap();
+        let setup = Setup::new(sc.site(), sc.geometry()).unwrap();
+        let solved =
+            northfinder_solve::solve(&record, "yaw.csv", &setup, Method::Optimal, Pairing::All)
+                .unwrap();
+        let named = solved.warnings.iter().any(|w| {
+            let w = w.to_string();
+            w.starts_with("noise at the rotation frequency") && w.contains("the base yaws")
+        });
+        warned += usize::from(named);
+    }
+    assert!(warned >= 6, "{warned} of 10 warned");
+}
+
 /// A gap in an increment record: a pulse counter that counted through it holds the gap's
 /// pulses in the row after it, one that lost them one sample's. Either was a spike to the
 /// screen, repaired to its neighbours' mean, which put that interval's rate hundreds of times

@@ -124,6 +124,7 @@ pub fn solve_channels(
         window: northfinder_core::window::Window::Rectangular,
         // The dwells' encoder is not fitted as a turn.
         turn_residual: None,
+        at_rotation: None,
     };
     let problem = Problem {
         geometry: channels[0],

@@ -73,6 +73,11 @@ pub fn combine(solutions: &[Solution], problem: &Problem) -> Result<Solution, Er
         accel_noise,
         gyro_white,
         turn_residual,
+        // Each gyro's own; the triad's σ is their combination.
+        at_rotation: solutions
+            .iter()
+            .filter_map(|s| s.demodulation.at_rotation)
+            .reduce(f64::max),
         // The rows used: every channel reads every row.
         ..*first
     };

@@ -88,6 +88,13 @@ pub const PULSE_WARN: f64 = 2.0 * ARCSEC;
 /// --json`, `base_motion_warned_fraction`).
 pub const BESIDE_WARN: f64 = 3.0;
 
+/// How many times the noise beside the rotation frequency the gyro's noise at it must be for
+/// [`Warning::AtRotation`] (a ratio of σ; the spread has already stood above the side fit's
+/// level beyond chance, `northfinder_core::spread::combine`): 2, four times the variance, the
+/// heading's σ doubled by what only the rotation frequency holds. A base yawing 2″ rms from 0.01
+/// to 0.02 Hz on the navigation-grade instrument over four revolutions shows 3–5.
+pub const ROTATION_WARN: f64 = 2.0;
+
 /// The fraction of rows left out as outliers beyond which a record is refused.
 pub const OUTLIERS_REFUSE: f64 = 0.01;
 
@@ -264,6 +271,13 @@ pub enum Warning {
         repeats: usize,
         /// Rows in all.
         rows: usize,
+    },
+    /// The gyro's noise at the rotation frequency, from the revolutions' spread, is more than
+    /// [`ROTATION_WARN`] times the noise beside it and set the σ
+    /// ([`Demodulation::at_rotation`](northfinder_core::solve::Demodulation::at_rotation)).
+    AtRotation {
+        /// Their ratio (of σ).
+        ratio: f64,
     },
     /// The gyro's σ is more than [`BESIDE_WARN`] times what its white noise would give: noise
     /// near the rotation frequency that is not the sensor's.
@@ -512,6 +526,10 @@ pub fn check(
     }
     if let Some(sway) = Sway::warned(setup, solution).filter(|_| spinning) {
         warnings.push(Warning::SwayAtTwice(sway));
+    }
+    let at_rotation = solution.demodulation.at_rotation.filter(|_| spinning);
+    if let Some(ratio) = at_rotation.filter(|&r| r > ROTATION_WARN) {
+        warnings.push(Warning::AtRotation { ratio });
     }
     if let Some(ratio) = beside_ratio(solution).filter(|_| spinning) {
         if ratio > BESIDE_WARN {
@@ -1207,6 +1225,15 @@ impl fmt::Display for Warning {
                  samples a revolution",
                 100.0 * repeats as f64 / rows.max(1) as f64
             ),
+            Warning::AtRotation { ratio } => write!(
+                f,
+                "noise at the rotation frequency: the gyro's once-per-revolution signal wanders \
+                 from one revolution to the next {ratio:.1} × as much as the noise beside the \
+                 rotation frequency would make it: the base yaws (or moves) near the rotation \
+                 frequency, which the gyro reads as it reads the Earth's rate; the σ counts it, \
+                 and spinning the platform at another rate, steadying the base in yaw or a \
+                 longer record would shrink it"
+            ),
             Warning::BaseMotion { ratio } => write!(
                 f,
                 "base motion: the gyro's noise near the rotation frequency is {ratio:.1} × \
@@ -1472,6 +1499,18 @@ mod tests {
         sigma: f64,
         beside: Option<f64>,
     ) -> Result<Vec<Warning>, Implausible> {
+        assessed_at(spin, gravity, earth, sigma, beside, None)
+    }
+
+    /// [`assessed_beside`] with the demodulation's `at_rotation`.
+    fn assessed_at(
+        spin: f64,
+        gravity: f64,
+        earth: f64,
+        sigma: f64,
+        beside: Option<f64>,
+        at_rotation: Option<f64>,
+    ) -> Result<Vec<Warning>, Implausible> {
         let site = Site {
             latitude: 30f64.to_radians(),
             height: 0.0,
@@ -1501,6 +1540,7 @@ mod tests {
                 quadrature: sigma,
             },
             gyro_white: beside,
+            at_rotation,
             ..Demodulation::default()
         };
         let problem = Problem {
@@ -1554,6 +1594,24 @@ mod tests {
              frequency is 3.1 × its white noise"
         ));
         assert_eq!(assessed_beside(1.0, 1.0, 1.0, sigma, None).unwrap(), vec![]);
+    }
+
+    /// The noise at the rotation frequency over its neighbours': 1.9 silent, 2.1 warned and
+    /// named.
+    #[test]
+    fn at_rotation_thresholds() {
+        let sigma = 1e-9;
+        let at = |r| assessed_at(1.0, 1.0, 1.0, sigma, Some(sigma), Some(r)).unwrap();
+        assert_eq!(at(1.9), vec![]);
+        let w = at(2.1);
+        assert!(
+            matches!(w[..], [Warning::AtRotation { ratio }] if (ratio - 2.1).abs() < 1e-12),
+            "{w:?}"
+        );
+        assert!(w[0].to_string().starts_with(
+            "noise at the rotation frequency: the gyro's once-per-revolution signal wanders \
+             from one revolution to the next 2.1 ×"
+        ));
     }
 
     /// The spin ratio: within 1% silent, 1–5% warned, beyond refused, the usual mistakes named.
