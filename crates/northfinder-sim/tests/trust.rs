@@ -689,13 +689,7 @@ fn the_navigation_grade_instruments_own_records_raise_no_false_warning() {
                     &format!("sampling.duration_s={}", spin_up + steady),
                 ],
             );
-            let mut bytes = Vec::new();
-            Simulator::new(&sc).record(seed).write(&mut bytes).unwrap();
-            let record = Record::read(&bytes[..], "nav.csv").unwrap();
-            let setup = Setup::new(sc.site(), sc.geometry()).unwrap();
-            let solved =
-                northfinder_solve::solve(&record, "nav.csv", &setup, Method::Optimal, Pairing::All)
-                    .unwrap();
+            let solved = optimal_of(&sc, seed);
             let others: Vec<String> = solved
                 .warnings
                 .iter()
@@ -708,6 +702,15 @@ fn the_navigation_grade_instruments_own_records_raise_no_false_warning() {
         }
     }
     assert!(warned.is_empty(), "{}", warned.join("\n"));
+}
+
+/// `sc`'s record of `seed`, written as CSV and solved by the optimal method at its own site.
+fn optimal_of(sc: &Scenario, seed: u64) -> Solved {
+    let mut bytes = Vec::new();
+    Simulator::new(sc).record(seed).write(&mut bytes).unwrap();
+    let record = Record::read(&bytes[..], "nav.csv").unwrap();
+    let setup = Setup::new(sc.site(), sc.geometry()).unwrap();
+    northfinder_solve::solve(&record, "nav.csv", &setup, Method::Optimal, Pairing::All).unwrap()
 }
 
 /// A base yawing near the rotation frequency (2″ rms from 0.01 to 0.02 Hz; the rotation's is
@@ -728,13 +731,7 @@ fn a_base_yawing_at_the_rotation_frequency_is_named() {
                 "base.vibration=[{axis=\"yaw\",rms_arcsec=2.0,low_hz=0.01,high_hz=0.02}]",
             ],
         );
-        let mut bytes = Vec::new();
-        Simulator::new(&sc).record(seed).write(&mut bytes).unwrap();
-        let record = Record::read(&bytes[..], "yaw.csv").unwrap();
-        let setup = Setup::new(sc.site(), sc.geometry()).unwrap();
-        let solved =
-            northfinder_solve::solve(&record, "yaw.csv", &setup, Method::Optimal, Pairing::All)
-                .unwrap();
+        let solved = optimal_of(&sc, seed);
         let named = solved.warnings.iter().any(|w| {
             let w = w.to_string();
             w.starts_with("noise at the rotation frequency") && w.contains("the base yaws")
