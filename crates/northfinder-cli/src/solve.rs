@@ -241,9 +241,30 @@ pub fn run(args: Args) -> Result<()> {
                 format!(", serial {}", c.file.serial)
             };
             text += &format!("  calibration  {}{serial}\n", c.path);
+        } else if Method::DYNAMIC.contains(&method) {
+            text += &uncalibrated(&solved, &setup);
         }
         emit(&text)
     }
+}
+
+/// What an uncalibrated gyro drift holds besides the drift: the gyro reads `cos β·ω` of the
+/// platform's spin, so a scale error ε of the gyro moves its drift by `ε·cos β·|ω|` and a skew
+/// error δβ by `δβ·sin β·|ω|` (DESIGN §3's mean; the navigation-grade instrument's −3.2 °/h
+/// uncalibrated is its −179 ppm of spin scale, README's calibration section). Said per ppm and
+/// per arcsecond at the record's own spin, so that the line reads as what it is rather than as
+/// the sensor's drift.
+fn uncalibrated(solved: &Solved, setup: &Setup) -> String {
+    let rate = solved.solution.demodulation.mean_rate.abs();
+    let skew = setup.geometry.gyro.skew;
+    let (per_ppm, per_arcsec) = (
+        1e-6 * skew.cos() * rate / DEG_PER_HOUR,
+        ARCSEC * skew.sin() * rate / DEG_PER_HOUR,
+    );
+    format!(
+        "  uncalibrated drift + {per_ppm:.4} °/h a ppm of gyro scale error, {per_arcsec:.4} °/h \
+         an arcsecond of skew error (`northfinder calibrate`)\n"
+    )
 }
 
 /// The longest `--idle-s`: a day (a file not written for longer has ended).

@@ -101,6 +101,8 @@ fn a_campaign_calibrates_and_the_calibration_applies() {
     ]
     .concat());
     assert!(human.stdout.contains("calibration"), "{}", human.stdout);
+    // Calibrated, its drift is the drift: no word of the scale's and skew's share.
+    assert!(!human.stdout.contains("uncalibrated"), "{}", human.stdout);
 }
 
 /// Rewrites the manifest with `edit` and requires calibrate to fail naming `needles`.

@@ -78,6 +78,18 @@ fn solve_table_agrees_with_json() {
         "{}",
         table.describe()
     );
+    // Uncalibrated, the drift's share of the gyro's scale and skew errors at this spin, by
+    // hand: the gyro reads cos β·ω, ω = 5 °/s = 18 000 °/h, β = 54.7356°: a ppm of scale is
+    // 18 000·cos β·10⁻⁶ = 0.010392 °/h, an arcsecond of skew 18 000·sin β·4.8481·10⁻⁶ =
+    // 0.071255 °/h.
+    assert!(
+        table.stdout.contains(
+            "  uncalibrated drift + 0.0104 °/h a ppm of gyro scale error, 0.0713 °/h an \
+             arcsecond of skew error (`northfinder calibrate`)"
+        ),
+        "{}",
+        table.describe()
+    );
 }
 
 /// Simulates the south scenario into `dir` and solves it.
