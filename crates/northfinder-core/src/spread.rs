@@ -201,11 +201,6 @@ impl Spread {
         self.count += 1;
     }
 
-    /// The revolutions counted.
-    pub fn count(&self) -> u32 {
-        self.count
-    }
-
     /// The residual `Σ dᵀ·W·d − θᵀ·h` of the weighted fit of a constant (`terms` 2) or a line
     /// (`terms` 4) to the turns, h the fit's right side; None if it is not determined.
     fn residual(&self, terms: usize) -> Option<f64> {
